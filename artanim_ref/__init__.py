@@ -1,0 +1,104 @@
+"""artanim_ref: reference implementations for the artanim course.
+
+Conventions (the full page is ``docs/conventions.md``)
+------------------------------------------------------
+* **Quaternions** are arrays of shape ``(..., 4)``, scalar first
+  ``(w, x, y, z)``, multiplied with Hamilton's rule (``i j = k``).
+  ``q`` and ``-q`` are the same rotation.
+* **Rotations are active and act on column vectors**: ``v' = R @ v``.
+  ``R_a @ R_b`` applies ``b`` first; a child's world rotation is
+  ``R_parent @ R_local``. For quaternions, ``quat_mul(p, q)`` applies ``q`` first.
+* **Homogeneous transforms** are ``(..., 4, 4)``; points are ``(..., 3)``.
+* **Axes are right-handed; every angle is in radians.**
+* **Euler angles** are ``(..., 3)`` with a sequence ``seq`` of three letters
+  from ``x, y, z`` (12 sequences); ``angles[..., i]`` turns about ``seq[i]``.
+  Intrinsic (moving axes) by default: intrinsic ``"xyz"`` is
+  ``rot_x(a0) @ rot_y(a1) @ rot_z(a2)``; ``extrinsic=True`` turns about the
+  fixed axes, so extrinsic ``"xyz"`` is ``rot_z(a2) @ rot_y(a1) @ rot_x(a0)``.
+* **Swing-twist**: ``q = swing ⊗ twist``, the twist about the given axis.
+* Every function broadcasts over leading dimensions, and bad input (wrong
+  shape, NaN/inf, zero quaternion, non-rotation matrix, unknown sequence)
+  raises ``ValueError``.
+
+Errata to the slides
+--------------------
+* "Quaternion Inverse": :math:`q^{-1} = q^* / |q|^2`, not :math:`q^*/|q|`.
+* "Matrix Form": the slide's matrix is for row vectors (``v' = v M``); for
+  column vectors the rotation matrix is its transpose (:func:`quat_to_matrix`).
+* "Quaternion Rotation": ``w(wp - pv)`` should read ``w(wp - p × v)``; the
+  result is :math:`p' = (w^2 - v\\cdot v)\\,p + 2(v\\cdot p)\\,v + 2w\\,(v \\times p)`.
+
+Examples
+--------
+>>> import numpy as np
+>>> import artanim_ref as ref
+>>> q = ref.axis_angle_to_quat([0, 0, 1], np.pi / 2)     # 90° about z
+>>> np.round(ref.quat_rotate(q, [1, 0, 0]), 12)           # x turns into y
+array([0., 1., 0.])
+>>> np.allclose(ref.quat_to_matrix(q), ref.rot_z(np.pi / 2))
+True
+>>> p = ref.axis_angle_to_quat([1, 0, 0], np.pi / 2)
+>>> np.allclose(ref.quat_to_matrix(ref.quat_mul(p, q)),   # q first, then p
+...             ref.rot_x(np.pi / 2) @ ref.rot_z(np.pi / 2))
+True
+"""
+
+from artanim_ref.interpolation import nlerp, slerp
+from artanim_ref.quaternion import (
+    IDENTITY,
+    axis_angle_to_quat,
+    matrix_to_quat,
+    quat_angle,
+    quat_canonical,
+    quat_conj,
+    quat_exp,
+    quat_inv,
+    quat_log,
+    quat_mul,
+    quat_norm,
+    quat_normalize,
+    quat_rotate,
+    quat_to_axis_angle,
+    quat_to_matrix,
+)
+from artanim_ref.rotations import rot_axis, rot_x, rot_y, rot_z
+from artanim_ref.swing_twist import swing_twist
+from artanim_ref.transforms import (
+    as_transform,
+    make_transform,
+    transform_compose,
+    transform_inv,
+    transform_points,
+    translation,
+)
+
+__all__ = [
+    "IDENTITY",
+    "as_transform",
+    "axis_angle_to_quat",
+    "make_transform",
+    "matrix_to_quat",
+    "nlerp",
+    "quat_angle",
+    "quat_canonical",
+    "quat_conj",
+    "quat_exp",
+    "quat_inv",
+    "quat_log",
+    "quat_mul",
+    "quat_norm",
+    "quat_normalize",
+    "quat_rotate",
+    "quat_to_axis_angle",
+    "quat_to_matrix",
+    "rot_axis",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "slerp",
+    "swing_twist",
+    "transform_compose",
+    "transform_inv",
+    "transform_points",
+    "translation",
+]

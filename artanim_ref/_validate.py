@@ -1,0 +1,103 @@
+"""Input checks shared by every public function.
+
+Each helper converts its argument to a float array and raises ``ValueError``
+with a message that names the argument, the shape it expected and what it got.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+UNIT_TOLERANCE = 1e-6
+"""How far ``|q|`` may be from 1 where a unit quaternion is required."""
+
+ORTHOGONALITY_TOLERANCE = 1e-6
+"""Largest ``|R^T R - I|`` entry accepted for a rotation matrix."""
+
+
+def as_float_array(x, name: str, tail: tuple[int, ...]) -> np.ndarray:
+    """``x`` as a float array whose trailing dimensions are ``tail``, all finite.
+
+    Parameters
+    ----------
+    x : array_like
+        The argument.
+    name : str
+        Its name in the calling function, used in error messages.
+    tail : tuple of int
+        Required trailing shape, e.g. ``(4,)`` for quaternions, ``(3, 3)``
+        for rotation matrices, ``()`` for scalars.
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is not numeric, has the wrong trailing shape, or contains
+        NaN or inf.
+    """
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numeric, got {type(x).__name__}") from None
+    k = len(tail)
+    if arr.ndim < k or arr.shape[arr.ndim - k :] != tail:
+        what = "a scalar or array" if k == 0 else f"an array of shape (..., {', '.join(map(str, tail))})"
+        raise ValueError(f"{name} must be {what}; got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} contains NaN or inf")
+    return arr
+
+
+def as_quat(q, name: str = "q", nonzero: bool = True) -> np.ndarray:
+    """``q`` as a quaternion array ``(..., 4)``, scalar first; zero rejected if ``nonzero``."""
+    q = as_float_array(q, name, (4,))
+    if nonzero:
+        norm2 = np.einsum("...i,...i->...", q, q)
+        if np.any(norm2 < np.finfo(float).tiny):
+            raise ValueError(f"{name} contains a zero quaternion, which represents no rotation")
+    return q
+
+
+def as_unit_quat(q, name: str = "q") -> np.ndarray:
+    """``q`` as quaternions ``(..., 4)`` that must have norm 1 (within ``UNIT_TOLERANCE``)."""
+    q = as_quat(q, name)
+    norm = np.sqrt(np.einsum("...i,...i->...", q, q))
+    bad = np.abs(norm - 1.0) > UNIT_TOLERANCE
+    if np.any(bad):
+        example = float(np.asarray(norm)[bad].flat[0])
+        raise ValueError(
+            f"{name} must be a unit quaternion (|{name}| = {example:.6g}); "
+            "call quat_normalize first"
+        )
+    return q
+
+
+def as_vec3(v, name: str = "v") -> np.ndarray:
+    """``v`` as an array of 3-vectors ``(..., 3)``."""
+    return as_float_array(v, name, (3,))
+
+
+def as_rotation_matrix(R, name: str = "R") -> np.ndarray:
+    """``R`` as rotation matrices ``(..., 3, 3)``: orthogonal and with det = +1.
+
+    Raises
+    ------
+    ValueError
+        If a matrix is far from orthogonal (an entry of ``R^T R - I`` above
+        ``ORTHOGONALITY_TOLERANCE``) or has determinant <= 0 (a reflection).
+    """
+    R = as_float_array(R, name, (3, 3))
+    gram = np.einsum("...ji,...jk->...ik", R, R)
+    if np.any(np.abs(gram - np.eye(3)) > ORTHOGONALITY_TOLERANCE):
+        raise ValueError(f"{name} is not a rotation matrix: R^T R is not the identity")
+    if np.any(np.linalg.det(R) <= 0):
+        raise ValueError(f"{name} is not a rotation matrix: its determinant is not +1 (a reflection)")
+    return R
+
+
+def as_axis(axis, name: str = "axis") -> np.ndarray:
+    """``axis`` as unit 3-vectors ``(..., 3)``; a zero vector is rejected."""
+    axis = as_vec3(axis, name)
+    norm = np.linalg.norm(axis, axis=-1, keepdims=True)
+    if np.any(norm < 1e-12):
+        raise ValueError(f"{name} contains a zero vector, which has no direction")
+    return axis / norm

@@ -1,0 +1,83 @@
+"""Interpolation of rotations on the unit quaternion sphere.
+
+References
+----------
+K. Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from artanim_ref._validate import as_float_array, as_unit_quat
+
+
+def _shortest(q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
+    """``q1`` or ``-q1``, whichever is on ``q0``'s hemisphere (same rotation)."""
+    dot = np.einsum("...i,...i->...", q0, q1)
+    return np.where((dot < 0)[..., None], -q1, q1)
+
+
+def slerp(q0, q1, t) -> np.ndarray:
+    """Spherical linear interpolation along the shortest arc.
+
+    .. math::
+
+        \\mathrm{slerp}(q_0, q_1, t) =
+        \\frac{\\sin((1-t)\\Omega)}{\\sin\\Omega} q_0 + \\frac{\\sin(t\\Omega)}{\\sin\\Omega} q_1,
+
+    where :math:`\\Omega` is the angle between :math:`q_0` and :math:`q_1` on
+    :math:`S^3`, after :math:`q_1` is replaced by :math:`-q_1` when
+    :math:`q_0 \\cdot q_1 < 0` (the same rotation, reached the short way).
+    The rotation turns at constant angular speed about a fixed axis. The
+    weights are evaluated as :math:`(1-t)\\,\\mathrm{sinc}((1-t)\\Omega)/\\mathrm{sinc}\\,\\Omega`
+    and :math:`t\\,\\mathrm{sinc}(t\\Omega)/\\mathrm{sinc}\\,\\Omega`, so equal or
+    nearly equal inputs need no special case, and :math:`\\Omega` is
+    :math:`2\\,\\mathrm{atan2}(|q_1 - q_0|, |q_1 + q_0|)`, accurate for tiny arcs.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (..., 4)
+        Unit quaternions.
+    t : array_like, shape (...)
+        Interpolation parameters; 0 gives ``q0`` exactly and 1 gives ``q1``
+        (or ``-q1`` when that is the short way) exactly. Broadcasts with the
+        leading dimensions of ``q0`` and ``q1``.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+    """
+    q0 = as_unit_quat(q0, "q0")
+    q1 = _shortest(q0, as_unit_quat(q1, "q1"))
+    t = as_float_array(t, "t", ())[..., None]
+    omega = 2.0 * np.arctan2(
+        np.linalg.norm(q1 - q0, axis=-1), np.linalg.norm(q1 + q0, axis=-1)
+    )[..., None]
+    sinc_omega = np.sinc(omega / np.pi)
+    w0 = (1.0 - t) * np.sinc((1.0 - t) * omega / np.pi) / sinc_omega
+    w1 = t * np.sinc(t * omega / np.pi) / sinc_omega
+    return w0 * q0 + w1 * q1
+
+
+def nlerp(q0, q1, t) -> np.ndarray:
+    """Normalized linear interpolation along the shortest arc.
+
+    :math:`\\mathrm{normalize}((1-t)\\,q_0 + t\\,q_1)`: the same path as
+    :func:`slerp` but not at constant speed (fastest in the middle).
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (..., 4)
+        Unit quaternions.
+    t : array_like, shape (...)
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+    """
+    q0 = as_unit_quat(q0, "q0")
+    q1 = _shortest(q0, as_unit_quat(q1, "q1"))
+    t = as_float_array(t, "t", ())[..., None]
+    q = (1.0 - t) * q0 + t * q1
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
