@@ -6,6 +6,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PORT   ?= 8888
+ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root)
 
 .PHONY: lab test test-fast lint release bench clean help
 
@@ -26,8 +27,8 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 lab: $(STAMP)
-	$(BIN)/jupyter lab --ServerApp.root_dir=. --ServerApp.port=$(PORT) \
-		--LabApp.default_url=/lab/tree/notebooks
+	$(BIN)/jupyter lab --ServerApp.root_dir=. --ServerApp.port=$(PORT) $(ROOT_FLAG) \
+		--ServerApp.default_url=/lab/tree/notebooks
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
