@@ -1,0 +1,130 @@
+"""Command line: ``python -m autograder`` or ``artanim-grade``.
+
+Subcommands::
+
+    release [--check]
+    grade SUBMISSIONS... --assignment NAME --out DIR [--jobs N] [--seed S] [--timeout SECONDS] [--force]
+    gradescope --assignment NAME -o autograder.zip
+
+Exit status 0 means every submission got a result (whatever its score);
+2 means the grader itself could not run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from autograder.suites import SUITE_PATH_ENV
+
+EXIT_OK = 0
+EXIT_STALE = 1
+EXIT_GRADER_ERROR = 2
+
+
+def _project_root() -> Path:
+    cwd = Path.cwd()
+    if (cwd / "solutions").is_dir():
+        return cwd
+    return Path(__file__).resolve().parents[1]
+
+
+def _release(args) -> int:
+    from autograder.release import release
+
+    root = _project_root()
+    solutions = Path(args.solutions) if args.solutions else root / "solutions"
+    notebooks = Path(args.notebooks) if args.notebooks else root / "notebooks"
+    if not solutions.is_dir():
+        print(f"error: no solutions folder at {solutions}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    try:
+        report = release(solutions, notebooks, check=args.check)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    if args.check:
+        if report.stale:
+            print("notebooks/ is out of date; run `python -m autograder release`:")
+            for line in report.stale:
+                print(f"  {line}")
+            return EXIT_STALE
+        print("notebooks/ is up to date")
+        return EXIT_OK
+    for path in report.written:
+        print(f"wrote {path}")
+    if not report.written:
+        print("notebooks/ was already up to date")
+    return EXIT_OK
+
+
+def _grade(args) -> int:
+    from autograder.batch import GraderError, grade_batch
+
+    try:
+        summary = grade_batch(
+            [Path(p) for p in args.submissions], args.assignment, Path(args.out),
+            jobs=args.jobs, seed=args.seed, cell_timeout=args.timeout, force=args.force,
+            progress=not args.quiet)
+    except GraderError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    if not args.quiet:
+        print(summary)
+    return EXIT_OK
+
+
+def _gradescope(args) -> int:
+    from autograder.gradescope import build_bundle
+    from autograder.suites import get_suite
+
+    try:
+        get_suite(args.assignment)
+    except KeyError as exc:
+        print(f"error: {exc.args[0]}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    path = build_bundle(args.assignment, Path(args.output), _project_root())
+    print(f"wrote {path}")
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="artanim-grade", description=__doc__.split("\n")[0])
+    parser.add_argument("--suite-path", action="append", default=[],
+                        help="extra suite file or folder (repeatable; for testing suites)")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    rel = sub.add_parser("release", help="build notebooks/ from solutions/")
+    rel.add_argument("--check", action="store_true", help="only report stale notebooks (exit 1)")
+    rel.add_argument("--solutions", help="source folder (default: solutions/)")
+    rel.add_argument("--notebooks", help="output folder (default: notebooks/)")
+    rel.set_defaults(run=_release)
+
+    gr = sub.add_parser("grade", help="grade submissions")
+    gr.add_argument("submissions", nargs="+",
+                    help="a folder with one subfolder per student, or notebook files")
+    gr.add_argument("--assignment", required=True, help="e.g. 03_quaternions")
+    gr.add_argument("--out", required=True, help="output folder")
+    gr.add_argument("--jobs", type=int, default=1, help="submissions graded in parallel")
+    gr.add_argument("--seed", type=int, default=None, help="seed of the random cases")
+    gr.add_argument("--timeout", type=float, default=60.0, help="time limit of one cell, seconds")
+    gr.add_argument("--force", action="store_true", help="re-grade students already graded")
+    gr.add_argument("--quiet", action="store_true", help="print nothing on success")
+    gr.set_defaults(run=_grade)
+
+    gs = sub.add_parser("gradescope", help="build a Gradescope autograder bundle")
+    gs.add_argument("--assignment", required=True)
+    gs.add_argument("-o", "--output", default="autograder.zip")
+    gs.set_defaults(run=_gradescope)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.suite_path:
+        import os
+
+        paths = [p for p in os.environ.get(SUITE_PATH_ENV, "").split(os.pathsep) if p]
+        os.environ[SUITE_PATH_ENV] = os.pathsep.join(paths + [str(Path(p).resolve()) for p in args.suite_path])
+    return args.run(args)

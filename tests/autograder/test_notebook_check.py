@@ -1,0 +1,74 @@
+"""check() and student_or_reference() as a student's notebook uses them."""
+
+import numpy as np
+
+import artanim_ref as ref
+from autograder import check, student_or_reference
+
+
+def test_reference_passes():
+    result = check(ref.quat_mul)
+    assert result.status == "passed" and result.passed == result.total > 0
+
+
+def test_wrong_function_shows_first_failure_and_hint(capsys):
+    def quat_mul(p, q):
+        return ref.quat_mul(q, p)
+
+    result = check(quat_mul)
+    out = capsys.readouterr().out
+    assert result.status == "failed"
+    assert result.failure.misconception.name == "reversed product order"
+    assert "expected" in out and "received" in out and "not commutative" in out
+
+
+def test_not_implemented_says_so_and_does_not_raise(capsys):
+    def slerp(q0, q1, t):
+        raise NotImplementedError("slerp: write your solution here")
+
+    result = check(slerp)
+    assert result.status == "not implemented"
+    assert "slerp: not implemented yet" in capsys.readouterr().out
+
+
+def test_other_exceptions_are_shown_not_raised():
+    def quat_conj(q):
+        return 1 / 0
+
+    result = check(quat_conj)
+    assert result.status == "failed" and "ZeroDivisionError" in result.failure.detail
+
+
+def test_unknown_exercise_is_reported():
+    def not_an_exercise(x):
+        return x
+
+    assert check(not_an_exercise).status == "unknown"
+
+
+def test_grading_kernel_skips_checks(monkeypatch):
+    monkeypatch.setenv("ARTANIM_GRADING", "1")
+    assert check(ref.quat_mul).status == "skipped"
+
+
+def test_student_or_reference(capsys):
+    def slerp(q0, q1, t):
+        raise NotImplementedError
+
+    assert student_or_reference(slerp) is ref.slerp
+    assert "Your slerp is not written yet: this demo uses artanim_ref.slerp" in capsys.readouterr().out
+
+    def quat_conj(q):
+        q = np.asarray(q, float)
+        return np.concatenate([q[..., :1], -q[..., 1:]], axis=-1)
+
+    assert student_or_reference(quat_conj) is quat_conj
+
+
+def test_import_autograder_is_light():
+    import subprocess
+    import sys
+
+    code = "import autograder, sys; print(any(m.startswith(('nbclient', 'jupyter_client')) for m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
