@@ -1,0 +1,291 @@
+"""Drive one JupyterLab notebook in a Playwright page.
+
+The page gets a small monitor (``MONITOR_JS``, added before JupyterLab
+loads) that records, in page time (``performance.now()`` ms):
+
+- every draw onto a visible canvas (ipympl paints its figure with
+  ``drawImage``), per canvas;
+- the last moment the notebook was busy: the status bar did not read
+  "| Idle", or a cell prompt read "[*]";
+- the last key press.
+
+"Settled" means: idle, no queued cell, and no canvas draw, for a quiet
+period. ipympl redraws in two kernel round trips (the slider's comm message,
+then the front end's draw request), so the kernel goes idle in between;
+waiting for a quiet period, not for the first idle, avoids judging an
+in-between frame.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from dataclasses import dataclass, field
+
+from playwright.sync_api import Locator, Page
+
+MONITOR_JS = """
+(() => {
+  const m = { lastBusy: performance.now(), lastDraw: 0, lastKey: 0, lastMark: 0, busyReason: 'loading' };
+  window.__artanim = m;
+  const draw = CanvasRenderingContext2D.prototype.drawImage;
+  CanvasRenderingContext2D.prototype.drawImage = function (...args) {
+    const result = draw.apply(this, args);
+    const canvas = this.canvas;
+    if (canvas && canvas.isConnected) {
+      const now = performance.now();
+      canvas.__draws = (canvas.__draws || 0) + 1;
+      canvas.__lastDraw = now;
+      m.lastDraw = now;
+    }
+    return result;
+  };
+  document.addEventListener('keydown', () => { m.lastKey = performance.now(); }, true);
+  const busy = () => {
+    const bar = document.querySelector('#jp-main-statusbar');
+    if (!bar || !bar.textContent.includes('| Idle')) return 'status bar not "| Idle"';
+    for (const prompt of document.querySelectorAll('.jp-CodeCell .jp-InputArea-prompt')) {
+      if (prompt.textContent.includes('[*]')) return 'a cell is queued or running';
+    }
+    return '';
+  };
+  setInterval(() => {
+    const reason = busy();
+    if (reason) { m.lastBusy = performance.now(); m.busyReason = reason; }
+  }, 10);
+  // A mark (set before an action) restarts the quiet period, so a kernel that has not yet
+  // turned busy after a click or key press is not taken for a settled one.
+  m.mark = () => { m.lastMark = performance.now(); return m.lastMark; };
+  m.quietFor = () => performance.now() - Math.max(m.lastBusy, m.lastDraw, m.lastKey, m.lastMark);
+})();
+"""
+
+#: Visible ipympl canvases: the first canvas of each figure (the second one is the zoom rubber band).
+FIGURE_CANVAS = ".jupyter-matplotlib-canvas-div canvas:first-of-type"
+
+#: Prompt texts of code cells that did not run: never executed, or cleared after an error.
+UNRUN_PROMPT = re.compile(r"^\[\s*\]:?$")
+
+
+class NotebookTimeout(AssertionError):
+    """The notebook did not settle in time."""
+
+
+@dataclass
+class CellOutputProblem:
+    """An output that must not appear in a course notebook."""
+
+    cell: int
+    kind: str
+    text: str
+
+    def __str__(self) -> str:
+        return f"cell {self.cell} ({self.kind}): {self.text.strip()[:600]}"
+
+
+@dataclass
+class SliderMove:
+    """What one slider move did: which canvases changed, and when the last one was drawn."""
+
+    value_before: str
+    value_after: str
+    changed_canvases: list[int] = field(default_factory=list)
+    latency_ms: float | None = None
+
+
+class NotebookPage:
+    """A notebook opened in JupyterLab; every wait is bounded and fails with a reason."""
+
+    def __init__(self, page: Page, quiet_ms: float = 400.0):
+        self.page = page
+        self.quiet_ms = quiet_ms
+
+    # -- opening and running ----------------------------------------------------------------
+
+    def open(self, url: str, timeout_s: float = 90.0) -> None:
+        """Load ``url`` (a ``/lab/tree/...`` URL) and wait until the kernel is idle."""
+        self.page.goto(url, wait_until="domcontentloaded", timeout=timeout_s * 1000)
+        self.page.wait_for_selector(".jp-NotebookPanel .jp-Notebook .jp-Cell", timeout=timeout_s * 1000)
+        self.wait_settled(timeout_s)
+        self._close_left_sidebar()
+
+    def _close_left_sidebar(self) -> None:
+        """Give the notebook the full width (for screenshots); the file browser is not needed."""
+        tab = self.page.locator(".jp-SideBar.jp-mod-left .lm-TabBar-tab.lm-mod-current")
+        if tab.count():
+            tab.first.click()
+
+    def run_all(self, timeout_s: float = 180.0) -> None:
+        """Run > Run All Cells, through the menu a student would use, then wait until settled."""
+        self.page.evaluate("() => window.__artanim.mark()")
+        self.page.locator("#jp-MainMenu").get_by_role("menuitem", name="Run", exact=True).click()
+        self.page.locator(".lm-Menu-content .lm-Menu-item:not(.lm-mod-disabled)").filter(
+            has=self.page.locator(".lm-Menu-itemLabel", has_text=re.compile(r"^Run All Cells$"))
+        ).click()
+        self.page.evaluate("() => window.__artanim.mark()")
+        self.wait_settled(timeout_s)
+
+    def wait_settled(self, timeout_s: float = 60.0) -> float:
+        """Wait until idle, nothing queued and no canvas drawn for ``quiet_ms``; return page time."""
+        try:
+            self.page.wait_for_function(
+                f"() => window.__artanim && window.__artanim.quietFor() > {self.quiet_ms}",
+                timeout=timeout_s * 1000,
+                polling=20,
+            )
+        except Exception as exc:  # playwright's TimeoutError carries no notebook state
+            reason = self.page.evaluate("() => window.__artanim && window.__artanim.busyReason")
+            raise NotebookTimeout(f"notebook not settled after {timeout_s:.0f} s: {reason}") from exc
+        return self.page.evaluate("() => performance.now()")
+
+    # -- what the notebook shows ----------------------------------------------------------------
+
+    def cells(self) -> Locator:
+        return self.page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-Notebook .jp-Cell")
+
+    def prompts(self) -> list[str]:
+        """Execution prompts of the code cells, in order (``"[3]:"``, ``"[ ]:"``, ``"[*]:"``)."""
+        return [t.strip() for t in self.page.locator(".jp-CodeCell .jp-InputArea-prompt").all_text_contents()]
+
+    def unrun_code_cells(self) -> list[int]:
+        """Indices (among code cells) of cells left without an execution count."""
+        return [i for i, p in enumerate(self.prompts()) if UNRUN_PROMPT.match(p) or "*" in p]
+
+    def output_problems(self) -> list[CellOutputProblem]:
+        """Error outputs: exceptions, tracebacks on stderr, and widgets that failed to render."""
+        found = self.page.evaluate(
+            r"""() => {
+              const problems = [];
+              const EXCEPTION = /Traceback \(most recent call last\)|^\s*[A-Za-z_][\w.]*(Error|Exception|Interrupt)\b/m;
+              const panel = '.jp-NotebookPanel:not(.lm-mod-hidden)';
+              const cells = [...document.querySelectorAll(`${panel} .jp-Notebook .jp-Cell`)];
+              cells.forEach((cell, index) => {
+                for (const out of cell.querySelectorAll('.jp-OutputArea-output')) {
+                  const mime = out.getAttribute('data-mime-type') || '';
+                  const text = out.textContent || '';
+                  if (mime === 'application/vnd.jupyter.error') problems.push([index, 'exception', text]);
+                  // JupyterLab renders an exception as stderr text: the traceback, ending in
+                  // a line such as "ZeroDivisionError: division by zero".
+                  else if (mime === 'application/vnd.jupyter.stderr' && EXCEPTION.test(text))
+                    problems.push([index, 'exception', text]);
+                }
+                for (const w of cell.querySelectorAll('.jupyter-widgets-error-widget'))
+                  problems.push([index, 'widget error', w.textContent || '']);
+                for (const out of cell.querySelectorAll('.jp-OutputArea-output')) {
+                  const text = out.textContent || '';
+                  if (/^\s*Error displaying widget/.test(text)) problems.push([index, 'widget error', text]);
+                  if (/^\s*Loading widget\.\.\./.test(text)) problems.push([index, 'widget not rendered', text]);
+                }
+              });
+              return problems;
+            }"""
+        )
+        return [CellOutputProblem(cell, kind, text) for cell, kind, text in found]
+
+    def cell_output_text(self, cell_index: int) -> str:
+        """All output text of the cell at ``cell_index`` (index among all cells)."""
+        return self.cells().nth(cell_index).locator(".jp-OutputArea").inner_text()
+
+    def widget_counts(self) -> dict[str, int]:
+        """How many sliders, ipympl figures and canvases with a drawn image are shown."""
+        return self.page.evaluate(
+            f"""() => {{
+              const canvases = [...document.querySelectorAll('{FIGURE_CANVAS}')];
+              return {{
+                widgets: document.querySelectorAll('.jp-OutputArea-output .jupyter-widgets').length,
+                sliders: document.querySelectorAll('.widget-slider .noUi-handle').length,
+                figures: document.querySelectorAll('.jupyter-matplotlib').length,
+                drawn_canvases: canvases.filter(c => c.width > 0 && c.height > 0 && (c.__draws || 0) > 0).length,
+              }};
+            }}"""
+        )
+
+    def canvas_images(self) -> list[str]:
+        """PNG data URLs of every visible ipympl canvas, in document order."""
+        return self.page.evaluate(f"() => [...document.querySelectorAll('{FIGURE_CANVAS}')].map(c => c.toDataURL())")
+
+    # -- sliders ----------------------------------------------------------------------------
+
+    def sliders(self) -> list[dict]:
+        """Every enabled slider handle: its index, label and value range."""
+        return self.page.evaluate(
+            """() => [...document.querySelectorAll('.widget-slider')].map((s, index) => {
+                const h = s.querySelector('.noUi-handle');
+                const label = s.querySelector('.widget-label');
+                return { index, label: label ? label.textContent.trim() : '',
+                         enabled: !!h && !s.querySelector('[disabled]') && h.getAttribute('aria-disabled') !== 'true',
+                         now: h && h.getAttribute('aria-valuenow'), max: h && h.getAttribute('aria-valuemax') };
+              })"""
+        )
+
+    def move_slider(self, index: int, timeout_s: float = 30.0) -> SliderMove:
+        """Press an arrow key on slider ``index`` (right, or left at the maximum); wait until settled.
+
+        Returns which canvases changed and the latency: page time from the key press to the
+        last draw of a changed canvas. Canvas contents are compared after settling, so an
+        intermediate frame never counts as the update.
+        """
+        slider = self.page.locator(".widget-slider").nth(index)
+        handle = slider.locator(".noUi-handle").first
+        handle.scroll_into_view_if_needed()
+        self.wait_settled(timeout_s)
+        before_value = handle.get_attribute("aria-valuenow") or ""
+        at_max = before_value == (handle.get_attribute("aria-valuemax") or "")
+        before = self.canvas_images()
+        draws_before = [count for count, _ in self._draw_stamps()]
+        handle.focus()
+        self.page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
+        self.wait_settled(timeout_s)
+        after = self.canvas_images()
+        key_time = self.page.evaluate("() => window.__artanim.lastKey")
+        draws_after = self._draw_stamps()
+        move = SliderMove(before_value, handle.get_attribute("aria-valuenow") or "")
+        for i, (old, new) in enumerate(zip(before, after, strict=False)):
+            if old != new:
+                move.changed_canvases.append(i)
+        changed_draws = [draws_after[i][1] for i in move.changed_canvases if draws_after[i][0] > draws_before[i]]
+        if changed_draws:
+            move.latency_ms = max(changed_draws) - key_time
+        return move
+
+    def _draw_stamps(self) -> list[tuple[int, float]]:
+        """Per visible ipympl canvas: number of draws so far and page time of the last one."""
+        stamps = self.page.evaluate(
+            f"() => [...document.querySelectorAll('{FIGURE_CANVAS}')].map(c => [c.__draws || 0, c.__lastDraw || 0])"
+        )
+        return [(int(count), float(last)) for count, last in stamps]
+
+    # -- pictures ---------------------------------------------------------------------------
+
+    def screenshot(self, path: str, max_height: int = 12000) -> None:
+        """Save the whole notebook (not only the visible part) as a PNG at ``path``."""
+        viewport = self.page.viewport_size
+        height = self.page.evaluate(
+            """() => { const panel = '.jp-NotebookPanel:not(.lm-mod-hidden)';
+                       const n = document.querySelector(`${panel} .jp-WindowedPanel-viewport`)
+                         || document.querySelector(`${panel} .jp-Notebook`);
+                       return n ? n.scrollHeight : 0; }"""
+        )
+        chrome = 200  # menu bar, tabs, toolbar and status bar around the notebook
+        tall = min(max_height, max(viewport["height"], height + chrome))
+        self.page.set_viewport_size({"width": viewport["width"], "height": tall})
+        try:
+            self.page.wait_for_timeout(300)  # let JupyterLab lay out at the new size
+            self.page.evaluate(
+                """() => document.querySelectorAll('.jp-NotebookPanel:not(.lm-mod-hidden) .jp-WindowedPanel-outer')
+                         .forEach(n => { n.scrollTop = 0; })"""
+            )
+            self.page.wait_for_timeout(100)
+            self.page.screenshot(path=path)
+        finally:
+            self.page.set_viewport_size(viewport)
+
+
+def wait_for(predicate, timeout_s: float, interval_s: float = 0.1) -> bool:
+    """Poll ``predicate`` until it is true or ``timeout_s`` passes; return its last value."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        value = predicate()
+        if value or time.monotonic() > deadline:
+            return bool(value)
+        time.sleep(interval_s)
