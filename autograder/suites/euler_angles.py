@@ -1,0 +1,360 @@
+"""Suite of notebook 02 (Euler angles and gimbal lock).
+
+Every exercise has named edge cases first (identity, the slides' object at
+XYZ(0, ±90°, 0), exact gimbal lock of both families, 1e-9 from lock, angles
+near ±π, all 12 sequences intrinsic and extrinsic), then seeded random cases.
+Angles extracted from a matrix are compared *as rotations*
+(:func:`same_rotation_via`): at gimbal lock many angle triples are right.
+Each misconception's wrong variant differs from the reference on at least one
+case, so a student who makes that mistake is told which one it is.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from artanim_ref.euler import EULER_SEQUENCES, euler_to_matrix, matrix_to_euler
+from artanim_ref.euler_rates import euler_rate_jacobian, gimbal_lock_angles, is_gimbal_locked
+from artanim_ref.quaternion import quat_to_matrix
+from autograder.compare import allclose, same_rotation_via
+from autograder.exercise import Case, Exercise, Misconception
+
+ASSIGNMENT = "02_euler_angles"
+
+DEG = np.pi / 180.0
+
+
+def _extrinsic(case: Case) -> bool:
+    if "extrinsic" in case.kwargs:
+        return bool(case.kwargs["extrinsic"])
+    return bool(case.args[2]) if len(case.args) > 2 else False
+
+
+def _angles(rng) -> np.ndarray:
+    return rng.uniform(-np.pi, np.pi, size=3)
+
+
+def _rotation(rng) -> np.ndarray:
+    return quat_to_matrix(rng.normal(size=4))
+
+
+def _lock(seq) -> float:
+    """The positive lock angle of ``seq`` (π/2 or π)."""
+    return float(gimbal_lock_angles(seq)[1])
+
+
+def _edge_angle_cases(rng):
+    """Angle triples shared by the exercises that take angles."""
+    yield Case("identity", (np.zeros(3), "xyz"))
+    yield Case("XYZ(30°, 45°, 60°)", (np.array([30.0, 45.0, 60.0]) * DEG, "xyz"))
+    yield Case("slides' object XYZ(0, +90°, 0): gimbal lock", (np.array([0.0, 90 * DEG, 0.0]), "xyz"))
+    yield Case("slides' object XYZ(0, -90°, 0): gimbal lock", (np.array([0.0, -90 * DEG, 0.0]), "xyz"))
+    yield Case("XYZ(0, 90°, 0), extrinsic", (np.array([0.0, 90 * DEG, 0.0]), "xyz"), {"extrinsic": True})
+    yield Case("zxz at lock (middle 0)", (np.array([0.7, 0.0, -0.4]), "zxz"))
+    yield Case("yzy at lock (middle π)", (np.array([-1.2, np.pi, 0.5]), "yzy"))
+    yield Case("1e-9 from lock", (np.array([0.3, 90 * DEG - 1e-9, -0.8]), "zyx"))
+    yield Case("angles near ±π", (np.array([np.pi - 1e-7, -np.pi + 1e-7, 179.9 * DEG]), "yxz"))
+    for seq in EULER_SEQUENCES:
+        yield Case(f"{seq} intrinsic", (_angles(rng), seq))
+    for seq in EULER_SEQUENCES:
+        yield Case(f"{seq} extrinsic", (_angles(rng), seq), {"extrinsic": True})
+
+
+# --------------------------------------------------------------------------- euler_to_matrix
+
+
+def _e2m_cases(rng):
+    yield from _edge_angle_cases(rng)
+    for k in range(4):
+        seq = EULER_SEQUENCES[rng.integers(12)]
+        yield Case(f"random {k + 1} ({seq})", (_angles(rng), seq), {"extrinsic": bool(rng.integers(2))})
+    yield Case("a batch of 4 poses, shape (4, 3)", (rng.uniform(-np.pi, np.pi, size=(4, 3)), "zyx"))
+
+
+def _e2m_swapped(angles, seq, extrinsic=False):
+    return euler_to_matrix(angles, seq, not extrinsic)
+
+
+def _e2m_transposed(angles, seq, extrinsic=False):
+    return np.swapaxes(euler_to_matrix(angles, seq, extrinsic), -1, -2)
+
+
+def _e2m_degrees(angles, seq, extrinsic=False):
+    return euler_to_matrix(np.radians(angles), seq, extrinsic)
+
+
+def _e2m_angles_reversed(angles, seq, extrinsic=False):
+    return euler_to_matrix(np.asarray(angles)[..., ::-1], seq, extrinsic)
+
+
+EULER_TO_MATRIX = Exercise(
+    name="euler_to_matrix",
+    points=3,
+    oracle=euler_to_matrix,
+    cases=_e2m_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception(
+            "reversed multiplication order (intrinsic vs extrinsic swapped)",
+            "The product is in the wrong order: intrinsic ijk is R_i(a0) @ R_j(a1) @ R_k(a2) (moving axes), "
+            "extrinsic ijk is R_k(a2) @ R_j(a1) @ R_i(a0) (fixed axes).",
+            _e2m_swapped,
+        ),
+        Misconception(
+            "transposed matrix",
+            "Your matrix is the transpose of the rotation: with column vectors (v' = R @ v) "
+            "R_z(a) has -sin(a) in row 0, column 1.",
+            _e2m_transposed,
+        ),
+        Misconception(
+            "degrees for radians",
+            "The angles are already in radians: do not convert them with np.radians / np.deg2rad.",
+            _e2m_degrees,
+        ),
+        Misconception(
+            "angles in the wrong order",
+            "angles[..., n] turns about the axis seq[n]; you paired the angles with the axes in reverse order.",
+            _e2m_angles_reversed,
+        ),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- matrix_to_euler
+
+
+def _m2e_cases(rng):
+    for case in _edge_angle_cases(rng):
+        angles, seq = case.args
+        R = euler_to_matrix(angles, seq, _extrinsic(case))
+        yield Case(case.name, (R, seq), dict(case.kwargs))
+    yield Case("exact lock, xzy at -90°, from a rotation", (euler_to_matrix([1.0, -90 * DEG, 2.0], "xzy"), "xzy"))
+    yield Case("180° about x, zyz", (np.diag([1.0, -1.0, -1.0]), "zyz"))
+    for k in range(4):
+        seq = EULER_SEQUENCES[rng.integers(12)]
+        yield Case(f"random rotation {k + 1} ({seq})", (_rotation(rng), seq), {"extrinsic": bool(rng.integers(2))})
+    yield Case("a batch of 3 rotations, shape (3, 3, 3)",
+               (np.stack([_rotation(rng) for _ in range(3)]), "xzx"))
+
+
+def _as_rotation(angles, case: Case):
+    return euler_to_matrix(angles, case.args[1], _extrinsic(case))
+
+
+def _m2e_swapped(R, seq, extrinsic=False):
+    return matrix_to_euler(R, seq, not extrinsic)
+
+
+def _m2e_transposed(R, seq, extrinsic=False):
+    return matrix_to_euler(np.swapaxes(np.asarray(R, dtype=float), -1, -2), seq, extrinsic)
+
+
+def _m2e_degrees(R, seq, extrinsic=False):
+    return np.degrees(matrix_to_euler(R, seq, extrinsic))
+
+
+def _m2e_angles_reversed(R, seq, extrinsic=False):
+    return matrix_to_euler(R, seq, extrinsic)[..., ::-1]
+
+
+MATRIX_TO_EULER = Exercise(
+    name="matrix_to_euler",
+    points=3,
+    oracle=matrix_to_euler,
+    cases=_m2e_cases,
+    compare=same_rotation_via(_as_rotation, atol=1e-6),
+    misconceptions=(
+        Misconception(
+            "intrinsic vs extrinsic swapped",
+            "Your angles build the rotation with the other convention: intrinsic ijk is "
+            "R_i(a0) @ R_j(a1) @ R_k(a2), extrinsic ijk is R_k(a2) @ R_j(a1) @ R_i(a0).",
+            _m2e_swapped,
+        ),
+        Misconception(
+            "transposed matrix",
+            "You read the angles off R transposed (the inverse rotation): with column vectors the "
+            "entries of R_z(a) are R[1, 0] = +sin(a), R[0, 1] = -sin(a).",
+            _m2e_transposed,
+        ),
+        Misconception(
+            "degrees for radians",
+            "Return radians, not degrees (np.arctan2 already gives radians).",
+            _m2e_degrees,
+        ),
+        Misconception(
+            "angles in the wrong order",
+            "Return the angles in the order of seq: angles[..., n] turns about seq[n].",
+            _m2e_angles_reversed,
+        ),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- euler_rate_jacobian
+
+
+def _jac_cases(rng):
+    yield from _edge_angle_cases(rng)
+    for k in range(3):
+        seq = EULER_SEQUENCES[rng.integers(12)]
+        yield Case(f"random {k + 1} ({seq})", (_angles(rng), seq), {"extrinsic": bool(rng.integers(2))})
+    yield Case("a batch of 4 poses, shape (4, 3)", (rng.uniform(-np.pi, np.pi, size=(4, 3)), "yzy"))
+
+
+def _jac_body(angles, seq, extrinsic=False):
+    return euler_rate_jacobian(angles, seq, extrinsic, frame="body")
+
+
+def _jac_columns_reversed(angles, seq, extrinsic=False):
+    return euler_rate_jacobian(angles, seq, extrinsic)[..., ::-1]
+
+
+def _jac_swapped(angles, seq, extrinsic=False):
+    return euler_rate_jacobian(angles, seq, not extrinsic)
+
+
+def _jac_transposed(angles, seq, extrinsic=False):
+    return np.swapaxes(euler_rate_jacobian(angles, seq, extrinsic), -1, -2)
+
+
+def _jac_degrees(angles, seq, extrinsic=False):
+    return euler_rate_jacobian(np.radians(angles), seq, extrinsic)
+
+
+EULER_RATE_JACOBIAN = Exercise(
+    name="euler_rate_jacobian",
+    points=3,
+    oracle=euler_rate_jacobian,
+    cases=_jac_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception(
+            "body frame instead of world frame",
+            "Your ω is in the body frame (R^T ω): express each turning axis in world coordinates, "
+            "e.g. the middle axis of intrinsic ijk is R_i(a0) @ e_j.",
+            _jac_body,
+        ),
+        Misconception(
+            "intrinsic vs extrinsic swapped",
+            "For intrinsic ijk the first axis e_i is fixed in the world; for extrinsic ijk the last axis e_k is.",
+            _jac_swapped,
+        ),
+        Misconception(
+            "columns in the wrong order (reversed)",
+            "Column n of J is the axis of angle n (seq[n]); your columns are in reverse order.",
+            _jac_columns_reversed,
+        ),
+        Misconception(
+            "transposed matrix",
+            "J maps angle rates to ω, so its columns (not its rows) are the three turning axes.",
+            _jac_transposed,
+        ),
+        Misconception(
+            "degrees for radians",
+            "The angles are already in radians: do not convert them with np.radians / np.deg2rad.",
+            _jac_degrees,
+        ),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- gimbal_lock_angles
+
+
+def _lock_cases(rng):
+    order = list(EULER_SEQUENCES)
+    yield Case("xyz (the slides' sequence)", ("xyz",))
+    yield Case("zxz (a proper Euler sequence)", ("zxz",))
+    for k in rng.permutation(len(order)):
+        yield Case(order[k], (order[k],))
+
+
+def _lock_families_swapped(seq):
+    return gimbal_lock_angles("xyx" if seq[0] != seq[2] else "xyz")
+
+
+def _lock_degrees(seq):
+    return np.degrees(gimbal_lock_angles(seq))
+
+
+GIMBAL_LOCK_ANGLES = Exercise(
+    name="gimbal_lock_angles",
+    points=1,
+    oracle=gimbal_lock_angles,
+    cases=_lock_cases,
+    compare=allclose(atol=1e-12),
+    misconceptions=(
+        Misconception(
+            "Tait-Bryan and proper Euler swapped",
+            "Three different axes (Tait-Bryan) lock at ±π/2; a repeated first axis (proper Euler) locks at 0 and π.",
+            _lock_families_swapped,
+        ),
+        Misconception("degrees for radians", "Return radians: π/2, not 90.", _lock_degrees),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- is_gimbal_locked
+
+
+def _locked_cases(rng):
+    yield Case("identity, xyz (not locked)", (np.zeros(3), "xyz"))
+    yield Case("identity, zxz (locked: middle 0)", (np.zeros(3), "zxz"))
+    yield Case("slides' object XYZ(0, 90°, 0)", (np.array([0.0, 90 * DEG, 0.0]), "xyz"))
+    yield Case("XYZ(0, -90°, 0)", (np.array([0.0, -90 * DEG, 0.0]), "xyz"))
+    yield Case("1e-9 from lock (locked within tol 1e-6)", (np.array([0.2, 90 * DEG + 1e-9, 0.1]), "yxz"))
+    yield Case("1e-3 from lock, tol 1e-6 (not locked)", (np.array([0.2, 90 * DEG + 1e-3, 0.1]), "yxz"))
+    yield Case("1e-3 from lock, tol 1e-2 (locked)", (np.array([0.2, 90 * DEG + 1e-3, 0.1]), "yxz"), {"tol": 1e-2})
+    yield Case("middle angle 90° + 360°", (np.array([0.0, 450 * DEG, 0.0]), "zxy"))
+    yield Case("middle angle -π (proper Euler, locked)", (np.array([1.0, -np.pi, 2.0]), "xzx"))
+    yield Case("middle angle near π, Tait-Bryan (not locked)", (np.array([1.0, np.pi - 1e-7, 2.0]), "zyx"))
+    for seq in EULER_SEQUENCES:
+        middle = _lock(seq) * rng.choice([-1.0, 1.0]) + rng.choice([0.0, 0.0, 0.3, -2e-7])
+        yield Case(f"{seq}, middle {np.degrees(middle):.4f}°", (np.array([_angles(rng)[0], middle, 0.4]), seq))
+    batch = rng.uniform(-np.pi, np.pi, size=(6, 3))
+    batch[::2, 1] = 90 * DEG
+    yield Case("a batch of 6 poses, shape (6, 3)", (batch, "xzy"))
+
+
+def _locked_no_wrap(angles, seq, tol=1e-6):
+    a = np.asarray(angles, dtype=float)[..., 1]
+    locks = gimbal_lock_angles(seq)
+    return np.asarray(np.min(np.abs(a[..., None] - locks), axis=-1) <= tol)
+
+
+def _locked_positive_only(angles, seq, tol=1e-6):
+    a = np.asarray(angles, dtype=float)[..., 1]
+    return np.asarray(np.abs(np.remainder(a - _lock(seq) + np.pi, 2 * np.pi) - np.pi) <= tol)
+
+
+def _locked_families_swapped(angles, seq, tol=1e-6):
+    return is_gimbal_locked(angles, "xyx" if seq[0] != seq[2] else "xyz", tol)
+
+
+IS_GIMBAL_LOCKED = Exercise(
+    name="is_gimbal_locked",
+    points=2,
+    oracle=is_gimbal_locked,
+    cases=_locked_cases,
+    compare=allclose(atol=0.0, rtol=0.0),
+    misconceptions=(
+        Misconception(
+            "only one of the two lock angles",
+            "Each sequence locks at two middle angles (±π/2, or 0 and π): check both.",
+            _locked_positive_only,
+        ),
+        Misconception(
+            "angles compared without wrapping",
+            "Angles are periodic: π/2 + 2π is the same lock as π/2; compare angles modulo 2π.",
+            _locked_no_wrap,
+        ),
+        Misconception(
+            "Tait-Bryan and proper Euler swapped",
+            "Three different axes lock at ±π/2; a repeated first axis locks at 0 and π.",
+            _locked_families_swapped,
+        ),
+    ),
+)
+
+
+EXERCISES = [EULER_TO_MATRIX, MATRIX_TO_EULER, EULER_RATE_JACOBIAN, GIMBAL_LOCK_ANGLES, IS_GIMBAL_LOCKED]
