@@ -43,6 +43,15 @@ True
 True
 """
 
+from artanim_ref.euler import (
+    EULER_SEQUENCES,
+    PROPER_EULER_SEQUENCES,
+    TAIT_BRYAN_SEQUENCES,
+    euler_to_matrix,
+    euler_to_quat,
+    matrix_to_euler,
+    quat_to_euler,
+)
 from artanim_ref.interpolation import nlerp, slerp
 from artanim_ref.quaternion import (
     IDENTITY,
@@ -73,10 +82,16 @@ from artanim_ref.transforms import (
 )
 
 __all__ = [
+    "EULER_SEQUENCES",
     "IDENTITY",
+    "PROPER_EULER_SEQUENCES",
+    "TAIT_BRYAN_SEQUENCES",
     "as_transform",
     "axis_angle_to_quat",
+    "euler_to_matrix",
+    "euler_to_quat",
     "make_transform",
+    "matrix_to_euler",
     "matrix_to_quat",
     "nlerp",
     "quat_angle",
@@ -89,6 +104,7 @@ __all__ = [
     "quat_norm",
     "quat_normalize",
     "quat_rotate",
+    "quat_to_euler",
     "quat_to_axis_angle",
     "quat_to_matrix",
     "rot_axis",

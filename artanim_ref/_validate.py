@@ -86,10 +86,17 @@ def as_rotation_matrix(R, name: str = "R") -> np.ndarray:
         ``ORTHOGONALITY_TOLERANCE``) or has determinant <= 0 (a reflection).
     """
     R = as_float_array(R, name, (3, 3))
-    gram = np.einsum("...ji,...jk->...ik", R, R)
-    if np.any(np.abs(gram - np.eye(3)) > ORTHOGONALITY_TOLERANCE):
-        raise ValueError(f"{name} is not a rotation matrix: R^T R is not the identity")
-    if np.any(np.linalg.det(R) <= 0):
+    c = [[R[..., i, j] for i in range(3)] for j in range(3)]  # c[j]: column j
+    for a in range(3):  # the 6 distinct entries of R^T R - I, written out (faster than einsum)
+        for b in range(a, 3):
+            g = c[a][0] * c[b][0] + c[a][1] * c[b][1] + c[a][2] * c[b][2]
+            if np.any(np.abs(g - (a == b)) > ORTHOGONALITY_TOLERANCE):
+                raise ValueError(f"{name} is not a rotation matrix: R^T R is not the identity")
+    cross = [c[0][1] * c[1][2] - c[0][2] * c[1][1],
+             c[0][2] * c[1][0] - c[0][0] * c[1][2],
+             c[0][0] * c[1][1] - c[0][1] * c[1][0]]
+    det = cross[0] * c[2][0] + cross[1] * c[2][1] + cross[2] * c[2][2]
+    if np.any(det <= 0):
         raise ValueError(f"{name} is not a rotation matrix: its determinant is not +1 (a reflection)")
     return R
 

@@ -291,20 +291,22 @@ def matrix_to_quat(R) -> np.ndarray:
     r20, r21, r22 = R[..., 2, 0], R[..., 2, 1], R[..., 2, 2]
     trace = r00 + r11 + r22
     pivot = np.argmax(np.stack([trace, r00, r11, r22], axis=-1), axis=-1)
-
+    s21, d21 = r21 + r12, r21 - r12
+    s02, d02 = r02 + r20, r02 - r20
+    s10, d10 = r10 + r01, r10 - r01
     # Row k is 4 q_k q: the quaternion scaled by 4 times its k-th component.
     # Taking the row whose k-th component is largest avoids dividing by a
     # small number; normalization below removes the scale.
-    candidates = np.stack(
-        [
-            np.stack([1.0 + trace, r21 - r12, r02 - r20, r10 - r01], axis=-1),
-            np.stack([r21 - r12, 1.0 + r00 - r11 - r22, r01 + r10, r02 + r20], axis=-1),
-            np.stack([r02 - r20, r01 + r10, 1.0 - r00 + r11 - r22, r12 + r21], axis=-1),
-            np.stack([r10 - r01, r02 + r20, r12 + r21, 1.0 - r00 - r11 + r22], axis=-1),
-        ],
-        axis=-2,
+    rows = (
+        (1.0 + trace, d21, d02, d10),
+        (d21, 1.0 + r00 - r11 - r22, s10, s02),
+        (d02, s10, 1.0 - r00 + r11 - r22, s21),
+        (d10, s02, s21, 1.0 - r00 - r11 + r22),
     )
-    out = np.take_along_axis(candidates, pivot[..., None, None], axis=-2)[..., 0, :]
+    chosen = [pivot == k for k in (1, 2, 3)]
+    out = np.empty(R.shape[:-2] + (4,))
+    for comp in range(4):
+        out[..., comp] = np.select(chosen, [rows[k][comp] for k in (1, 2, 3)], rows[0][comp])
     out /= np.sqrt(_dot(out, out))[..., None]
     return np.where(out[..., :1] < 0, -out, out)
 
