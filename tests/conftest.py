@@ -8,7 +8,8 @@ Profiles
 --------
 ``dev`` (default) and ``ci`` (loaded when the ``CI`` environment variable is
 set) both have no deadline; ``ci`` runs fewer examples, derandomized, so CI
-stays fast and reproducible. Choose one explicitly with
+stays fast and reproducible; ``thorough`` runs 2000 examples per property,
+for a deliberate search. Choose one explicitly with
 ``HYPOTHESIS_PROFILE=<name>``.
 """
 
@@ -32,6 +33,7 @@ settings.register_profile(
     print_blob=True,
     suppress_health_check=[HealthCheck.too_slow],
 )
+settings.register_profile("thorough", max_examples=2000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "dev"))
 
 

@@ -15,7 +15,8 @@ COORDINATE_AXES = np.eye(3)
 
 # --- hypothesis strategies -------------------------------------------------
 
-_component = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
+# Subnormal components are left to explicit tests; here they would only test underflow.
+_component = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False, allow_subnormal=False)
 
 
 def _raw_quaternions():
