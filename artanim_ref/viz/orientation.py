@@ -102,13 +102,17 @@ class OrientedBody:
         Opacity of the faces; a faint body makes a good "ghost" of a key pose.
     show_axes : bool
         Draw the body's x, y, z axes as coloured lines with letters at the tips.
+    ghost : bool
+        A faint body without edges or axes, to mark a reference or key orientation.
     """
 
     def __init__(self, ax, q=ref.IDENTITY, alpha: float = 0.9, show_axes: bool = True,
-                 axis_length: float = 1.0):
+                 axis_length: float = 1.0, ghost: bool = False):
         self.ax = ax
         self._faces, colors = body_faces()
-        self.poly = Poly3DCollection(self._faces, facecolors=colors, edgecolors="0.25",
+        if ghost:
+            alpha, show_axes = min(alpha, 0.15), False
+        self.poly = Poly3DCollection(self._faces, facecolors=colors, edgecolors="none" if ghost else "0.25",
                                      linewidths=0.4, alpha=alpha)
         ax.add_collection3d(self.poly)
         self.axis_length = axis_length
@@ -162,7 +166,9 @@ def plot_orientations(quats, titles=None, figsize=None, suptitle: str | None = N
         OrientedBody(ax, q)
     if suptitle:
         fig.suptitle(suptitle)
-    fig.tight_layout()
+        fig.tight_layout(rect=(0, 0, 1, 0.93))
+    else:
+        fig.tight_layout()
     return fig
 
 
@@ -338,8 +344,8 @@ class QuaternionExplorer:
         self._to_quat = to_quat or ref.axis_angle_to_quat
         self.fig = _figure(figsize)
         ax3 = self.fig.add_subplot(1, 2, 1, projection="3d")
-        setup_axes3d(ax3, title="body rotated by q")
-        OrientedBody(ax3, ref.IDENTITY, alpha=0.12, show_axes=False)
+        setup_axes3d(ax3, title="body rotated by q (faint: start)")
+        OrientedBody(ax3, ref.IDENTITY, ghost=True)
         self.body = OrientedBody(ax3)
         (self.axis_line,) = ax3.plot([0, 0], [0, 0], [0, 0], color="k", linewidth=1.5, linestyle="--")
         axb = self.fig.add_subplot(1, 2, 2)
@@ -428,23 +434,31 @@ class SlerpExplorer:
         self.fig = _figure(figsize)
         axb = self.fig.add_subplot(1, 2, 1, projection="3d")
         setup_axes3d(axb, title="body at slerp(q0, q1, t)")
-        OrientedBody(axb, self.q0, alpha=0.12, show_axes=False)
-        OrientedBody(axb, self.q1, alpha=0.12, show_axes=False)
+        OrientedBody(axb, self.q0, ghost=True)
+        OrientedBody(axb, self.q1, ghost=True)
         self.body = OrientedBody(axb)
         axs = self.fig.add_subplot(1, 2, 2, projection="3d")
         setup_axes3d(axs, title="path of the nose tip on the unit sphere")
+        # Drawn in order (no depth sorting): sphere, paths with their t-ticks (slerp's big
+        # dots under the others' small ones, so every spacing shows), then current markers,
+        # slerp's last so it stays on top.
+        axs.computed_zorder = False
         draw_unit_sphere(axs)
         dense = np.linspace(0, 1, 101)
         ticks = np.linspace(0, 1, 11)
-        self.markers = {}
         for name, f in self.methods.items():
             style = PATH_STYLES[name]
             path = axis_tip_path(np.asarray(f(self.q0, self.q1, dense)), self.body_axis)
             dots = axis_tip_path(np.asarray(f(self.q0, self.q1, ticks)), self.body_axis)
             axs.plot(*path.T, color=style["color"], linestyle=style["linestyle"], linewidth=1.8, label=name)
-            axs.plot(*dots.T, color=style["color"], linestyle="none", marker=style["marker"], markersize=3.5)
+            axs.plot(*dots.T, color=style["color"], linestyle="none", marker=style["marker"],
+                     markersize=6.5 if name == "slerp" else 3.5)
+        self.markers = {}
+        for name in reversed(self.methods):
+            style = PATH_STYLES[name]
             (self.markers[name],) = axs.plot([0], [0], [0], color=style["color"], marker=style["marker"],
-                                             markersize=10, markeredgecolor="k", linestyle="none")
+                                             markersize=12 if name == "slerp" else 8, markeredgecolor="k",
+                                             linestyle="none")
         for q, label in ((self.q0, "q0"), (self.q1, "q1")):
             axs.text(*(1.12 * axis_tip_path(q, self.body_axis)), label, fontsize=10)
         axs.legend(loc="upper left", fontsize=8)

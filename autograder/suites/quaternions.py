@@ -179,8 +179,9 @@ QUAT_INV = Exercise(
 
 
 def _aa_cases(rng):
-    yield Case("zero angle (identity)", (np.array([0.0, 0.0, 1.0]), 0.0))
+    # First case: the one student_or_reference tries, so it must catch most mistakes.
     yield Case("90° about z", (np.array([0.0, 0.0, 1.0]), np.pi / 2))
+    yield Case("zero angle (identity)", (np.array([0.0, 0.0, 1.0]), 0.0))
     yield Case("180° about x (w = 0)", (np.array([1.0, 0.0, 0.0]), np.pi))
     yield Case("tiny angle 1e-8", (np.array([0.0, 1.0, 0.0]), 1e-8))
     yield Case("near 180°", (np.array([1.0, 1.0, 0.0]) / np.sqrt(2), np.pi - 1e-6))
@@ -484,9 +485,10 @@ QUAT_EXP = Exercise(
 
 def _slerp_cases(rng):
     a, b = _aa([0, 0, 1], 0.2), _aa([1, 1, 0], 1.7)
+    # First case: the one student_or_reference tries, so it must catch most mistakes.
+    yield Case("identity to 90° about z, t = 0.3", (E, _aa([0, 0, 1], np.pi / 2), 0.3))
     yield Case("t = 0 gives q0", (a, b, 0.0))
     yield Case("t = 1 gives q1", (a, b, 1.0))
-    yield Case("identity to 90° about z, t = 1/2", (E, _aa([0, 0, 1], np.pi / 2), 0.5))
     yield Case("equal inputs", (b, b.copy(), 0.3))
     yield Case("nearly equal inputs", (b, ref.quat_normalize(b + 1e-10 * np.array([1.0, -1.0, 2.0, 0.5])), 0.5))
     yield Case("antipodal: q1 = -q0 (the same rotation)", (a, -a, 0.4))
