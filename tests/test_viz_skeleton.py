@@ -47,7 +47,8 @@ def test_plot_3d_draws_the_pose_with_equal_aspect():
     P = joint_positions(h, h.zero_pose())
     np.testing.assert_allclose(_xyz(view.joints).T, P[1:])
     lims = np.array([view.ax.get_xlim(), view.ax.get_ylim(), view.ax.get_zlim()])
-    np.testing.assert_allclose(np.diff(lims, axis=1), np.diff(lims, axis=1)[0])
+    widths = lims[:, 1] - lims[:, 0]
+    np.testing.assert_allclose(widths, widths[0])
     assert len(view.frames) == h.n_joints
 
 
