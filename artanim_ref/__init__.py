@@ -52,6 +52,13 @@ from artanim_ref.euler import (
     matrix_to_euler,
     quat_to_euler,
 )
+from artanim_ref.euler_rates import (
+    distance_to_gimbal_lock,
+    euler_rate_jacobian,
+    gimbal_lock_angles,
+    is_gimbal_locked,
+    unreachable_axis,
+)
 from artanim_ref.interpolation import nlerp, slerp
 from artanim_ref.quaternion import (
     IDENTITY,
@@ -88,9 +95,13 @@ __all__ = [
     "TAIT_BRYAN_SEQUENCES",
     "as_transform",
     "axis_angle_to_quat",
+    "distance_to_gimbal_lock",
+    "euler_rate_jacobian",
     "euler_to_matrix",
     "euler_to_quat",
     "make_transform",
+    "gimbal_lock_angles",
+    "is_gimbal_locked",
     "matrix_to_euler",
     "matrix_to_quat",
     "nlerp",
@@ -117,4 +128,5 @@ __all__ = [
     "transform_inv",
     "transform_points",
     "translation",
+    "unreachable_axis",
 ]
