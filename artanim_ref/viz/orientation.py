@@ -7,8 +7,9 @@ tail fin along +z and its green wing along +y, and it carries its frame axes
 Every widget draws its figure once and, when a slider moves, only updates the
 artists in place (``set_verts``, ``set_data_3d``, ``set_height``, ``set_text``).
 
-The 3D helpers (:func:`setup_axes3d`, :func:`draw_unit_sphere`) live here
-because this is the only module of the subpackage that needs them.
+Axes limits and aspect come from :mod:`artanim_ref.viz.axes3d`. Unlike the
+skeleton views (y up), these figures keep matplotlib's z-up view: the axis of
+a rotation and the unit sphere read more naturally that way.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import numpy as np
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 import artanim_ref as ref
+from artanim_ref.viz.axes3d import set_equal_aspect
 
 AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
 """Colours of the body's x, y and z axes."""
@@ -65,11 +67,8 @@ def body_faces() -> tuple[list[np.ndarray], list[str]]:
 
 
 def setup_axes3d(ax, limit: float = 1.1, title: str | None = None, ticks: bool = False) -> None:
-    """Equal-aspect cube ``[-limit, limit]^3`` with labelled world axes."""
-    ax.set_xlim(-limit, limit)
-    ax.set_ylim(-limit, limit)
-    ax.set_zlim(-limit, limit)
-    ax.set_box_aspect((1, 1, 1))
+    """Equal-aspect cube ``[-limit, limit]^3`` with labelled world axes (z up)."""
+    set_equal_aspect(ax, radius=limit)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel("z")
