@@ -35,9 +35,12 @@ def as_float_array(x, name: str, tail: tuple[int, ...]) -> np.ndarray:
         NaN or inf.
     """
     try:
-        arr = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be numeric, got {type(x).__name__}") from None
+        raw = np.asarray(x)
+    except (TypeError, ValueError):  # ragged nested lists
+        raise ValueError(f"{name} must be a numeric array, got {type(x).__name__} of uneven length") from None
+    if raw.dtype.kind not in "biuf":
+        raise ValueError(f"{name} must be numeric, got {type(x).__name__} of {raw.dtype.name} values")
+    arr = raw.astype(float, copy=False)
     k = len(tail)
     if arr.ndim < k or arr.shape[arr.ndim - k :] != tail:
         what = "a scalar or array" if k == 0 else f"an array of shape (..., {', '.join(map(str, tail))})"

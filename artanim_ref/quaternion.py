@@ -352,10 +352,12 @@ def quat_log(q) -> np.ndarray:
     """
     q = as_unit_quat(q)
     v = q[..., 1:]
-    s = np.linalg.norm(v, axis=-1)
+    s = np.hypot(np.hypot(v[..., 0], v[..., 1]), v[..., 2])  # no underflow for tiny v
     phi = np.arctan2(s, q[..., 0])
-    scale = np.where(s > 0, phi / np.where(s > 0, s, 1.0), 1.0)
-    return scale[..., None] * v
+    has_axis = (s > 0)[..., None]
+    # log(-1) has length π about any axis; x is chosen.
+    axis = np.where(has_axis, v / np.where(has_axis, s[..., None], 1.0), np.array([1.0, 0.0, 0.0]))
+    return phi[..., None] * axis
 
 
 def quat_angle(p, q) -> np.ndarray:
@@ -374,5 +376,6 @@ def quat_angle(p, q) -> np.ndarray:
     -------
     ndarray, shape (...)
     """
-    r = quat_mul(quat_conj(quat_normalize(p)), quat_normalize(q))
+    p, q = as_quat(p, "p"), as_quat(q, "q")
+    r = quat_mul(quat_conj(p), q)  # the norm does not change the angle below
     return 2.0 * np.arctan2(np.linalg.norm(r[..., 1:], axis=-1), np.abs(r[..., 0]))

@@ -410,10 +410,6 @@ def test_quat_log_hand_cases():
     assert_close(ref.quat_log([np.cos(3.0), 0.0, np.sin(3.0), 0.0]), [0.0, 3.0, 0.0], atol=1e-15)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="quat_log uses scale 1 where |v| == 0, so log(-1) = 0 instead of a vector of length π; exp(log(-1)) = +1",
-)
 @pytest.mark.parametrize("q", [-ONE, ref.quat_mul(I, I), -ONE * (1 + 1e-12)], ids=["-1", "i*i", "-1(1+1e-12)"])
 def test_quat_log_of_minus_one_has_length_pi(q):
     log = ref.quat_log(q)
@@ -421,10 +417,6 @@ def test_quat_log_of_minus_one_has_length_pi(q):
     assert_close(ref.quat_exp(log), -ONE, atol=1e-15, what="exp(log(-1))")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="quat_log computes |v| with np.linalg.norm, which underflows for |v| < 1e-154; then w < 0 is taken as w > 0",
-)
 @pytest.mark.parametrize("tiny", [1e-160, 1e-200, 5e-324])
 def test_quat_log_near_minus_one_with_underflowing_vector_part(tiny):
     q = np.array([-1.0, tiny, 0.0, 0.0])

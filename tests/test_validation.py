@@ -87,10 +87,6 @@ def test_matrix_with_wrong_shape(f, args, i, name, bad):
         _call(f, args, i, bad)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="quat_angle validates p through quat_normalize(p), whose messages call the argument 'q'",
-)
 @pytest.mark.parametrize(
     ("bad", "message"),
     [
@@ -208,10 +204,6 @@ def test_none_is_rejected(f, args, i, name):
         _call(f, args, i, None)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="np.asarray(None, dtype=float) is NaN, so None is reported as 'contains NaN or inf' or as a shape () error",
-)
 @pytest.mark.parametrize(
     "call",
     [
