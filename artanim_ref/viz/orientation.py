@@ -69,6 +69,7 @@ def body_faces() -> tuple[list[np.ndarray], list[str]]:
 def setup_axes3d(ax, limit: float = 1.1, title: str | None = None, ticks: bool = False) -> None:
     """Equal-aspect cube ``[-limit, limit]^3`` with labelled world axes (z up)."""
     set_equal_aspect(ax, radius=limit)
+    ax.set_box_aspect((1, 1, 1), zoom=0.88)  # room for the z label inside narrow panels
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel("z")
