@@ -99,6 +99,7 @@ class NotebookPage:
     def __init__(self, page: Page, quiet_ms: float = 400.0):
         self.page = page
         self.quiet_ms = quiet_ms
+        self._slider_keys: dict[int, str] = {}  # the arrow key each slider moves with next
 
     # -- opening and running ----------------------------------------------------------------
 
@@ -201,8 +202,19 @@ class NotebookPage:
         )
 
     def canvas_images(self) -> list[str]:
-        """PNG data URLs of every visible ipympl canvas, in document order."""
-        return self.page.evaluate(f"() => [...document.querySelectorAll('{FIGURE_CANVAS}')].map(c => c.toDataURL())")
+        """A fingerprint of the pixels of every visible ipympl canvas, in document order.
+
+        The fingerprint is the PNG data URL's length and a 32-bit FNV-1a hash of it,
+        computed in the page so that large images do not cross to Python.
+        """
+        return self.page.evaluate(
+            f"""() => [...document.querySelectorAll('{FIGURE_CANVAS}')].map(c => {{
+                  const url = c.toDataURL();
+                  let h = 0x811c9dc5;
+                  for (let i = 0; i < url.length; i++) {{ h ^= url.charCodeAt(i); h = Math.imul(h, 0x01000193); }}
+                  return `${{c.width}}x${{c.height}}:${{url.length}}:${{(h >>> 0).toString(16)}}`;
+                }})"""
+        )
 
     # -- sliders ----------------------------------------------------------------------------
 
@@ -219,30 +231,48 @@ class NotebookPage:
         )
 
     def move_slider(self, index: int, timeout_s: float = 30.0) -> SliderMove:
-        """Press an arrow key on slider ``index`` (right, or left at the maximum); wait until settled.
+        """Press an arrow key on slider ``index``; wait until settled; report what changed.
 
-        Returns which canvases changed and the latency: page time from the key press to the
-        last draw of a changed canvas. Canvas contents are compared after settling, so an
-        intermediate frame never counts as the update.
+        The slider keeps moving one way and turns back at an end: when a key press leaves
+        the value unchanged, the opposite key is pressed instead. Returns which canvases
+        changed and the latency: page time from the key press to the last draw of a
+        changed canvas. Canvases are compared only after settling, so an intermediate
+        frame never counts as the update.
         """
         slider = self.page.locator(".widget-slider").nth(index)
         handle = slider.locator(".noUi-handle").first
         handle.scroll_into_view_if_needed()
         self.wait_settled(timeout_s)
-        before_value = handle.get_attribute("aria-valuenow") or ""
-        at_max = before_value == (handle.get_attribute("aria-valuemax") or "")
+        key = self._slider_keys.get(index, "ArrowRight")
+        move = self._press(slider, handle, key, timeout_s)
+        if move.value_before == move.value_after:
+            key = "ArrowLeft" if key == "ArrowRight" else "ArrowRight"
+            move = self._press(slider, handle, key, timeout_s)
+        self._slider_keys[index] = key
+        return move
+
+    def _slider_value(self, slider: Locator, handle: Locator) -> str:
+        """The slider's value as shown: its readout (full precision) and the handle's aria value."""
+        readout = slider.locator(".widget-readout")
+        shown = readout.first.inner_text().strip() if readout.count() else ""
+        return (
+            f"{shown} (aria {handle.get_attribute('aria-valuenow')})"
+            if shown
+            else handle.get_attribute("aria-valuenow") or ""
+        )
+
+    def _press(self, slider: Locator, handle: Locator, key: str, timeout_s: float) -> SliderMove:
+        before_value = self._slider_value(slider, handle)
         before = self.canvas_images()
         draws_before = [count for count, _ in self._draw_stamps()]
         handle.focus()
-        self.page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
+        self.page.keyboard.press(key)
         self.wait_settled(timeout_s)
         after = self.canvas_images()
         key_time = self.page.evaluate("() => window.__artanim.lastKey")
         draws_after = self._draw_stamps()
-        move = SliderMove(before_value, handle.get_attribute("aria-valuenow") or "")
-        for i, (old, new) in enumerate(zip(before, after, strict=False)):
-            if old != new:
-                move.changed_canvases.append(i)
+        move = SliderMove(before_value, self._slider_value(slider, handle))
+        move.changed_canvases = [i for i, (old, new) in enumerate(zip(before, after, strict=False)) if old != new]
         changed_draws = [draws_after[i][1] for i in move.changed_canvases if draws_after[i][0] > draws_before[i]]
         if changed_draws:
             move.latency_ms = max(changed_draws) - key_time
