@@ -50,7 +50,10 @@ def _rigid(R, t):
 
 
 def _chain_world(parents, local, mode):
-    """World transforms composed with a mistake: ``"local@parent"``, ``"no parent"`` or ``"parent local"``."""
+    """World transforms composed with a mistake: ``"local@parent"``, ``"no parent"`` or ``"parent local"``.
+
+    Any other ``mode`` composes correctly (the mistake is then in ``local``).
+    """
     local = np.asarray(local, dtype=float)
     world = np.empty_like(local)
     for j, p in enumerate(parents):
@@ -61,6 +64,8 @@ def _chain_world(parents, local, mode):
             world[..., j, :, :] = L @ world[..., p, :, :]
         elif mode == "parent local":
             world[..., j, :, :] = local[..., p, :, :] @ L
+        else:
+            world[..., j, :, :] = world[..., p, :, :] @ L
     return world
 
 

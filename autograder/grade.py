@@ -1,0 +1,364 @@
+"""Grading one submission: load, read, run in a sandbox, call, judge, score.
+
+:func:`grade_submission` returns the ``result.json`` dictionary (schema in
+DESIGN.md, plus ``isolation``, ``cells`` and per-exercise ``cases``). It
+never raises because of the submission: a notebook that cannot be read, a
+notebook of another assignment, syntax errors, crashing or hanging cells
+and functions all end up as statuses and messages in the result.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import nbformat
+
+from autograder import codec
+from autograder.analysis import analyze, calls_own_reference
+from autograder.exercise import Case, Exercise
+from autograder.formatting import short, short_args, short_text
+from autograder.judge import CaseResult, expected_for, judge
+from autograder.sandbox import Kernel, Limits, read_limited
+from autograder.suites import Suite, all_suites
+
+MAX_FAILING_CASES_SHOWN = 3
+MAX_KERNEL_STARTS = 6
+_HELPER_SOURCE = None
+
+
+class SubmissionError(Exception):
+    """The submission as a whole cannot be graded (the message says why)."""
+
+
+def _helper_source() -> str:
+    global _HELPER_SOURCE
+    if _HELPER_SOURCE is None:
+        here = Path(__file__).parent
+        _HELPER_SOURCE = (here / "codec.py").read_text() + "\n" + (here / "_kernel.py").read_text()
+    return _HELPER_SOURCE
+
+
+# -- loading ---------------------------------------------------------------
+def load_notebook(path: Path) -> nbformat.NotebookNode:
+    """Read a notebook; raise :class:`SubmissionError` with a clear message."""
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise SubmissionError(f"cannot read {path.name}: {exc.strerror}") from exc
+    try:
+        data = json.loads(raw.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError) as exc:
+        raise SubmissionError(f"{path.name} is not a notebook: invalid JSON ({exc})") from exc
+    if not isinstance(data, dict) or "cells" not in data and "worksheets" not in data:
+        raise SubmissionError(f"{path.name} is not a notebook: no cells")
+    version = data.get("nbformat")
+    if not isinstance(version, int) or not 3 <= version <= 4:
+        raise SubmissionError(f"{path.name} has nbformat version {version!r}; "
+                              "only versions 3 and 4 can be read (save it again from Jupyter)")
+    try:
+        return nbformat.reads(json.dumps(data), as_version=4)
+    except Exception as exc:
+        raise SubmissionError(f"{path.name} could not be read as a notebook: {exc}") from exc
+
+
+def code_cells(nb) -> list[tuple[int, str]]:
+    return [(i, c.source if isinstance(c.source, str) else "".join(c.source))
+            for i, c in enumerate(nb.cells) if c.get("cell_type") == "code"]
+
+
+def other_assignment(defined: set[str], suite: Suite) -> str | None:
+    """Name of another assignment the notebook seems to belong to, if any."""
+    if defined & {e.name for e in suite.exercises}:
+        return None
+    best, overlap = None, 0
+    for other in all_suites().values():
+        if other.assignment == suite.assignment:
+            continue
+        n = len(defined & {e.name for e in other.exercises})
+        if n > overlap:
+            best, overlap = other.assignment, n
+    return best
+
+
+# -- running ---------------------------------------------------------------
+@dataclass
+class Runner:
+    """The student's notebook running in a kernel, restarted without bad cells when needed."""
+
+    cells: list[tuple[int, str]]
+    limits: Limits
+    kernel: Kernel | None = None
+    excluded: set = field(default_factory=set)
+    problems: dict = field(default_factory=dict)
+    starts: int = 0
+
+    def ensure(self) -> Kernel | None:
+        """A live kernel in which the notebook has run; ``None`` if that keeps failing."""
+        while self.kernel is None or not self.kernel.alive:
+            if self.kernel is not None:
+                self.kernel.shutdown()
+                self.kernel = None
+            if self.starts >= MAX_KERNEL_STARTS:
+                return None
+            self.starts += 1
+            kernel = Kernel(self.limits).start()
+            self.kernel = kernel
+            for index, source in self.cells:
+                if index in self.excluded:
+                    continue
+                outcome = kernel.execute(source, self.limits.cell_timeout)
+                if outcome.status == "ok":
+                    continue
+                if outcome.status == "error":
+                    self.problems[index] = ("error", f"cell {index} raised {outcome.error}")
+                    continue
+                self.excluded.add(index)
+                if outcome.status == "timeout":
+                    self.problems[index] = ("timeout", f"cell {index} {outcome.error}")
+                    if not outcome.hung:
+                        continue
+                else:
+                    self.problems[index] = (
+                        "died", f"cell {index} stopped the kernel ({outcome.error}); "
+                                "the notebook was run again without it")
+                kernel.shutdown()
+                self.kernel = None
+                break
+        return self.kernel
+
+    def replace(self) -> None:
+        if self.kernel is not None:
+            self.kernel.shutdown()
+            self.kernel = None
+
+    def close(self) -> None:
+        self.replace()
+
+
+def _reference_code(exercise: Exercise) -> tuple[str, int]:
+    try:
+        fn = inspect.unwrap(exercise.oracle)
+        return fn.__code__.co_filename, fn.__code__.co_firstlineno
+    except AttributeError:
+        return "", -1
+
+
+def call_in_kernel(runner: Runner, exercise: Exercise, cases: list[Case]) -> list[dict] | str:
+    """Call the student's function on every case inside the kernel.
+
+    Returns one record per case (``status``, ``value``/``error``,
+    ``called_reference``) or ``"missing"`` when the kernel has no such function.
+    """
+    kernel = runner.ensure()
+    if kernel is None:
+        return [{"status": "error", "error": "the kernel could not be started"}] * len(cases)
+    payload = codec.dumps([[list(c.args), c.kwargs] for c in cases])
+    out = kernel.new_file("calls")
+    ref_file, ref_line = _reference_code(exercise)
+    code = ("(lambda __ns: (__import__('builtins').exec(" + repr(_helper_source()) + ", __ns), "
+            f"__ns['run_cases'](globals(), {exercise.name!r}, {payload!r}, {str(out)!r}, "
+            f"{float(exercise.timeout)!r}, {ref_file!r}, {ref_line!r})))({{}})")
+    seen = [0]
+
+    def progress() -> bool:
+        lines = _read_records(out)
+        if len(lines) > seen[0]:
+            seen[0] = len(lines)
+            return True
+        return False
+
+    outcome = kernel.execute(code, exercise.timeout + 3.0, silent=True, progress=progress)
+    records = _read_records(out)
+    if records and records[0].get("missing"):
+        return "missing"
+    if outcome.status == "died" or outcome.hung:
+        runner.replace()
+        why = ("the kernel died while calling it" if outcome.status == "died"
+               else "it ran too long and could not be interrupted")
+        status = "error" if outcome.status == "died" else "timeout"
+        records.append({"status": status, "error": why})
+    elif outcome.status == "timeout" and (not records or records[-1].get("status") != "timeout"):
+        records.append({"status": "timeout", "error": "ran too long and was interrupted"})
+    elif outcome.status == "error" and not records:
+        records.append({"status": "error", "error": f"the grader could not call it: {outcome.error}"})
+    return records
+
+
+def _read_records(path: Path) -> list[dict]:
+    try:
+        data = read_limited(path, codec.MAX_BYTES * 4)
+    except OSError:
+        return []
+    records = []
+    for line in data.decode("utf-8", "replace").split("\n"):
+        if not line.endswith("}"):
+            continue
+        try:
+            record = json.loads(line)
+        except ValueError:
+            continue
+        if isinstance(record, dict):
+            records.append(record)
+    return records
+
+
+# -- judging ---------------------------------------------------------------
+def judge_records(exercise: Exercise, cases: list[Case], records) -> list[CaseResult]:
+    results = []
+    for i, case in enumerate(cases):
+        record = records[i] if i < len(records) else None
+        if record is None:
+            results.append(CaseResult(case, "not_run", detail="not run (an earlier case stopped it)"))
+            continue
+        status = record.get("status")
+        if status != "ok":
+            outcome = status if status in ("timeout", "not_implemented") else "error"
+            results.append(CaseResult(case, outcome, detail=str(record.get("error", ""))[:500]))
+            continue
+        try:
+            received = codec.decode(record.get("value"))
+        except codec.CodecError as exc:
+            results.append(CaseResult(case, "error", detail=f"the answer could not be read: {exc}"))
+            continue
+        results.append(judge(exercise, case, received, expected_for(exercise, case)))
+    return results
+
+
+def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
+                    uses_reference: bool, defined: bool) -> dict:
+    """The ``exercises[]`` entry of result.json for one exercise."""
+    entry = {"id": exercise.name, "score": 0.0, "max_score": float(exercise.points),
+             "status": "missing", "feedback": "", "flags": [],
+             "cases_passed": 0, "cases_total": 0, "cases": []}
+    if results is None or (results and all(r.outcome == "not_implemented" for r in results)):
+        entry["feedback"] = ("not implemented yet" if results
+                             else f"no function named {exercise.name} was found")
+        return entry
+    passed = sum(r.passed for r in results)
+    entry["cases_passed"], entry["cases_total"] = passed, len(results)
+    entry["score"] = round(exercise.points * passed / len(results), 6) if results else 0.0
+    outcomes = {r.outcome for r in results}
+    if passed == len(results):
+        entry["status"] = "passed"
+    elif "timeout" in outcomes:
+        entry["status"] = "timeout"
+    elif outcomes & {"error", "not_run"}:
+        entry["status"] = "error"
+    else:
+        entry["status"] = "failed"
+    flags = []
+    for r in results:
+        if r.misconception is not None and r.misconception.name not in flags:
+            flags.append(r.misconception.name)
+    failing = [r for r in results if not r.passed]
+    entry["cases"] = [_case_entry(r) for r in failing[:MAX_FAILING_CASES_SHOWN]]
+    if uses_reference:
+        entry["score"] = 0.0
+        entry["status"] = "failed"
+        flags.insert(0, "calls reference")
+    entry["flags"] = flags
+    entry["feedback"] = _summary(exercise, entry, failing, uses_reference)
+    return entry
+
+
+def _case_entry(r: CaseResult) -> dict:
+    entry = {"case": r.case.name, "outcome": r.outcome,
+             "input": short_args(r.case.args, r.case.kwargs)}
+    if r.outcome == "failed":
+        entry["expected"] = short(r.expected)
+        entry["received"] = short(r.received)
+    if r.detail:
+        entry["detail"] = short_text(r.detail, 300)
+    if r.misconception is not None:
+        entry["hint"] = r.misconception.hint
+    return entry
+
+
+def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_reference: bool) -> str:
+    if uses_reference:
+        return (f"{exercise.name} calls artanim_ref.{exercise.name} itself, so it scores 0: "
+                "write it without the reference implementation")
+    count = f"{entry['cases_passed']}/{entry['cases_total']} cases passed"
+    if not failing:
+        return count
+    first = entry["cases"][0]
+    text = f"{count}; first failing case {first['case']!r} ({first['outcome']})"
+    if "detail" in first:
+        text += f": {first['detail']}"
+    if "hint" in first:
+        text += f". Hint: {first['hint']}"
+    return short_text(text, 600)
+
+
+# -- the pipeline ----------------------------------------------------------
+def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
+                     limits: Limits | None = None, notes: list[str] | None = None) -> dict:
+    """Grade one notebook file (``path=None``: the student handed in none)."""
+    limits = limits or Limits()
+    started = time.monotonic()
+    result = {"student": student, "assignment": suite.assignment, "score": 0.0,
+              "max_score": suite.max_score, "seed": int(seed), "errors": list(notes or []),
+              "exercises": [], "notebook": path.name if path else None,
+              "isolation": None, "cells": []}
+    definitions = {}
+    cells: list[tuple[int, str]] = []
+    graded = False
+    try:
+        if path is None:
+            raise SubmissionError("no notebook (.ipynb) was handed in")
+        nb = load_notebook(path)
+        cells = code_cells(nb)
+        analysis = analyze(cells)
+        definitions = analysis.definitions
+        other = other_assignment(set(definitions), suite)
+        if other is not None:
+            raise SubmissionError(
+                f"this notebook looks like assignment {other}, not {suite.assignment}: "
+                f"it defines none of {', '.join(e.name for e in suite.exercises)}")
+        result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result)
+        graded = True
+    except SubmissionError as exc:
+        result["errors"].append(str(exc))
+    if not graded:
+        result["exercises"] = [exercise_result(e, None, False, False) for e in suite.exercises]
+    result["score"] = round(sum(e["score"] for e in result["exercises"]), 6)
+    result["duration_seconds"] = round(time.monotonic() - started, 3)
+    return result
+
+
+def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, result: dict) -> list:
+    runner = Runner(cells, limits)
+    entries = []
+    try:
+        runner.ensure()
+        if runner.kernel is not None:
+            result["isolation"] = runner.kernel.isolation.to_dict()
+        for exercise in suite.exercises:
+            definition = analysis.definitions.get(exercise.name)
+            cases = exercise.make_cases(seed)
+            records = call_in_kernel(runner, exercise, cases)
+            if records == "missing":
+                entries.append(exercise_result(exercise, None, False, False))
+                continue
+            judged = judge_records(exercise, cases, records)
+            static = (definition is not None
+                      and calls_own_reference(definition, analysis.reference_aliases))
+            runtime = any(r.get("called_reference") for r in records)
+            entries.append(exercise_result(exercise, judged, static or runtime, True))
+    finally:
+        if runner.kernel is not None and result["isolation"] is None:
+            result["isolation"] = runner.kernel.isolation.to_dict()
+        runner.close()
+    for index, message in analysis.syntax_errors.items():
+        runner.problems.setdefault(index, ("error", f"cell {index} has a syntax error, {message}"))
+    for index in sorted(runner.problems):
+        kind, message = runner.problems[index]
+        result["cells"].append({"cell": index, "status": kind, "message": message})
+        result["errors"].append(message)
+    if runner.starts >= MAX_KERNEL_STARTS and runner.kernel is None:
+        result["errors"].append("the kernel kept dying; grading stopped early")
+    return entries
