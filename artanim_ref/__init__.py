@@ -59,7 +59,7 @@ from artanim_ref.euler_rates import (
     is_gimbal_locked,
     unreachable_axis,
 )
-from artanim_ref.interpolation import nlerp, slerp
+from artanim_ref.interpolation import euler_lerp, nlerp, slerp
 from artanim_ref.quaternion import (
     IDENTITY,
     axis_angle_to_quat,
@@ -96,6 +96,7 @@ __all__ = [
     "as_transform",
     "axis_angle_to_quat",
     "distance_to_gimbal_lock",
+    "euler_lerp",
     "euler_rate_jacobian",
     "euler_to_matrix",
     "euler_to_quat",

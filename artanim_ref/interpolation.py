@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from artanim_ref._validate import as_float_array, as_unit_quat
+from artanim_ref.euler import euler_to_quat, quat_to_euler
 
 
 def _shortest(q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
@@ -81,3 +82,33 @@ def nlerp(q0, q1, t) -> np.ndarray:
     t = as_float_array(t, "t", ())[..., None]
     q = (1.0 - t) * q0 + t * q1
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def euler_lerp(q0, q1, t, seq: str = "xyz", extrinsic: bool = False) -> np.ndarray:
+    """Interpolate the Euler angles of two rotations linearly, as keyframed angle channels do.
+
+    .. math:: q(t) = \\mathrm{euler\\_to\\_quat}((1 - t)\\,e_0 + t\\,e_1),
+              \\quad e_i = \\mathrm{quat\\_to\\_euler}(q_i)
+
+    Fine for most joints; for tumbling bodies the path can be far longer than
+    the geodesic that :func:`slerp` follows.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (..., 4)
+        Non-zero quaternions.
+    t : array_like, shape (...)
+        Interpolation parameters.
+    seq : str
+        Euler sequence of the angle channels.
+    extrinsic : bool
+        Fixed-axis angles instead of moving-axis ones.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+    """
+    e0 = quat_to_euler(q0, seq, extrinsic)
+    e1 = quat_to_euler(q1, seq, extrinsic)
+    t = as_float_array(t, "t", ())[..., None]
+    return euler_to_quat((1.0 - t) * e0 + t * e1, seq, extrinsic)

@@ -19,12 +19,12 @@ import numpy as np
 
 import artanim_ref as ref
 from artanim_ref.euler_rates import euler_rate_jacobian, gimbal_lock_angles
+from artanim_ref.interpolation import euler_lerp
 from artanim_ref.viz.orientation import (
     PATH_STYLES,
     OrientedBody,
     axis_tip_path,
     draw_unit_sphere,
-    euler_lerp,
     setup_axes3d,
 )
 

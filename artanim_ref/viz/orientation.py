@@ -21,6 +21,7 @@ import numpy as np
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 import artanim_ref as ref
+from artanim_ref.interpolation import euler_lerp
 from artanim_ref.viz.axes3d import set_equal_aspect
 
 AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
@@ -215,21 +216,6 @@ def axis_tip_path(quats, body_axis=(1.0, 0.0, 0.0)) -> np.ndarray:
     """Where the body axis ``body_axis`` points for each orientation, shape (..., 3)."""
     a = np.asarray(body_axis, dtype=float)
     return ref.quat_rotate(quats, a / np.linalg.norm(a))
-
-
-def euler_lerp(q0, q1, t, seq: str = "xyz") -> np.ndarray:
-    """Interpolate the Euler angles of ``q0`` and ``q1`` linearly, shape (..., 4).
-
-    :math:`q(t) = \\mathrm{euler\\_to\\_quat}((1 - t)\\,e_0 + t\\,e_1)` with
-    :math:`e_i = \\mathrm{quat\\_to\\_euler}(q_i)`; the curve that keyframing
-    three angle channels produces. ``t`` has shape ``(...)``.
-    """
-    from artanim_ref.euler import euler_to_quat, quat_to_euler
-
-    e0 = quat_to_euler(q0, seq)
-    e1 = quat_to_euler(q1, seq)
-    t = np.asarray(t, dtype=float)[..., None]
-    return euler_to_quat((1 - t) * e0 + t * e1, seq)
 
 
 def interpolators(slerp_fn: Callable | None = None, euler_seq: str | None = "xyz") -> dict[str, Callable]:
