@@ -94,7 +94,7 @@ class SkeletonWidget(widgets.HBox):
             pts = np.vstack([pts, self.view.sensor_world(forward_kinematics(skeleton, skeleton.zero_pose()))])
         reach = np.linalg.norm(pts - pts[0], axis=1).max()
         r = limit if limit is not None else 1.05 * max(reach, 1e-3)
-        c = (pts.min(axis=0) + pts.max(axis=0)) / 2 + t0 if limit is None else pts[0] + t0
+        c = pts[0] + t0   # the root: every pose fits in the sphere of radius `reach` around it
         if dims == 3:
             set_equal_aspect(ax, center=c, radius=r)
         else:
