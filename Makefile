@@ -43,7 +43,7 @@ release: $(STAMP)
 	$(BIN)/python -m autograder release
 
 bench: $(STAMP)
-	$(BIN)/python benchmarks/bench_rotations.py
+	for script in benchmarks/bench_*.py; do $(BIN)/python $$script || exit 1; done
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis build *.egg-info

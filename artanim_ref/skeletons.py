@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from artanim_ref._validate import as_float_array, as_vec3
-from artanim_ref.skeleton import Skeleton, sensor_position
+from artanim_ref.skeleton import Skeleton, joint_positions, sensor_position
 
 LEG_OFFSETS = np.array([
     [0.09, -0.06, 0.0],   # thigh (hip joint) from the pelvis centre
@@ -139,8 +139,6 @@ def planar_fk(lengths, angles) -> np.ndarray:
         The base, every joint, and the tip.
     """
     arm = planar_arm(lengths)
-    from artanim_ref.skeleton import joint_positions
-
     return joint_positions(arm, angles)[..., :2]
 
 
