@@ -51,8 +51,6 @@ def test_inverse_of_non_unit_quaternion(q):
 
 @given(unit_quaternions())
 def test_exp_of_log_is_identity(q):
-    # q = -1 (and w < 0 with a vector part that underflows) is a known failure, see test_quaternion.py.
-    assume(q[0] > 0 or np.linalg.norm(q[1:]) > 1e-100)
     assert_close(ref.quat_exp(ref.quat_log(q)), q, atol=8 * EPS, what="exp(log q)")
 
 
