@@ -85,6 +85,16 @@ def other_assignment(defined: set[str], suite: Suite) -> str | None:
 
 
 # -- running ---------------------------------------------------------------
+HEADLESS_PRELUDE = """
+def _artanim_headless_matplotlib(line=""):
+    "Grading is headless: figures stay on the Agg backend and are never drawn."
+get_ipython().register_magic_function(_artanim_headless_matplotlib, "line", "matplotlib")
+del _artanim_headless_matplotlib
+"""
+"""Run before the student's cells: ``%matplotlib widget`` would render every
+figure for a browser nobody watches; under Agg figures are built, not drawn."""
+
+
 @dataclass
 class Runner:
     """The student's notebook running in a kernel, restarted without bad cells when needed."""
@@ -107,6 +117,7 @@ class Runner:
             self.starts += 1
             kernel = Kernel(self.limits).start()
             self.kernel = kernel
+            kernel.execute(HEADLESS_PRELUDE, self.limits.cell_timeout, silent=True)
             for index, source in self.cells:
                 if index in self.excluded:
                     continue

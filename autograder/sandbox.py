@@ -119,11 +119,12 @@ class Kernel:
             (self.home / sub).mkdir()
         is_root = os.geteuid() == 0
         drop_note = ""
+        bridges: list[list[str]] = []
         if is_root and self.limits.drop_privileges:
-            blocked = _inaccessible_to(_sandbox_uid())
-            if blocked:
-                drop_note = (f"uid 0 (not changed: {blocked} is not readable by an unprivileged "
-                             "user; install Python outside /root to enable this)")
+            bridges, problem = _bridges_for(_sandbox_uid())
+            if problem:
+                drop_note = (f"uid 0 (not changed: {problem} is not readable by an unprivileged "
+                             "user)")
             else:
                 self.uid = _sandbox_uid()
         if self.uid is not None:
@@ -136,7 +137,8 @@ class Kernel:
             "limits": self.limits.rlimits(), "no_network": self.limits.no_network,
             "uid": self.uid, "gid": self.uid, "cwd": str(self.work),
             "hide": [str(Path(p).resolve()) for p in self.limits.hide],
-            "readonly": _software_folders(),
+            "readonly": _software_folders(), "bridges": bridges if self.uid is not None else [],
+            "stage": str(self.dir / "bridge"),
             "env": _kernel_env(self.home), "report": str(report), "log": str(self.dir / "kernel.log"),
         }
         settings_file = self.dir / "launch-settings.json"
@@ -280,11 +282,20 @@ def _software_folders() -> list[str]:
     return sorted(f for f in folders if f != "/")
 
 
-_access_cache: dict[int, str] = {}
+_access_cache: dict[int, tuple[list[list[str]], str]] = {}
 
 
-def _inaccessible_to(uid: int) -> str:
-    """The first path the kernel needs that ``uid`` cannot read, or ``""``."""
+def _bridges_for(uid: int) -> tuple[list[list[str]], str]:
+    """How to make the kernel's software reachable by ``uid``.
+
+    Returns ``(bridges, problem)``. Each bridge ``[blocked, keep]`` names a
+    folder ``uid`` cannot enter (e.g. ``/root``, mode 0700, when Python lives
+    in ``/root/.pyenv``) and the child of it that the kernel needs. The
+    launcher covers ``blocked`` with an empty tmpfs in the kernel's own mount
+    namespace and mounts ``keep`` back, read-only, so the kernel can run
+    Python without seeing anything else there. ``problem`` is non-empty when
+    some needed path is unreadable for another reason (then no uid change).
+    """
     if uid in _access_cache:
         return _access_cache[uid]
     import sysconfig
@@ -295,20 +306,35 @@ def _inaccessible_to(uid: int) -> str:
     pid = os.fork()
     if pid == 0:
         os.close(read)
+        answer = {"bridges": [], "problem": ""}
         try:
             os.setgid(uid)
             os.setuid(uid)
-            bad = next((p for p in needed if not os.access(p, os.R_OK | os.X_OK)), "")
+            for path in needed:
+                parts = Path(path).parts
+                for depth in range(1, len(parts)):
+                    folder = str(Path(*parts[:depth]))
+                    if not os.access(folder, os.X_OK):
+                        bridge = [folder, str(Path(*parts[:depth + 1]))]
+                        if bridge not in answer["bridges"]:
+                            answer["bridges"].append(bridge)
+                        break
+                else:
+                    if not os.access(path, os.R_OK):
+                        answer["problem"] = path
         except OSError as exc:
-            bad = f"setuid ({exc})"
-        os.write(write, bad.encode())
+            answer["problem"] = f"setuid ({exc})"
+        os.write(write, json.dumps(answer).encode())
         os._exit(0)
     os.close(write)
-    answer = os.read(read, 4096).decode()
+    chunks = []
+    while chunk := os.read(read, 65536):
+        chunks.append(chunk)
     os.close(read)
     os.waitpid(pid, 0)
-    _access_cache[uid] = answer
-    return answer
+    answer = json.loads(b"".join(chunks).decode())
+    _access_cache[uid] = (answer["bridges"], answer["problem"])
+    return _access_cache[uid]
 
 
 def _kill_all_processes_of(uid: int) -> None:

@@ -213,3 +213,15 @@ def test_grader_errors_exit_nonzero(tmp_path):
     run = subprocess.run(GRADE + [str(tmp_path), "--assignment", "no_such_assignment",
                                   "--out", str(tmp_path / "o")], capture_output=True, text=True)
     assert run.returncode == 2 and "no suite for assignment" in run.stderr
+
+
+def test_kernel_drops_root(graded):
+    """As root the kernel runs as an unprivileged uid, even with Python under /root."""
+    import os
+
+    if os.geteuid() != 0:
+        pytest.skip("the grader is not root here")
+    isolation = graded["results"]["solution"]["isolation"]
+    if "hidden" not in isolation["files"]:
+        pytest.skip(f"no mount namespace here: {isolation}")
+    assert isolation["user"].startswith("uid ") and not isolation["user"].startswith("uid 0"), isolation
