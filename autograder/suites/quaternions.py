@@ -503,7 +503,8 @@ def _slerp_cases(rng):
 def _slerp_long_way(q0, q1, t):
     q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
     omega = np.arccos(np.clip(np.dot(q0, q1), -1.0, 1.0))
-    return (np.sin((1 - t) * omega) * q0 + np.sin(t * omega) * q1) / np.sin(omega)
+    with np.errstate(invalid="ignore", divide="ignore"):  # undefined for equal or antipodal inputs
+        return (np.sin((1 - t) * omega) * q0 + np.sin(t * omega) * q1) / np.sin(omega)
 
 
 def _slerp_lerp(q0, q1, t):
