@@ -190,7 +190,7 @@ def check(fn, assignment: str | None = None) -> CheckResult:
 
 
 def student_or_reference(fn, assignment: str | None = None):
-    """``fn`` when it passes its first public case, else ``artanim_ref``'s function.
+    """``fn`` when it passes all its public cases, else ``artanim_ref``'s function.
 
     Lets a demo run on the student's own code, falling back to the reference
     with a visible note when the student's function is not written yet or
@@ -205,15 +205,15 @@ def student_or_reference(fn, assignment: str | None = None):
     exercise = _exercise(name, assignment)
     if exercise is None:
         return fn
-    first = next(iter(exercise.cases(__import__("numpy").random.default_rng(PUBLIC_SEED))), None)
-    if first is None:
-        return fn
-    outcome = _run_case(exercise, fn, first)
-    if outcome.passed:
+    for case in exercise.cases(__import__("numpy").random.default_rng(PUBLIC_SEED)):
+        outcome = _run_case(exercise, fn, case)
+        if not outcome.passed:
+            break
+    else:
         return fn
     if outcome.outcome == "not_implemented":
         print(f"Your {name} is not written yet: this demo uses artanim_ref.{name}")
     else:
-        print(f"Your {name} does not pass its first check yet ({outcome.outcome}): "
-              f"this demo uses artanim_ref.{name}")
+        print(f"Your {name} does not pass check({name}) yet (case {outcome.case.name!r}: "
+              f"{outcome.outcome}): this demo uses artanim_ref.{name}")
     return reference

@@ -72,3 +72,14 @@ def test_import_autograder_is_light():
     code = "import autograder, sys; print(any(m.startswith(('nbclient', 'jupyter_client')) for m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_student_or_reference_needs_every_public_case_not_just_the_first(capsys):
+    def slerp(q0, q1, t):  # right except on the short-way cases (q0 · q1 < 0)
+        omega = np.arccos(np.clip(np.dot(q0, q1), -1, 1))
+        if omega < 1e-9:
+            return np.asarray(q0, float)
+        return (np.sin((1 - t) * omega) * np.asarray(q0) + np.sin(t * omega) * np.asarray(q1)) / np.sin(omega)
+
+    assert student_or_reference(slerp) is ref.slerp
+    assert "does not pass check(slerp) yet" in capsys.readouterr().out
