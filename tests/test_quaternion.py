@@ -486,3 +486,47 @@ def test_quat_angle_broadcasts(rng):
     assert out.shape == (5, 6)
     expected = np.array([[(scipy_rot(a).inv() * scipy_rot(b)).magnitude() for b in q[0]] for a in p[:, 0]])
     assert_close(out, expected, atol=1e-14 * 4)
+
+
+# --- large batches -----------------------------------------------------------
+
+LARGE = 40_000  # more than any cache-sized block an implementation might process at a time
+
+
+def _in_small_batches(fn, *arrays, size=1000):
+    return np.concatenate([fn(*(a[i : i + size] for a in arrays)) for i in range(0, len(arrays[0]), size)])
+
+
+@pytest.mark.parametrize(
+    ("fn", "kinds"),
+    [
+        (ref.quat_mul, "qq"),
+        (ref.quat_rotate, "qv"),
+        (ref.quat_to_matrix, "q"),
+        (ref.matrix_to_quat, "R"),
+        (ref.quat_angle, "qq"),
+        (ref.slerp, "qqt"),
+    ],
+    ids=lambda x: getattr(x, "__name__", x),
+)
+def test_large_batches_equal_small_batches(rng, fn, kinds):
+    make = {
+        "q": lambda: random_quats(rng, LARGE),
+        "v": lambda: rng.normal(size=(LARGE, 3)),
+        "R": lambda: scipy_rot(random_unit_quats(rng, LARGE)).as_matrix(),
+        "t": lambda: rng.uniform(0, 1, LARGE),
+    }
+    if fn is ref.slerp:
+        make["q"] = lambda: random_unit_quats(rng, LARGE)
+    args = [make[k]() for k in kinds]
+    whole = fn(*args)
+    np.testing.assert_array_equal(whole, _in_small_batches(fn, *args))
+    assert whole.shape[0] == LARGE
+
+
+def test_large_batch_matrices_match_scipy(rng):
+    q = random_quats(rng, LARGE).reshape(8, LARGE // 8, 4)
+    R = ref.quat_to_matrix(q)
+    assert R.shape == (8, LARGE // 8, 3, 3)
+    assert_close(R.reshape(-1, 3, 3), scipy_rot(q.reshape(-1, 4)).as_matrix(), atol=1e-14 * 10)
+    assert_same_quat_up_to_sign(ref.matrix_to_quat(R).reshape(-1, 4), ref.quat_normalize(q).reshape(-1, 4), 1e-14 * 10)

@@ -244,3 +244,27 @@ def test_rotation_functions_accept_non_unit_quaternions():
     np.testing.assert_allclose(ref.quat_rotate(q, [1.0, 0, 0]), [0.0, 1, 0], atol=1e-15)
     np.testing.assert_allclose(ref.quat_to_matrix(q), ref.rot_z(np.pi / 2), atol=1e-15)
     np.testing.assert_allclose(ref.quat_to_axis_angle(q)[1], np.pi / 2, atol=1e-15)
+
+
+LARGE = 40_000  # bad input is found anywhere in a large batch, not only in its first elements
+
+
+@pytest.mark.parametrize("where", [0, LARGE // 2, LARGE - 1], ids=["first", "middle", "last"])
+def test_bad_element_anywhere_in_a_large_batch(rng, where):
+    q = rng.normal(size=(LARGE, 4))
+    nan_q, zero_q = q.copy(), q.copy()
+    nan_q[where, 2] = np.nan
+    zero_q[where] = 0.0
+    for f in (ref.quat_to_matrix, ref.quat_normalize, lambda q: ref.quat_rotate(q, np.ones((LARGE, 3)))):
+        with pytest.raises(ValueError, match="^q contains NaN or inf"):
+            f(nan_q)
+        with pytest.raises(ValueError, match="^q contains a zero quaternion"):
+            f(zero_q)
+    R = np.broadcast_to(np.eye(3), (LARGE, 3, 3)).copy()
+    R[where] = REFLECTION
+    with pytest.raises(ValueError, match="^R is not a rotation matrix: its determinant"):
+        ref.matrix_to_quat(R)
+    unit = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    unit[where] *= 2.0
+    with pytest.raises(ValueError, match="^q1 must be a unit quaternion"):
+        ref.slerp(q / np.linalg.norm(q, axis=-1, keepdims=True), unit, np.zeros(LARGE))
