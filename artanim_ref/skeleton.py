@@ -145,9 +145,7 @@ class Skeleton:
         self._levels = _levels(self._parents)
         starts = np.cumsum([0] + [len(d) for d in self._dofs])
         self._slices = tuple(slice(int(a), int(b)) for a, b in zip(starts[:-1], starts[1:], strict=True))
-        self._groups, self._order = _dof_groups(self)
-        self._row = np.argsort(self._order)
-        self._root_row = int(self._row[0])
+        self._turns = _turn_groups(self)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -285,61 +283,80 @@ def joint_rotation(dofs: str, angles) -> np.ndarray:
     return R
 
 
-def _dof_groups(skeleton: Skeleton) -> tuple[list[tuple[str, slice, np.ndarray]], np.ndarray]:
-    """Joints grouped by DOF string, for building local transforms group by group.
+def _turn_groups(skeleton: Skeleton) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """The elemental turns of every joint, grouped for :func:`_world_components`.
 
-    Returns ``groups`` and ``order``: ``order`` lists the joints group after
-    group, and each group is ``(dofs, rows, first)`` where ``rows`` is its
-    slice of ``order`` and ``first`` the index of each joint's first angle.
+    One entry ``(axis, joints, columns)`` per DOF position (first, second,
+    third letter) and axis: the joints whose DOF at that position turns about
+    ``axis`` (0, 1, 2 for x, y, z) and the column of ``angles`` for each.
     """
-    groups, order = [], []
-    for d in sorted(set(skeleton.dofs), key=lambda d: (-len(d), d)):
-        joints = [j for j, dj in enumerate(skeleton.dofs) if dj == d]
-        rows = slice(len(order), len(order) + len(joints))
-        order.extend(joints)
-        groups.append((d, rows, np.array([skeleton.dof_slices[j].start for j in joints], dtype=int)))
-    return groups, np.array(order, dtype=int)
+    turns = []
+    for position in range(3):
+        for axis in range(3):
+            joints = [j for j, d in enumerate(skeleton.dofs) if len(d) > position and "xyz".index(d[position]) == axis]
+            if joints:
+                columns = [skeleton.dof_slices[j].start + position for j in joints]
+                turns.append((axis, np.array(joints, dtype=int), np.array(columns, dtype=int)))
+    return turns
 
 
-def _local_grouped(skeleton: Skeleton, angles: np.ndarray, root_translation) -> np.ndarray:
-    """Local transforms, shape ``(J, N, 4, 4)``, row ``i`` for joint ``skeleton._order[i]``.
+def _local_rotation_components(skeleton: Skeleton, angles: np.ndarray) -> np.ndarray:
+    """Every joint's rotation :math:`R_j`, component first: shape ``(3, 3, J, N)``.
 
-    ``angles`` is ``(N, n_dofs)``. Joints sharing a DOF string are built
-    together (rows next to each other): one call of
-    :func:`~artanim_ref.rotations.rot_axis` per axis letter and one batched
-    product per extra DOF, written straight into place. The rotations are
-    orthonormal by construction, so the matrices are filled in directly rather
-    than through :func:`~artanim_ref.transforms.make_transform`, whose
-    rotation check would cost more than the kinematics.
+    A turn about axis ``i`` by ``a`` multiplies from the right by
+    :math:`R_i(a)`, which only mixes columns ``j = i+1`` and ``k = i+2``:
+    :math:`c_j' = \\cos a\\, c_j + \\sin a\\, c_k`,
+    :math:`c_k' = -\\sin a\\, c_j + \\cos a\\, c_k`.
     """
-    N = angles.shape[0]
-    aT = np.ascontiguousarray(angles.T)
-    order = skeleton._order
-    L = np.empty((skeleton.n_joints, N, 4, 4))
-    L[:, :, 3, :3] = 0.0
-    L[:, :, 3, 3] = 1.0
-    L[:, :, :3, 3] = skeleton.offsets[order, None, :]
+    aT = angles.T
+    R = np.zeros((3, 3, skeleton.n_joints, angles.shape[0]))
+    for i in range(3):
+        R[i, i] = 1.0
+    for axis, joints, columns in skeleton._turns:
+        j, k = (axis + 1) % 3, (axis + 2) % 3
+        c, s = np.cos(aT[columns]), np.sin(aT[columns])
+        cj, ck = R[:, j, joints], R[:, k, joints]
+        R[:, j, joints] = c * cj + s * ck
+        R[:, k, joints] = c * ck - s * cj
+    return R
+
+
+def _transform_buffer(J: int, N: int) -> np.ndarray:
+    """Transforms component first, ``(4, 4, J, N)``, with the last row set to (0, 0, 0, 1)."""
+    out = np.empty((4, 4, J, N))
+    out[3, :3] = 0.0
+    out[3, 3] = 1.0
+    return out
+
+
+def _frames_first(components: np.ndarray, lead: tuple) -> np.ndarray:
+    """``(r, c, J, N)`` -> ``(*lead, J, r, c)``, a view where the shapes allow."""
+    X = components.transpose(3, 2, 0, 1)
+    return X.reshape(lead + X.shape[1:])
+
+
+def _world_components(skeleton: Skeleton, angles: np.ndarray, root_translation) -> np.ndarray:
+    """World transforms component first, shape ``(4, 4, J, N)``, for angles ``(N, n_dofs)``.
+
+    Each matrix entry is a ``(J, N)`` slab, so every step is an element-wise
+    operation on long arrays instead of many tiny 4x4 products. One tree
+    level at a time, :math:`R^w_j = R^w_{p(j)} R_j` and
+    :math:`\\mathbf{t}^w_j = R^w_{p(j)} \\mathbf{o}_j + \\mathbf{t}^w_{p(j)}`.
+    """
+    R = _local_rotation_components(skeleton, angles)
+    out = _transform_buffer(skeleton.n_joints, angles.shape[0])
+    W, t = out[:3, :3], out[:3, 3]
+    offsets = skeleton.offsets.T  # (3, J)
+    root = skeleton._levels[0]
+    W[:, :, root] = R[:, :, root]
+    t[:, root] = offsets[:, root, None]
     if root_translation is not None:
-        L[skeleton._root_row, :, :3, 3] += root_translation
-    for d, rows, first in skeleton._groups:
-        target = L[rows, :, :3, :3]
-        if not d:
-            target[...] = np.eye(3)
-        elif len(d) == 1:
-            target[...] = rot_axis(d, aT[first])
-        else:
-            R = rot_axis(d[0], aT[first])
-            for k in range(1, len(d) - 1):
-                R = R @ rot_axis(d[k], aT[first + k])
-            np.matmul(R, rot_axis(d[-1], aT[first + len(d) - 1]), out=target)
-    return L
-
-
-def _local_joint_major(skeleton: Skeleton, angles: np.ndarray, root_translation) -> np.ndarray:
-    """Local transforms in joint order, shape ``(J, N, 4, 4)``."""
-    L = _local_grouped(skeleton, angles, root_translation)
-    out = np.empty_like(L)
-    out[skeleton._order] = L
+        t[:, root] += root_translation.T[:, None, :]
+    parents = skeleton.parents
+    for joints in skeleton._levels[1:]:
+        Wp = W[:, :, parents[joints]]
+        W[:, :, joints] = np.einsum("ilmn,lkmn->ikmn", Wp, R[:, :, joints])
+        t[:, joints] = np.einsum("ilmn,lm->imn", Wp, offsets[:, joints]) + t[:, parents[joints]]
     return out
 
 
@@ -363,7 +380,7 @@ def _to_frames_first(X: np.ndarray, lead: tuple) -> np.ndarray:
 def local_rotations(skeleton: Skeleton, angles) -> np.ndarray:
     """Every joint's rotation :math:`R_j`, shape ``(..., J, 3, 3)``."""
     a, _, lead = _flatten_pose(skeleton, angles, None)
-    return _to_frames_first(_local_joint_major(skeleton, a, None), lead)[..., :3, :3]
+    return _frames_first(_local_rotation_components(skeleton, a), lead)
 
 
 def local_transforms(skeleton: Skeleton, angles, root_translation=None) -> np.ndarray:
@@ -383,7 +400,12 @@ def local_transforms(skeleton: Skeleton, angles, root_translation=None) -> np.nd
         Leading dimensions are those of ``angles`` and ``root_translation`` broadcast.
     """
     a, rt, lead = _flatten_pose(skeleton, angles, root_translation)
-    return _to_frames_first(_local_joint_major(skeleton, a, rt), lead)
+    out = _transform_buffer(skeleton.n_joints, a.shape[0])
+    out[:3, :3] = _local_rotation_components(skeleton, a)
+    out[:3, 3] = skeleton.offsets.T[:, :, None]
+    if rt is not None:
+        out[:3, 3, skeleton._levels[0]] += rt.T[:, None, :]
+    return _frames_first(out, lead)
 
 
 def _compose(parents: np.ndarray, levels: list[np.ndarray], local: np.ndarray, overwrite: bool = False) -> np.ndarray:
@@ -463,13 +485,7 @@ def forward_kinematics(skeleton: Skeleton, angles, root_translation=None) -> np.
            [1., 1., 0.]])
     """
     a, rt, lead = _flatten_pose(skeleton, angles, root_translation)
-    L = _local_grouped(skeleton, a, rt)
-    row, parents = skeleton._row, skeleton.parents
-    world = np.empty_like(L)
-    world[0] = L[skeleton._root_row]
-    for joints in skeleton._levels[1:]:
-        world[joints] = world[parents[joints]] @ L[row[joints]]
-    return _to_frames_first(world, lead)
+    return _frames_first(_world_components(skeleton, a, rt), lead)
 
 
 def joint_positions(skeleton: Skeleton, angles, root_translation=None) -> np.ndarray:

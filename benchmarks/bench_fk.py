@@ -4,7 +4,7 @@ The baseline is the straightforward implementation: for every frame and every
 joint, build the joint's 4x4 local transform from its offset and elemental
 rotations with numpy, and multiply it by its parent's world transform.
 :func:`artanim_ref.skeleton.forward_kinematics` instead works on all frames at
-once, one batched matrix product per depth of the tree.
+once: each matrix entry is a (joints, frames) array, and there is one batched product per depth of the tree.
 
 Run: ``.venv/bin/python benchmarks/bench_fk.py [--frames N] [--repeat R]``
 """
