@@ -50,6 +50,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from artanim_ref._blocks import blockwise
 from artanim_ref._validate import as_float_array, as_quat
 from artanim_ref.quaternion import axis_angle_to_quat, matrix_to_quat, quat_mul
 
@@ -128,6 +129,7 @@ def _rotate_columns(M, axis, c, s):
     return M
 
 
+@blockwise((3,))
 def euler_to_matrix(angles, seq, extrinsic=False) -> np.ndarray:
     """Rotation matrices from Euler angles.
 
@@ -318,6 +320,7 @@ def quat_to_euler(q, seq, extrinsic=False) -> np.ndarray:
     return angles if extrinsic else angles[..., ::-1]
 
 
+@blockwise((3, 3))
 def matrix_to_euler(R, seq, extrinsic=False) -> np.ndarray:
     """Euler angles of rotation matrices: ``euler_to_matrix(matrix_to_euler(R, seq), seq) == R``.
 

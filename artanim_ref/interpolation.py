@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from artanim_ref._blocks import blockwise
 from artanim_ref._validate import as_float_array, as_unit_quat
 from artanim_ref.euler import euler_to_quat, quat_to_euler
 
@@ -19,6 +20,7 @@ def _shortest(q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
     return np.where((dot < 0)[..., None], -q1, q1)
 
 
+@blockwise((4,), (4,), ())
 def slerp(q0, q1, t) -> np.ndarray:
     """Spherical linear interpolation along the shortest arc.
 

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from artanim_ref._blocks import blockwise
 from artanim_ref._validate import (
     as_axis,
     as_float_array,
@@ -49,6 +50,7 @@ def _dot(a, b):
     return np.einsum("...i,...i->...", a, b)
 
 
+@blockwise((4,), (4,))
 def quat_mul(p, q) -> np.ndarray:
     """Hamilton product :math:`p \\otimes q`; as rotations, ``q`` acts first.
 
@@ -191,6 +193,7 @@ def quat_to_axis_angle(q) -> tuple[np.ndarray, np.ndarray]:
     return axis, angle
 
 
+@blockwise((4,), (3,))
 def quat_rotate(q, v) -> np.ndarray:
     """Rotate vectors: :math:`v' = q\\,v\\,q^{-1}` for the pure quaternion :math:`(0, v)`.
 
@@ -214,14 +217,21 @@ def quat_rotate(q, v) -> np.ndarray:
     -------
     ndarray, shape (..., 3)
     """
-    q = quat_normalize(q)
+    q = as_quat(q)
     v = as_vec3(v)
-    w = q[..., :1]
-    u = q[..., 1:]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
+    s = 2.0 / (w * w + x * x + y * y + z * z)
+    # t = 2 (u x v) / |q|^2, then v' = v + w t + u x t, written out per component
+    tx, ty, tz = s * (y * vz - z * vy), s * (z * vx - x * vz), s * (x * vy - y * vx)
+    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
+    out[..., 0] = vx + w * tx + (y * tz - z * ty)
+    out[..., 1] = vy + w * ty + (z * tx - x * tz)
+    out[..., 2] = vz + w * tz + (x * ty - y * tx)
+    return out
 
 
+@blockwise((4,))
 def quat_to_matrix(q) -> np.ndarray:
     """Rotation matrix of ``q`` for column vectors: ``quat_to_matrix(q) @ v == quat_rotate(q, v)``.
 
@@ -248,25 +258,30 @@ def quat_to_matrix(q) -> np.ndarray:
     -------
     ndarray, shape (..., 3, 3)
     """
-    q = as_quat(q)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    s = 2.0 / (w * w + x * x + y * y + z * z)
-    xx, yy, zz = s * x * x, s * y * y, s * z * z
-    xy, xz, yz = s * x * y, s * x * z, s * y * z
-    wx, wy, wz = s * w * x, s * w * y, s * w * z
-    R = np.empty(q.shape[:-1] + (3, 3))
-    R[..., 0, 0] = 1.0 - (yy + zz)
-    R[..., 0, 1] = xy - wz
-    R[..., 0, 2] = xz + wy
-    R[..., 1, 0] = xy + wz
-    R[..., 1, 1] = 1.0 - (xx + zz)
-    R[..., 1, 2] = yz - wx
-    R[..., 2, 0] = xz - wy
-    R[..., 2, 1] = yz + wx
-    R[..., 2, 2] = 1.0 - (xx + yy)
-    return R
+    q = as_float_array(q, "q", (4,))
+    w, x, y, z = np.ascontiguousarray(np.moveaxis(q, -1, 0))  # contiguous components: faster
+    n2 = w * w + x * x + y * y + z * z
+    if np.any(n2 < np.finfo(float).tiny):
+        raise ValueError("q contains a zero quaternion, which represents no rotation")
+    s = 2.0 / n2
+    x2, y2, z2 = x * s, y * s, z * s
+    xx, yy, zz = x * x2, y * y2, z * z2
+    xy, xz, yz = x * y2, x * z2, y * z2
+    wx, wy, wz = w * x2, w * y2, w * z2
+    R = np.empty((3, 3) + n2.shape)
+    R[0, 0] = 1.0 - (yy + zz)
+    R[0, 1] = xy - wz
+    R[0, 2] = xz + wy
+    R[1, 0] = xy + wz
+    R[1, 1] = 1.0 - (xx + zz)
+    R[1, 2] = yz - wx
+    R[2, 0] = xz - wy
+    R[2, 1] = yz + wx
+    R[2, 2] = 1.0 - (xx + yy)
+    return np.ascontiguousarray(np.moveaxis(R, (0, 1), (-2, -1)))
 
 
+@blockwise((3, 3))
 def matrix_to_quat(R) -> np.ndarray:
     """Unit quaternion of a rotation matrix, with ``w >= 0``.
 
@@ -360,6 +375,7 @@ def quat_log(q) -> np.ndarray:
     return phi[..., None] * axis
 
 
+@blockwise((4,), (4,))
 def quat_angle(p, q) -> np.ndarray:
     """Geodesic angle between the rotations ``p`` and ``q``, in ``[0, π]``.
 
