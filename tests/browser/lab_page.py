@@ -19,7 +19,6 @@ in-between frame.
 from __future__ import annotations
 
 import re
-import time
 from dataclasses import dataclass, field
 
 from playwright.sync_api import Locator, Page
@@ -185,7 +184,8 @@ class NotebookPage:
 
     def cell_output_text(self, cell_index: int) -> str:
         """All output text of the cell at ``cell_index`` (index among all cells)."""
-        return self.cells().nth(cell_index).locator(".jp-OutputArea").inner_text()
+        # textContent, not innerText: innerText leaves out cells the browser has not laid out.
+        return self.cells().nth(cell_index).locator(".jp-OutputArea").first.text_content() or ""
 
     def widget_counts(self) -> dict[str, int]:
         """How many sliders, ipympl figures and canvases with a drawn image are shown."""
@@ -219,15 +219,21 @@ class NotebookPage:
     # -- sliders ----------------------------------------------------------------------------
 
     def sliders(self) -> list[dict]:
-        """Every enabled slider handle: its index, label and value range."""
+        """Every slider: its index, label, the cell (index among all cells) showing it, and state."""
         return self.page.evaluate(
-            """() => [...document.querySelectorAll('.widget-slider')].map((s, index) => {
+            """() => {
+              const panel = '.jp-NotebookPanel:not(.lm-mod-hidden)';
+              const cells = [...document.querySelectorAll(`${panel} .jp-Notebook .jp-Cell`)];
+              return [...document.querySelectorAll('.widget-slider')].map((s, index) => {
                 const h = s.querySelector('.noUi-handle');
                 const label = s.querySelector('.widget-label');
                 return { index, label: label ? label.textContent.trim() : '',
+                         cell: cells.indexOf(s.closest('.jp-Cell')),
                          enabled: !!h && !s.querySelector('[disabled]') && h.getAttribute('aria-disabled') !== 'true',
+                         visible: !!h && h.getClientRects().length > 0,
                          now: h && h.getAttribute('aria-valuenow'), max: h && h.getAttribute('aria-valuemax') };
-              })"""
+              });
+            }"""
         )
 
     def move_slider(self, index: int, timeout_s: float = 30.0) -> SliderMove:
@@ -287,35 +293,39 @@ class NotebookPage:
 
     # -- pictures ---------------------------------------------------------------------------
 
-    def screenshot(self, path: str, max_height: int = 12000) -> None:
-        """Save the whole notebook (not only the visible part) as a PNG at ``path``."""
+    def screenshot(self, path: str, part_height: int = 3000, max_parts: int = 8) -> list[str]:
+        """Save the whole notebook, not only the visible part, as PNGs; return their paths.
+
+        The window is made up to ``part_height`` pixels tall; a longer notebook is saved in
+        parts, scrolled one window at a time: ``name.png``, ``name_part2.png``, ...
+        """
         viewport = self.page.viewport_size
-        height = self.page.evaluate(
-            """() => { const panel = '.jp-NotebookPanel:not(.lm-mod-hidden)';
-                       const n = document.querySelector(`${panel} .jp-WindowedPanel-viewport`)
-                         || document.querySelector(`${panel} .jp-Notebook`);
-                       return n ? n.scrollHeight : 0; }"""
+        scroller = ".jp-NotebookPanel:not(.lm-mod-hidden) .jp-WindowedPanel-outer"
+        content = self.page.evaluate(
+            f"() => (document.querySelector('{scroller}') || {{scrollHeight: 0}}).scrollHeight"
         )
         chrome = 200  # menu bar, tabs, toolbar and status bar around the notebook
-        tall = min(max_height, max(viewport["height"], height + chrome))
+        tall = min(part_height, max(viewport["height"], content + chrome))
         self.page.set_viewport_size({"width": viewport["width"], "height": tall})
+        saved = []
         try:
             self.page.wait_for_timeout(300)  # let JupyterLab lay out at the new size
-            self.page.evaluate(
-                """() => document.querySelectorAll('.jp-NotebookPanel:not(.lm-mod-hidden) .jp-WindowedPanel-outer')
-                         .forEach(n => { n.scrollTop = 0; })"""
-            )
-            self.page.wait_for_timeout(100)
-            self.page.screenshot(path=path)
+            for part in range(max_parts):
+                more = self.page.evaluate(
+                    f"""(part) => {{ const n = document.querySelector('{scroller}');
+                                    if (!n) return part === 0;
+                                    const step = Math.max(100, n.clientHeight - 40);
+                                    if (part > 0 && n.scrollTop + n.clientHeight >= n.scrollHeight - 1) return false;
+                                    n.scrollTop = part * step;
+                                    return true; }}""",
+                    part,
+                )
+                if not more:
+                    break
+                self.page.wait_for_timeout(150)
+                name = path if part == 0 else path.replace(".png", f"_part{part + 1}.png")
+                self.page.screenshot(path=name)
+                saved.append(name)
         finally:
             self.page.set_viewport_size(viewport)
-
-
-def wait_for(predicate, timeout_s: float, interval_s: float = 0.1) -> bool:
-    """Poll ``predicate`` until it is true or ``timeout_s`` passes; return its last value."""
-    deadline = time.monotonic() + timeout_s
-    while True:
-        value = predicate()
-        if value or time.monotonic() > deadline:
-            return bool(value)
-        time.sleep(interval_s)
+        return saved

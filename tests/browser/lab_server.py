@@ -74,8 +74,12 @@ class LabServer:
 
     def api(self, path: str, method: str = "GET") -> object:
         """Call the REST API at ``/api/<path>`` and return the decoded JSON (or None)."""
+        return self.api_get(f"/api/{path}", method)
+
+    def api_get(self, url_path: str, method: str = "GET") -> object:
+        """Request ``url_path`` (from the server's root) with the token; return the decoded JSON."""
         request = urllib.request.Request(
-            f"{self.url}/api/{path}", method=method, headers={"Authorization": f"token {self.token}"}
+            f"{self.url}{url_path}", method=method, headers={"Authorization": f"token {self.token}"}
         )
         with urllib.request.urlopen(request, timeout=10) as response:
             body = response.read()
@@ -94,9 +98,7 @@ class LabServer:
 def _write_private_config(config_dir: Path) -> None:
     labconfig = config_dir / "labconfig"
     labconfig.mkdir(parents=True, exist_ok=True)
-    (labconfig / "default_setting_overrides.json").write_text(
-        json.dumps({"default_setting_overrides": SETTING_OVERRIDES}, indent=1)
-    )
+    (labconfig / "default_setting_overrides.json").write_text(json.dumps(SETTING_OVERRIDES, indent=1))
     (labconfig / "page_config.json").write_text(json.dumps({"disabledExtensions": DISABLED_PLUGINS}, indent=1))
     # news_url None turns the news feed off on the server side as well.
     server_config = {"LabApp": {"news_url": None}, "LanguageServerManager": {"autodetect": False}}

@@ -7,6 +7,8 @@ changes, and a slow redraw that must not be judged on an in-between state.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import nbformat
 import pytest
 
@@ -107,3 +109,15 @@ def test_a_slow_redraw_is_waited_for_and_timed(lab, notebook_page):
     move = notebook_page.move_slider(0)
     assert move.changed_canvases == [0]
     assert move.latency_ms is not None and move.latency_ms >= 600.0, move
+
+
+def test_the_server_uses_its_private_settings_and_a_copy_of_the_course(lab):
+    """No news pop-up, every cell in the DOM, and the served folder is not the repository."""
+
+    def schema_default(plugin: str, key: str):
+        return lab.api_get(f"/lab/api/settings/{plugin}")["schema"]["properties"][key]["default"]
+
+    assert schema_default("@jupyterlab/apputils-extension:notification", "fetchNews") == "false"
+    assert schema_default("@jupyterlab/notebook-extension:tracker", "windowingMode") == "none"
+    repo = Path(__file__).resolve().parents[2]
+    assert repo not in lab.root.resolve().parents and lab.root.resolve() != repo

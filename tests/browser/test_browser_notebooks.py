@@ -2,8 +2,9 @@
 
 For every solution notebook: Run > Run All Cells, wait until the status bar
 reads "| Idle" and no cell is queued, then check there is no error output,
-every widget rendered, and each slider redraws its figure; the latency from
-a slider move to the redrawn figure is measured. For every student notebook
+every widget rendered, and the sliders of each widget (the sliders shown by
+one cell) redraw its figure; every slider is moved at least once, and the
+latency from a slider move to the redrawn figure is measured per widget. For every student notebook
 (``notebooks/``, made by ``python -m autograder release``): Run All goes to
 the end and each check cell says "not implemented yet".
 
@@ -26,8 +27,8 @@ pytestmark = pytest.mark.browser
 REPO = Path(__file__).resolve().parents[2]
 FIXTURES = Path(__file__).parent / "fixtures"
 
-#: Slider moves per widget for the latency median.
-MOVES_PER_SLIDER = 10
+#: Slider moves per widget (the sliders of one output cell, in turn) for the latency median.
+MOVES_PER_WIDGET = 10
 
 
 def _notebooks(folder: str, fixture: str) -> list[pytest.param]:
@@ -46,7 +47,9 @@ def _screenshot_name(served: str) -> str:
 
 
 def _save_screenshot(notebook: NotebookPage, path: Path) -> None:
-    """Save a screenshot; a failure here must not hide the test's own failure."""
+    """Save a screenshot (in parts if long); a failure here must not hide the test's own failure."""
+    for stale in path.parent.glob(f"{path.stem}_part*.png"):
+        stale.unlink()
     try:
         notebook.screenshot(str(path))
     except Exception as exc:  # the page may be gone after an earlier failure
@@ -63,27 +66,41 @@ def _run_all_and_check(notebook: NotebookPage, url: str) -> None:
     assert not unrun, f"Run All halted: code cells {unrun} (0-based, code cells only) have no execution count"
 
 
-def _measure_slider(notebook: NotebookPage, index: int, moves: int) -> tuple[list[int], list[float], list[str]]:
-    """Move slider ``index`` ``moves`` times; return the canvases it changed, latencies and notes."""
-    changed: set[int] = set()
+def _measure_widget(notebook: NotebookPage, sliders: list[dict], moves: int) -> dict:
+    """Move the sliders of one widget (one output cell) in turn, at least ``moves`` times in all.
+
+    Every slider is moved at least once. Returns the latencies of the moves that changed a
+    figure, the canvases changed, and the labels of sliders that changed none.
+    """
     latencies: list[float] = []
+    changed: set[int] = set()
+    responsive: set[int] = set()
     notes: list[str] = []
-    for _ in range(moves):
-        move = notebook.move_slider(index)
+    for n in range(max(moves, len(sliders))):
+        slider = sliders[n % len(sliders)]
+        move = notebook.move_slider(slider["index"])
         if move.value_before == move.value_after:
-            notes.append(f"the key press did not change the value ({move.value_before})")
-            break
-        if not move.changed_canvases:
-            break
-        changed.update(move.changed_canvases)
-        if move.latency_ms is not None:
-            latencies.append(move.latency_ms)
-    return sorted(changed), latencies, notes
+            notes.append(f"{slider['label']!r}: the arrow keys did not change its value ({move.value_before})")
+        elif move.changed_canvases:
+            responsive.add(slider["index"])
+            changed.update(move.changed_canvases)
+            if move.latency_ms is not None:
+                latencies.append(move.latency_ms)
+    silent = [s["label"] or f"slider {s['index']}" for s in sliders if s["index"] not in responsive]
+    if silent:
+        notes.append(f"changed no figure: {silent}")
+    return {"latencies": latencies, "canvases": sorted(changed), "silent": silent, "notes": notes}
+
+
+def _widget_name(sliders: list[dict]) -> str:
+    labels = [s["label"] or f"slider {s['index']}" for s in sliders]
+    name = labels[0] if len(labels) == 1 else f"{labels[0]} +{len(labels) - 1} sliders"
+    return f"cell {sliders[0]['cell']}: {name}"
 
 
 @pytest.mark.parametrize(("served", "source"), SOLUTIONS)
 def test_solution_notebook_runs_and_widgets_respond(served, source, notebook_page, lab, screenshots_dir, latency_rows):
-    """Run All without errors; every widget renders; every slider redraws a figure (measured)."""
+    """Run All without errors; every widget renders; each widget's sliders redraw a figure (timed)."""
     notebook = notebook_page
     try:
         _run_all_and_check(notebook, lab.lab_url(served))
@@ -92,21 +109,27 @@ def test_solution_notebook_runs_and_widgets_respond(served, source, notebook_pag
         assert counts["figures"] == counts["drawn_canvases"], (
             f"{counts['figures']} ipympl figures but only {counts['drawn_canvases']} drew an image: {counts}"
         )
-        sliders = [s for s in notebook.sliders() if s["enabled"]]
-        assert sliders, f"no enabled slider in {served}; every course notebook has at least one ({counts})"
+        sliders = [s for s in notebook.sliders() if s["enabled"] and s["visible"]]
+        assert sliders, f"no enabled, visible slider in {served}; every course notebook has one ({counts})"
 
-        responsive = []
+        widgets: dict[int, list[dict]] = {}
         for slider in sliders:
-            widget = slider["label"] or f"slider {slider['index']}"
-            changed, latencies, notes = _measure_slider(notebook, slider["index"], MOVES_PER_SLIDER)
-            median = round(statistics.median(latencies), 1) if latencies else None
+            widgets.setdefault(slider["cell"], []).append(slider)
+        dead = []
+        for group in widgets.values():
+            result = _measure_widget(notebook, group, MOVES_PER_WIDGET)
+            latencies = result["latencies"]
             latency_rows.append({
-                "notebook": served, "widget": widget, "median_ms": median, "moves": len(latencies),
-                "samples_ms": [round(t, 1) for t in latencies], "canvases": changed, "notes": notes,
+                "notebook": served, "widget": _widget_name(group), "sliders": [s["label"] for s in group],
+                "median_ms": round(statistics.median(latencies), 1) if latencies else None,
+                "moves": len(latencies), "samples_ms": [round(t, 1) for t in latencies],
+                "canvases": result["canvases"], "notes": result["notes"],
             })  # fmt: skip
-            if changed:
-                responsive.append(widget)
-        assert responsive, f"no slider in {served} changed a figure once the kernel was idle: {sliders}"
+            if not latencies:
+                dead.append(_widget_name(group))
+            elif result["silent"]:
+                warnings.warn(f"{served}, {_widget_name(group)}: {result['notes']}", stacklevel=1)
+        assert not dead, f"widgets whose sliders changed no figure once the kernel was idle: {dead}"
         problems = notebook.output_problems()
         assert not problems, "error output after moving the sliders:\n" + "\n".join(map(str, problems))
     finally:
