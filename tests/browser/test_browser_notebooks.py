@@ -86,7 +86,7 @@ def _measure_widget(notebook: NotebookPage, sliders: list[dict], moves: int) -> 
             changed.update(move.changed_canvases)
             if move.latency_ms is not None:
                 latencies.append(move.latency_ms)
-    silent = [s["label"] or f"slider {s['index']}" for s in sliders if s["index"] not in responsive]
+    silent = [f"{s['label']!r} (slider #{s['index']} of the notebook)" for s in sliders if s["index"] not in responsive]
     if silent:
         notes.append(f"changed no figure: {silent}")
     return {"latencies": latencies, "canvases": sorted(changed), "silent": silent, "notes": notes}
