@@ -9,6 +9,7 @@ lengths look right.
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
+from matplotlib.ticker import MaxNLocator
 import numpy as np
 
 FRAME_COLORS = ("tab:red", "tab:green", "tab:blue")
@@ -71,6 +72,8 @@ def make_axes3d(fig=None, position=111, title: str | None = None, elev: float = 
     ax.set_xlabel("x")
     ax.set_ylabel("y (up)")
     ax.set_zlabel("z")
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(4))  # dense 3D tick labels run into each other
     if not ticks:
         ax.set_xticklabels([])
         ax.set_yticklabels([])
