@@ -425,6 +425,7 @@ class SlerpExplorer:
         self.body = OrientedBody(axb)
         axs = self.fig.add_subplot(1, 2, 2, projection="3d")
         setup_axes3d(axs, title="path of the nose tip on the unit sphere")
+        axs.set_axis_off()  # the sphere is the reference here; panes and grid would double the redraw time
         # Drawn in order (no depth sorting): sphere, paths with their t-ticks (slerp's big
         # dots under the others' small ones, so every spacing shows), then current markers,
         # slerp's last so it stays on top.
