@@ -15,6 +15,7 @@ even before the course notebooks exist.
 from __future__ import annotations
 
 import statistics
+import time
 import warnings
 from pathlib import Path
 
@@ -136,6 +137,20 @@ def test_solution_notebook_runs_and_widgets_respond(served, source, notebook_pag
         _save_screenshot(notebook, screenshots_dir / _screenshot_name(served))
 
 
+def _output_text_when_shown(notebook: NotebookPage, cell: int, expected: str, timeout_s: float = 15.0) -> str:
+    """The cell's output text, polled until it contains ``expected`` or ``timeout_s`` passes.
+
+    On a loaded machine the output area can be filled a moment after the kernel
+    reports idle; a missing text is only a failure once it stays missing.
+    """
+    deadline = time.monotonic() + timeout_s
+    while True:
+        text = notebook.cell_output_text(cell)
+        if expected in text or time.monotonic() > deadline:
+            return text
+        time.sleep(0.2)
+
+
 def _check_cells(source: Path) -> list[int]:
     """Indices (among all cells) of the graded check cells of a notebook file."""
     nb = nbformat.read(source, as_version=4)
@@ -154,7 +169,7 @@ def test_student_notebook_runs_to_the_end(served, source, notebook_page, lab, sc
         _run_all_and_check(notebook, lab.lab_url(served))
         checks = _check_cells(source)
         assert checks, f"no check cell (nbgrader grade=true, source with check(...)) in {served}"
-        silent = {i: notebook.cell_output_text(i) for i in checks}
+        silent = {i: _output_text_when_shown(notebook, i, "not implemented yet") for i in checks}
         silent = {i: text for i, text in silent.items() if "not implemented yet" not in text}
         assert not silent, "check cells that do not say 'not implemented yet':\n" + "\n".join(
             f"cell {i}: {text.strip()[:300]!r}" for i, text in silent.items()
