@@ -15,7 +15,7 @@ _ICON = {"passed": "✔", "failed": "✘", "error": "✘", "timeout": "⏱", "mi
 
 
 def _fmt(x: float) -> str:
-    return f"{x:g}"
+    return f"{round(x, 2):g}"
 
 
 def _cap(text: str) -> str:

@@ -21,9 +21,12 @@ def short(value, max_chars: int = MAX_VALUE_CHARS, digits: int = 4) -> str:
 def _render(value, digits: int) -> str:
     if isinstance(value, np.ndarray) or isinstance(value, np.generic):
         arr = np.asarray(value)
-        if arr.dtype.kind in "fc":
-            return np.array2string(arr, precision=digits, suppress_small=True,
+        if arr.dtype.kind == "f":
+            # significant digits, not decimals: a 1e-8 entry must not print as 0 (and -0 prints as 0)
+            return np.array2string(arr, formatter={"float_kind": lambda x: f"{x + 0.0:.{digits}g}"},
                                    threshold=24, edgeitems=2, separator=", ")
+        if arr.dtype.kind == "c":
+            return np.array2string(arr, precision=digits, threshold=24, edgeitems=2, separator=", ")
         return np.array2string(arr, threshold=24, edgeitems=2, separator=", ")
     if isinstance(value, float):
         return f"{value:.{digits}g}"
