@@ -22,9 +22,15 @@ def _render(value, digits: int) -> str:
     if isinstance(value, np.ndarray) or isinstance(value, np.generic):
         arr = np.asarray(value)
         if arr.dtype.kind == "f":
-            # significant digits, not decimals: a 1e-8 entry must not print as 0 (and -0 prints as 0)
-            return np.array2string(arr, formatter={"float_kind": lambda x: f"{x + 0.0:.{digits}g}"},
-                                   threshold=24, edgeitems=2, separator=", ")
+            # Significant digits, not decimals, so a 1e-8 entry does not print as 0; rounding
+            # noise (below 1e-12 of the largest entry) and -0 print as 0.
+            finite = np.abs(arr[np.isfinite(arr)])
+            noise = 1e-12 * (finite.max() if finite.size else 0.0)
+
+            def fmt(x):
+                return "0" if abs(x) <= noise else f"{x:.{digits}g}"
+
+            return np.array2string(arr, formatter={"float_kind": fmt}, threshold=24, edgeitems=2, separator=", ")
         if arr.dtype.kind == "c":
             return np.array2string(arr, precision=digits, threshold=24, edgeitems=2, separator=", ")
         return np.array2string(arr, threshold=24, edgeitems=2, separator=", ")
