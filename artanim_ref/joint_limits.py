@@ -1,0 +1,263 @@
+"""Joint limits: swing (cone) and twist limits on quaternions, box limits on Euler angles.
+
+A joint's local rotation ``q`` is split about the bone axis :math:`\\hat{\\mathbf{a}}`
+into ``q = swing ⊗ twist`` (:func:`artanim_ref.swing_twist`). The **swing** tilts
+the bone; its angle is the angle between :math:`\\hat{\\mathbf{a}}` and the rotated
+bone :math:`R\\hat{\\mathbf{a}}` (the twist leaves :math:`\\hat{\\mathbf{a}}` alone):
+
+.. math:: \\cos\\theta_s = \\hat{\\mathbf{a}}\\cdot R\\,\\hat{\\mathbf{a}}
+          = 1 - 2\\left(|\\mathbf{v}|^2 - (\\mathbf{v}\\cdot\\hat{\\mathbf{a}})^2\\right),
+
+with :math:`q = (w, \\mathbf{v})`. For :math:`\\hat{\\mathbf{a}} = \\hat{\\mathbf{x}}` this is
+the slide's cone formula :math:`(1 - \\cos\\theta_s)/2 = q_y^2 + q_z^2`. The **twist**
+turns the bone about its own axis by
+
+.. math:: \\tan(\\theta_t / 2) = \\frac{\\mathbf{v}\\cdot\\hat{\\mathbf{a}}}{w},
+
+the slide's twist formula, with :math:`\\theta_t` taken in :math:`(-\\pi, \\pi]`. Both hold
+for the full ``q``, not only for its swing or twist part.
+
+A cone limit keeps :math:`\\theta_s \\le` ``max_swing`` by shortening the swing
+about its own axis; a twist limit clamps :math:`\\theta_t` to ``[lo, hi]``. Both
+act on angles, never on the quaternion's components.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from artanim_ref._validate import as_axis, as_float_array, as_quat
+from artanim_ref.quaternion import axis_angle_to_quat, quat_mul, quat_normalize, quat_to_axis_angle
+from artanim_ref.swing_twist import swing_twist
+
+__all__ = [
+    "swing_angle",
+    "twist_angle",
+    "cone_limit_violation",
+    "clamp_cone",
+    "clamp_twist",
+    "clamp_joint",
+    "clamp_euler",
+]
+
+
+def _wrap_pi(angle):
+    """Angles wrapped into ``(-π, π]``."""
+    wrapped = np.pi - np.mod(np.pi - angle, 2.0 * np.pi)
+    return wrapped
+
+
+def _max_swing(max_swing):
+    m = as_float_array(max_swing, "max_swing", ())
+    if np.any((m < 0) | (m > np.pi)):
+        raise ValueError("max_swing must be an angle in radians between 0 and π (the cone's half-angle)")
+    return m
+
+
+def _twist_bounds(lo, hi):
+    lo = as_float_array(lo, "lo", ())
+    hi = as_float_array(hi, "hi", ())
+    if np.any(lo > hi):
+        raise ValueError("the twist range needs lo <= hi (radians)")
+    if np.any((lo < -np.pi) | (hi > np.pi)):
+        raise ValueError("the twist limits must lie in [-π, π] radians")
+    return lo, hi
+
+
+def _inputs(q, axis):
+    q = quat_normalize(as_quat(q))
+    axis = as_axis(axis)
+    return q, axis
+
+
+def swing_angle(q, axis) -> np.ndarray:
+    """Swing angle: how far the rotation tilts the bone ``axis`` away from itself.
+
+    .. math:: \\theta_s = \\angle(\\hat{\\mathbf{a}}, R\\hat{\\mathbf{a}})
+              = 2\\,\\mathrm{atan2}\\left(|\\mathbf{v}_\\perp|,
+              \\sqrt{w^2 + (\\mathbf{v}\\cdot\\hat{\\mathbf{a}})^2}\\right),
+              \\quad \\mathbf{v}_\\perp = \\mathbf{v} - (\\mathbf{v}\\cdot\\hat{\\mathbf{a}})\\hat{\\mathbf{a}},
+
+    the rotation angle of the swing part of ``q = swing ⊗ twist``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Non-zero quaternions (normalized here).
+    axis : array_like, shape (..., 3)
+        Bone (twist) axes in the joint's frame; normalized here.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Angles in ``[0, π]`` radians; the same for ``q`` and ``-q``.
+    """
+    q, axis = _inputs(q, axis)
+    swing, _ = swing_twist(q, axis)
+    return quat_to_axis_angle(swing)[1]
+
+
+def twist_angle(q, axis) -> np.ndarray:
+    """Signed twist angle about ``axis``: :math:`\\tan(\\theta_t/2) = (\\mathbf{v}\\cdot\\hat{\\mathbf{a}})/w`.
+
+    The angle of the twist part of ``q = swing ⊗ twist`` (right-hand rule
+    about ``axis``), computed as :math:`2\\,\\mathrm{atan2}(\\mathbf{v}\\cdot\\hat{\\mathbf{a}}, w)`
+    wrapped into :math:`(-\\pi, \\pi]`, so that ``q`` and ``-q`` give the same angle.
+    When the swing is a half turn (``w = v·a = 0``) the twist is undefined; 0 is returned.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Non-zero quaternions (normalized here).
+    axis : array_like, shape (..., 3)
+        Twist axes; normalized here.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Angles in ``(-π, π]`` radians.
+    """
+    q, axis = _inputs(q, axis)
+    _, twist = swing_twist(q, axis)
+    along = np.einsum("...i,...i->...", twist[..., 1:], np.broadcast_to(axis, twist[..., 1:].shape))
+    return _wrap_pi(2.0 * np.arctan2(along, twist[..., 0]))
+
+
+def cone_limit_violation(q, axis, max_swing) -> np.ndarray:
+    """How far the swing goes past the cone: :math:`\\max(\\theta_s - \\theta_{max}, 0)`.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+    axis : array_like, shape (..., 3)
+        Bone axes.
+    max_swing : array_like, shape (...)
+        Cone half-angles in ``[0, π]`` radians.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Radians; 0 inside the cone.
+    """
+    max_swing = _max_swing(max_swing)
+    return np.maximum(swing_angle(q, axis) - max_swing, 0.0)
+
+
+def _limit_swing(swing, max_swing):
+    """Swings shortened to at most ``max_swing`` about their own axes."""
+    swing_axis, angle = quat_to_axis_angle(swing)
+    return np.where((angle > max_swing)[..., None], axis_angle_to_quat(swing_axis, np.minimum(angle, max_swing)),
+                    swing)
+
+
+def clamp_cone(q, axis, max_swing) -> np.ndarray:
+    """Limit the swing to a cone of half-angle ``max_swing`` about ``axis``, keeping the twist.
+
+    With ``q = s ⊗ t``, returns :math:`s' \\otimes t` where :math:`s'` turns about the
+    same axis as :math:`s` by :math:`\\min(\\theta_s, \\theta_{max})`: the bone moves back
+    to the cone's rim along the great circle it left by. Rotations inside the cone
+    come back unchanged (normalized).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Non-zero quaternions.
+    axis : array_like, shape (..., 3)
+        Bone axes (the cone's axis).
+    max_swing : array_like, shape (...)
+        Cone half-angles in ``[0, π]`` radians.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Unit quaternions with ``swing_angle <= max_swing`` and the same twist angle.
+    """
+    q, axis = _inputs(q, axis)
+    max_swing = _max_swing(max_swing)
+    swing, twist = swing_twist(q, axis)
+    limited = quat_mul(_limit_swing(swing, max_swing), twist)
+    inside = quat_to_axis_angle(swing)[1] <= max_swing
+    return np.where(inside[..., None], q, limited)
+
+
+def clamp_twist(q, axis, lo, hi) -> np.ndarray:
+    """Limit the twist about ``axis`` to ``[lo, hi]``, keeping the swing.
+
+    With ``q = s ⊗ t``, returns :math:`s \\otimes t'` where :math:`t'` turns about
+    ``axis`` by :math:`\\mathrm{clip}(\\theta_t, lo, hi)` (``θ_t`` from :func:`twist_angle`,
+    in :math:`(-\\pi, \\pi]`). Rotations within the range come back unchanged (normalized).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Non-zero quaternions.
+    axis : array_like, shape (..., 3)
+        Twist axes.
+    lo, hi : array_like, shape (...)
+        Twist limits in radians, ``-π <= lo <= hi <= π``.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Unit quaternions with ``lo <= twist_angle <= hi`` and the same swing.
+    """
+    q, axis = _inputs(q, axis)
+    lo, hi = _twist_bounds(lo, hi)
+    swing, _ = swing_twist(q, axis)
+    theta = twist_angle(q, axis)
+    clipped = np.clip(theta, lo, hi)
+    limited = quat_mul(swing, axis_angle_to_quat(axis, clipped))
+    return np.where((clipped == theta)[..., None], q, limited)
+
+
+def clamp_joint(q, axis, max_swing, twist_range) -> np.ndarray:
+    """Swing-twist joint limits: a cone for the swing and a range for the twist.
+
+    With ``q = s ⊗ t``, returns :math:`s' \\otimes t'`, :math:`s'` as in
+    :func:`clamp_cone` and :math:`t'` as in :func:`clamp_twist`. The two limits are
+    independent: ``clamp_joint(q, a, m, (lo, hi)) == clamp_twist(clamp_cone(q, a, m), a, lo, hi)``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+    axis : array_like, shape (..., 3)
+        Bone axes.
+    max_swing : array_like, shape (...)
+        Cone half-angles in ``[0, π]`` radians.
+    twist_range : array_like, shape (..., 2)
+        ``(lo, hi)`` twist limits in radians, ``-π <= lo <= hi <= π``.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        Unit quaternions within both limits.
+    """
+    bounds = as_float_array(twist_range, "twist_range", (2,))
+    return clamp_twist(clamp_cone(q, axis, max_swing), axis, bounds[..., 0], bounds[..., 1])
+
+
+def clamp_euler(angles, lo, hi) -> np.ndarray:
+    """Box limits on Euler angles: each angle clipped to its own range.
+
+    .. math:: \\alpha_i' = \\min(\\max(\\alpha_i, lo_i), hi_i)
+
+    Easy and what the sliders of a rig do, but the box's shape depends on the
+    sequence and is not a natural region of rotations near gimbal lock.
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+        Euler angles in radians (any sequence).
+    lo, hi : array_like, shape (..., 3)
+        Lower and upper limits per angle, ``lo <= hi``.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+    """
+    angles = as_float_array(angles, "angles", (3,))
+    lo = as_float_array(lo, "lo", (3,))
+    hi = as_float_array(hi, "hi", (3,))
+    if np.any(lo > hi):
+        raise ValueError("each Euler-angle limit needs lo <= hi")
+    return np.clip(angles, lo, hi)
