@@ -1,0 +1,491 @@
+"""Key-frame interpolation: splines through keyed values and keyed orientations.
+
+Every channel (one joint angle, one root coordinate, one joint's orientation)
+has its own key times: the animator keys a joint where it matters, and the
+system fills in the frames in between (*in-betweening*).
+
+Scalar and vector channels use cubic Hermite segments,
+
+.. math::
+
+    p(s) = h_{00}(s)\\,p_0 + h_{10}(s)\\,m_0 + h_{01}(s)\\,p_1 + h_{11}(s)\\,m_1,
+    \\qquad s \\in [0, 1],
+
+with Catmull-Rom tangents (:func:`catmull_rom_tangents`), or Bezier curves
+(:func:`bezier`, de Casteljau). Orientation channels use piecewise slerp
+(:func:`slerp_keys`) or Shoemake's spherical cubic (:func:`squad_keys`).
+
+Key times are strictly increasing; a time before the first key holds the
+first value and a time after the last key holds the last one (clamping).
+
+References
+----------
+K. Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from artanim_ref._validate import as_float_array, as_unit_quat
+from artanim_ref.interpolation import slerp
+from artanim_ref.quaternion import quat_exp, quat_inv, quat_log, quat_mul
+
+__all__ = [
+    "INTERPOLATION_METHODS",
+    "align_hemispheres",
+    "angular_velocity",
+    "bezier",
+    "catmull_rom_tangents",
+    "hermite",
+    "hermite_basis",
+    "hermite_to_bezier",
+    "interpolate_keys",
+    "key_segments",
+    "slerp_keys",
+    "squad",
+    "squad_intermediates",
+    "squad_keys",
+]
+
+INTERPOLATION_METHODS = ("step", "linear", "catmull_rom")
+"""Methods of :func:`interpolate_keys`."""
+
+
+# --------------------------------------------------------------------------- one segment
+
+
+def hermite_basis(s) -> np.ndarray:
+    """The four cubic Hermite basis functions at ``s``.
+
+    .. math::
+
+        h_{00} = 2s^3 - 3s^2 + 1,\\quad h_{10} = s^3 - 2s^2 + s,\\quad
+        h_{01} = -2s^3 + 3s^2,\\quad h_{11} = s^3 - s^2
+
+    :math:`h_{00}, h_{01}` weigh the end points, :math:`h_{10}, h_{11}` the
+    tangents.
+
+    Parameters
+    ----------
+    s : array_like, shape (...)
+        Local parameter, 0 at the segment's start and 1 at its end.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        ``(h00, h10, h01, h11)``.
+    """
+    s = as_float_array(s, "s", ())
+    s2, s3 = s * s, s * s * s
+    return np.stack([2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2], axis=-1)
+
+
+def hermite(p0, m0, p1, m1, s) -> np.ndarray:
+    """Cubic Hermite segment from ``p0`` (tangent ``m0``) to ``p1`` (tangent ``m1``).
+
+    .. math:: p(s) = h_{00}(s)\\,p_0 + h_{10}(s)\\,m_0 + h_{01}(s)\\,p_1 + h_{11}(s)\\,m_1
+
+    (basis in :func:`hermite_basis`), so :math:`p(0) = p_0`, :math:`p(1) = p_1`,
+    :math:`p'(0) = m_0`, :math:`p'(1) = m_1`. The tangents are derivatives with
+    respect to ``s``: a tangent per unit *time* ``v`` over a segment lasting
+    ``h`` enters as ``m = h v``.
+
+    Parameters
+    ----------
+    p0, m0, p1, m1 : array_like, shape (...)
+        End values and end tangents; all arguments broadcast together (give
+        ``s`` a trailing axis of length 1 for vector-valued points).
+    s : array_like, shape (...)
+        Local parameter in [0, 1] (other values extrapolate the cubic).
+
+    Returns
+    -------
+    ndarray, broadcast shape of the arguments
+    """
+    p0, m0, p1, m1 = (as_float_array(a, n, ()) for a, n in ((p0, "p0"), (m0, "m0"), (p1, "p1"), (m1, "m1")))
+    s = as_float_array(s, "s", ())
+    h = hermite_basis(s)
+    return h[..., 0] * p0 + h[..., 1] * m0 + h[..., 2] * p1 + h[..., 3] * m1
+
+
+def hermite_to_bezier(p0, m0, p1, m1) -> np.ndarray:
+    """Control points of the cubic Bezier curve equal to a Hermite segment.
+
+    .. math:: b_0 = p_0,\\quad b_1 = p_0 + m_0/3,\\quad b_2 = p_1 - m_1/3,\\quad b_3 = p_1
+
+    Parameters
+    ----------
+    p0, m0, p1, m1 : array_like, shape (...)
+        As in :func:`hermite` (tangents per unit ``s``).
+
+    Returns
+    -------
+    ndarray, shape (4, ...)
+        Control points, first axis, ready for :func:`bezier`.
+    """
+    p0, m0, p1, m1 = np.broadcast_arrays(
+        *(as_float_array(a, n, ()) for a, n in ((p0, "p0"), (m0, "m0"), (p1, "p1"), (m1, "m1"))))
+    return np.stack([p0, p0 + m0 / 3.0, p1 - m1 / 3.0, p1])
+
+
+def bezier(control_points, s) -> np.ndarray:
+    """Bezier curve of degree ``n`` by de Casteljau's algorithm.
+
+    Repeated linear interpolation of neighbouring control points,
+    :math:`b_i^{(r)} = (1 - s)\\,b_i^{(r-1)} + s\\,b_{i+1}^{(r-1)}`, until one
+    point is left; it equals :math:`\\sum_i \\binom{n}{i} s^i (1-s)^{n-i}\\,b_i`.
+
+    Parameters
+    ----------
+    control_points : array_like, shape (n + 1, *D)
+        The control points ``b_0 ... b_n`` (scalars, ``D = ()``, or points of
+        shape ``D``, e.g. ``(2,)`` or ``(3,)``), along the first axis.
+    s : array_like, shape S
+        Curve parameters in [0, 1].
+
+    Returns
+    -------
+    ndarray, shape S + D
+    """
+    b = as_float_array(control_points, "control_points", ())
+    if b.ndim == 0 or b.shape[0] < 1:
+        raise ValueError(f"control_points must have at least one point along the first axis; got shape {b.shape}")
+    s = as_float_array(s, "s", ())
+    point_shape = b.shape[1:]
+    s = s.reshape(s.shape + (1,) * len(point_shape))
+    points = [b[i] for i in range(b.shape[0])]
+    while len(points) > 1:
+        points = [(1.0 - s) * a + s * c for a, c in zip(points[:-1], points[1:], strict=True)]
+    return np.broadcast_to(points[0], s.shape[: s.ndim - len(point_shape)] + point_shape).copy()
+
+
+# --------------------------------------------------------------------------- key channels
+
+
+def _key_times(times, n_min: int = 1) -> np.ndarray:
+    times = as_float_array(times, "times", ())
+    if times.ndim != 1 or times.size < n_min:
+        raise ValueError(f"times must be a 1-D array of at least {n_min} key time(s); got shape {times.shape}")
+    if np.any(np.diff(times) <= 0):
+        raise ValueError("times must be strictly increasing (one key per time)")
+    return times
+
+
+def _key_values(values, n_keys: int, name: str = "values", tail: tuple[int, ...] = ()) -> np.ndarray:
+    values = as_float_array(values, name, tail)
+    if values.ndim < 1 + len(tail) or values.shape[0] != n_keys:
+        raise ValueError(f"{name} must have one entry per key time ({n_keys}) along its first axis; "
+                         f"got shape {values.shape}")
+    return values
+
+
+def key_segments(times, t) -> tuple[np.ndarray, np.ndarray]:
+    """Which key segment each time falls in, and the local parameter there.
+
+    .. math:: s = \\frac{t - t_k}{t_{k+1} - t_k}, \\qquad t_k \\le t < t_{k+1},
+
+    with ``t`` clamped to ``[t_0, t_{K-1}]`` first (the last key belongs to
+    the last segment, at ``s = 1``).
+
+    Parameters
+    ----------
+    times : array_like, shape (K,)
+        Strictly increasing key times, ``K >= 2``.
+    t : array_like, shape (...)
+        Query times.
+
+    Returns
+    -------
+    k : ndarray of int, shape (...)
+        Segment index in ``0 .. K-2``.
+    s : ndarray, shape (...)
+        Local parameter in [0, 1].
+    """
+    times = _key_times(times, 2)
+    t = np.clip(as_float_array(t, "t", ()), times[0], times[-1])
+    k = np.clip(np.searchsorted(times, t, side="right") - 1, 0, times.size - 2)
+    s = (t - times[k]) / (times[k + 1] - times[k])
+    return k, s
+
+
+def catmull_rom_tangents(times, values) -> np.ndarray:
+    """Catmull-Rom tangents (per unit time) at non-uniformly spaced keys.
+
+    .. math::
+
+        v_k = \\frac{p_{k+1} - p_{k-1}}{t_{k+1} - t_{k-1}} \\;(0 < k < K-1),\\qquad
+        v_0 = \\frac{p_1 - p_0}{t_1 - t_0},\\qquad
+        v_{K-1} = \\frac{p_{K-1} - p_{K-2}}{t_{K-1} - t_{K-2}}
+
+    A Hermite segment from key ``k`` to ``k + 1`` uses ``m = (t_{k+1} - t_k) v``.
+
+    Parameters
+    ----------
+    times : array_like, shape (K,)
+        Strictly increasing key times, ``K >= 2``.
+    values : array_like, shape (K, *D)
+        Keyed values.
+
+    Returns
+    -------
+    ndarray, shape (K, *D)
+    """
+    times = _key_times(times, 2)
+    p = _key_values(values, times.size)
+    dt = times.reshape((-1,) + (1,) * (p.ndim - 1))
+    v = np.empty_like(p)
+    v[1:-1] = (p[2:] - p[:-2]) / (dt[2:] - dt[:-2])
+    v[0] = (p[1] - p[0]) / (dt[1] - dt[0])
+    v[-1] = (p[-1] - p[-2]) / (dt[-1] - dt[-2])
+    return v
+
+
+def interpolate_keys(times, values, t, method: str = "linear") -> np.ndarray:
+    """Value of one keyed channel at times ``t``.
+
+    With segment ``k`` and local parameter ``s`` from :func:`key_segments`
+    (``t`` clamped to the key range):
+
+    * ``"step"``: :math:`p_k` (hold the last key; :math:`p_{K-1}` from the last key on);
+    * ``"linear"``: :math:`(1 - s)\\,p_k + s\\,p_{k+1}`;
+    * ``"catmull_rom"``: :func:`hermite` with :math:`m_k = h_k v_k`,
+      :math:`m_{k+1} = h_k v_{k+1}`, :math:`h_k = t_{k+1} - t_k` and ``v`` from
+      :func:`catmull_rom_tangents`. The curve passes through every key with a
+      continuous first derivative; it may overshoot the keyed values.
+
+    Parameters
+    ----------
+    times : array_like, shape (K,)
+        Strictly increasing key times of this channel.
+    values : array_like, shape (K, *D)
+        Keyed values (``D = ()`` for one angle).
+    t : array_like, shape S
+        Query times.
+    method : {"step", "linear", "catmull_rom"}
+
+    Returns
+    -------
+    ndarray, shape S + D
+    """
+    if method not in INTERPOLATION_METHODS:
+        raise ValueError(f"method must be one of {INTERPOLATION_METHODS}; got {method!r}")
+    times = _key_times(times, 1)
+    p = _key_values(values, times.size)
+    t = as_float_array(t, "t", ())
+    point_shape = p.shape[1:]
+    if times.size == 1:
+        return np.broadcast_to(p[0], t.shape + point_shape).copy()
+    k, s = key_segments(times, t)
+    s = s.reshape(s.shape + (1,) * len(point_shape))
+    if method == "step":
+        return np.where(s >= 1.0, p[k + 1], p[k])
+    if method == "linear":
+        return (1.0 - s) * p[k] + s * p[k + 1]
+    v = catmull_rom_tangents(times, p)
+    h = (times[k + 1] - times[k]).reshape(s.shape)
+    return hermite(p[k], h * v[k], p[k + 1], h * v[k + 1], s)
+
+
+# --------------------------------------------------------------------------- orientation channels
+
+
+def align_hemispheres(quats) -> np.ndarray:
+    """Flip signs so that each key quaternion is on the previous one's hemisphere.
+
+    :math:`q_k \\leftarrow -q_k` whenever :math:`q_{k-1} \\cdot q_k < 0` (after the
+    previous flips). The rotations are unchanged; interpolating between
+    neighbours then takes the short way.
+
+    Parameters
+    ----------
+    quats : array_like, shape (K, 4)
+        Unit quaternions.
+
+    Returns
+    -------
+    ndarray, shape (K, 4)
+    """
+    q = as_unit_quat(quats, "quats")
+    if q.ndim != 2:
+        raise ValueError(f"quats must be a (K, 4) array of key quaternions; got shape {q.shape}")
+    dots = np.einsum("ki,ki->k", q[:-1], q[1:])
+    signs = np.concatenate([[1.0], np.cumprod(np.where(dots < 0, -1.0, 1.0))])
+    return q * signs[:, None]
+
+
+def _key_quats(times, quats, n_min: int = 1):
+    times = _key_times(times, n_min)
+    q = _key_values(quats, times.size, "quats", (4,))
+    if q.ndim != 2:
+        raise ValueError(f"quats must be a (K, 4) array of key quaternions; got shape {q.shape}")
+    return times, align_hemispheres(q)
+
+
+def slerp_keys(times, quats, t) -> np.ndarray:
+    """Piecewise slerp through key orientations.
+
+    .. math:: q(t) = \\mathrm{slerp}(q_k, q_{k+1}, s),\\qquad s = \\frac{t - t_k}{t_{k+1} - t_k}
+
+    each segment along the short arc (neighbouring keys are brought to one
+    hemisphere first), ``t`` clamped to the key range. The rotation is
+    continuous, but the angular velocity jumps at every key.
+
+    Parameters
+    ----------
+    times : array_like, shape (K,)
+        Strictly increasing key times.
+    quats : array_like, shape (K, 4)
+        Unit key quaternions.
+    t : array_like, shape (...)
+        Query times.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+    """
+    times, q = _key_quats(times, quats)
+    t = as_float_array(t, "t", ())
+    if times.size == 1:
+        return np.broadcast_to(q[0], t.shape + (4,)).copy()
+    k, s = key_segments(times, t)
+    return slerp(q[k], q[k + 1], s)
+
+
+def squad(q0, q1, s0, s1, h) -> np.ndarray:
+    """Shoemake's spherical quadrangle interpolation of one segment.
+
+    .. math::
+
+        \\mathrm{squad}(q_0, q_1, s_0, s_1, h) =
+        \\mathrm{slerp}\\big(\\mathrm{slerp}(q_0, q_1, h),\\;
+        \\mathrm{slerp}(s_0, s_1, h),\\; 2h(1 - h)\\big)
+
+    the spherical analogue of a cubic Bezier segment with inner control
+    points ``s0`` and ``s1`` (:func:`squad_intermediates`). ``h = 0`` gives
+    ``q0`` and ``h = 1`` gives ``q1``. Inputs should lie on one hemisphere
+    (as :func:`squad_keys` arranges); each slerp takes the short arc.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (..., 4)
+        Unit quaternions at the segment's ends.
+    s0, s1 : array_like, shape (..., 4)
+        Unit intermediate quaternions.
+    h : array_like, shape (...)
+        Local parameter in [0, 1].
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+    """
+    h = as_float_array(h, "h", ())
+    return slerp(slerp(q0, q1, h), slerp(s0, s1, h), 2.0 * h * (1.0 - h))
+
+
+def squad_intermediates(times, quats) -> tuple[np.ndarray, np.ndarray]:
+    """Intermediate quaternions that make :func:`squad_keys` C1 at the keys.
+
+    With :math:`L^{+}_k = \\log(q_k^{-1} q_{k+1})`, :math:`L^{-}_k = \\log(q_k^{-1} q_{k-1})`
+    and the Catmull-Rom rate :math:`w_k = (L^{+}_k - L^{-}_k) / (t_{k+1} - t_{k-1})`
+    (body frame, :math:`w_0 = L^{+}_0/(t_1 - t_0)`, :math:`w_{K-1} = -L^{-}_{K-1}/(t_{K-1} - t_{K-2})`),
+
+    .. math::
+
+        a_k = q_k \\exp\\!\\Big(\\frac{h_k w_k - L^{+}_k}{2}\\Big),\\qquad
+        b_k = q_k \\exp\\!\\Big(\\frac{-h_{k-1} w_k - L^{-}_k}{2}\\Big),
+
+    where :math:`h_k = t_{k+1} - t_k`. Segment ``k`` is
+    ``squad(q_k, q_{k+1}, a_k, b_{k+1}, s)``. For evenly spaced keys
+    :math:`a_k = b_k = q_k \\exp(-(L^{+}_k + L^{-}_k)/4)`, Shoemake's formula;
+    for uneven spacing the two differ so that the angular *velocity* (per unit
+    time) is continuous at the keys, not only its direction.
+
+    Parameters
+    ----------
+    times : array_like, shape (K,)
+        Strictly increasing key times, ``K >= 2``.
+    quats : array_like, shape (K, 4)
+        Unit key quaternions (brought to one hemisphere first).
+
+    Returns
+    -------
+    a, b : ndarray, shape (K, 4)
+        Outgoing (``a``) and incoming (``b``) intermediates; ``a[-1]`` and
+        ``b[0]`` are unused and equal the keys.
+    """
+    times, q = _key_quats(times, quats, 2)
+    qi = quat_inv(q)
+    forward = quat_log(quat_mul(qi[:-1], q[1:]))      # L+_k, k = 0..K-2
+    backward = quat_log(quat_mul(qi[1:], q[:-1]))     # L-_k, k = 1..K-1
+    zero = np.zeros((1, 3))
+    L_plus = np.concatenate([forward, zero])
+    L_minus = np.concatenate([zero, backward])
+    w = np.empty((times.size, 3))
+    w[1:-1] = (L_plus[1:-1] - L_minus[1:-1]) / (times[2:] - times[:-2])[:, None]
+    w[0] = L_plus[0] / (times[1] - times[0])
+    w[-1] = -L_minus[-1] / (times[-1] - times[-2])
+    h = np.diff(times)[:, None]
+    a_log = np.concatenate([(h * w[:-1] - L_plus[:-1]) / 2.0, zero])
+    b_log = np.concatenate([zero, (-h * w[1:] - L_minus[1:]) / 2.0])
+    return quat_mul(q, quat_exp(a_log)), quat_mul(q, quat_exp(b_log))
+
+
+def squad_keys(times, quats, t) -> np.ndarray:
+    """Smooth spherical spline through key orientations (Shoemake's squad).
+
+    Segment ``k`` is :func:`squad` ``(q_k, q_{k+1}, a_k, b_{k+1}, s)`` with the
+    intermediates of :func:`squad_intermediates` and the local parameter
+    ``s`` of :func:`key_segments` (``t`` clamped to the key range). It passes
+    through every key, and its angular velocity is continuous there.
+
+    Parameters
+    ----------
+    times : array_like, shape (K,)
+        Strictly increasing key times.
+    quats : array_like, shape (K, 4)
+        Unit key quaternions.
+    t : array_like, shape (...)
+        Query times.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+    """
+    times, q = _key_quats(times, quats)
+    t = as_float_array(t, "t", ())
+    if times.size == 1:
+        return np.broadcast_to(q[0], t.shape + (4,)).copy()
+    a, b = squad_intermediates(times, q)
+    k, s = key_segments(times, t)
+    return squad(q[k], q[k + 1], a[k], b[k + 1], s)
+
+
+def angular_velocity(times, quats) -> tuple[np.ndarray, np.ndarray]:
+    """World-frame angular velocity of a sampled orientation track, by finite differences.
+
+    .. math:: \\omega_{k+1/2} = \\frac{2 \\log(q_{k+1} q_k^{-1})}{t_{k+1} - t_k}
+
+    (short way: the relative rotation is taken with a non-negative scalar part).
+
+    Parameters
+    ----------
+    times : array_like, shape (N,)
+        Strictly increasing sample times.
+    quats : array_like, shape (N, 4)
+        Unit quaternions sampled at ``times``.
+
+    Returns
+    -------
+    t_mid : ndarray, shape (N - 1,)
+        Midpoints of the sample intervals.
+    omega : ndarray, shape (N - 1, 3)
+        Angular velocity (radians per unit time) on each interval.
+    """
+    times = _key_times(times, 2)
+    q = _key_values(quats, times.size, "quats", (4,))
+    q = as_unit_quat(q, "quats")
+    rel = quat_mul(q[1:], quat_inv(q[:-1]))
+    rel = np.where(rel[:, :1] < 0, -rel, rel)
+    omega = 2.0 * quat_log(rel) / np.diff(times)[:, None]
+    return 0.5 * (times[1:] + times[:-1]), omega
