@@ -145,7 +145,8 @@ def two_link_ik(l1, l2, target, elbow: str = "up") -> np.ndarray:
     Unreachable targets (outside :func:`reach_annulus`) have no solution:
     :math:`\\cos\\theta_2` is clipped to :math:`[-1, 1]`, so the arm points at
     the target, fully stretched (too far) or folded (too close); check with
-    :func:`is_reachable`. A target at the base points the arm along +x, folded.
+    :func:`is_reachable`. A target at the base points the first link along +x,
+    folded (:math:`\\theta_2 = \\pm\\pi`).
 
     Parameters
     ----------
@@ -173,7 +174,9 @@ def two_link_ik(l1, l2, target, elbow: str = "up") -> np.ndarray:
     d2 = np.einsum("...i,...i->...", t, t)
     c2 = np.clip((d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2), -1.0, 1.0)
     theta2 = np.arccos(c2) * (1.0 if elbow == "down" else -1.0)
-    theta1 = np.arctan2(t[..., 1], t[..., 0]) - np.arctan2(l2 * np.sin(theta2), l1 + l2 * np.cos(theta2))
+    sy, sx = l2 * np.sin(theta2), l1 + l2 * np.cos(theta2)   # the bent arm's tip in link 1's frame
+    bend = np.where(np.hypot(sx, sy) <= 1e-12 * (l1 + l2), 0.0, np.arctan2(sy, sx))   # tip on the base: 0
+    theta1 = np.arctan2(t[..., 1], t[..., 0]) - bend
     theta1, theta2 = np.broadcast_arrays(_wrap(theta1), theta2)
     return np.stack([theta1, theta2], axis=-1)
 

@@ -70,7 +70,8 @@ def test_two_link_boundaries_stretched_folded_base():
     folded = ref.two_link_ik(1, 0.5, [-0.5, 0])            # |t| = l1 - l2: elbow at (-1, 0)
     np.testing.assert_allclose(np.abs(folded), [np.pi, np.pi], atol=1e-7)
     np.testing.assert_allclose(tip([1, 0.5], folded), [-0.5, 0], atol=1e-12)
-    np.testing.assert_allclose(ref.two_link_ik(1, 1, [0, 0]), [0, np.pi], atol=1e-15)
+    np.testing.assert_allclose(ref.two_link_ik(1, 1, [0, 0], "down"), [0, np.pi], atol=1e-15)
+    np.testing.assert_allclose(ref.two_link_ik(1, 1, [0, 0], "up"), [0, -np.pi], atol=1e-15)
     np.testing.assert_allclose(tip([1, 1], ref.two_link_ik(1, 1, [0, 0])), [0, 0], atol=1e-15)
 
 
