@@ -1,0 +1,373 @@
+"""Suite of notebook 04 (key-frame interpolation).
+
+Named edge cases first (end points s = 0 and 1, zero tangents, one-segment
+channels, unevenly spaced keys, times outside the key range, sign-flipped
+neighbouring keys, identity and near-180° key steps), then seeded random
+cases. Scalar and vector answers are compared element-wise, orientations up
+to sign (:func:`same_quaternion_rotation`). Each misconception's wrong variant
+differs from the reference on at least one public case.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import artanim_ref as ref
+from autograder.compare import allclose, same_quaternion_rotation
+from autograder.exercise import Case, Exercise, Misconception
+
+ASSIGNMENT = "04_keyframes"
+
+
+def _unit(rng, n=None) -> np.ndarray:
+    q = rng.normal(size=(4,) if n is None else (n, 4))
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def _aa(axis, angle) -> np.ndarray:
+    return ref.axis_angle_to_quat(np.asarray(axis, dtype=float), angle)
+
+
+def _uneven_times(rng, n) -> np.ndarray:
+    return np.round(np.cumsum(rng.uniform(0.3, 2.0, size=n)), 3)
+
+
+# --------------------------------------------------------------------------- hermite
+
+
+def _hermite_cases(rng):
+    s = np.linspace(0.0, 1.0, 9)
+    yield Case("rising segment, 9 samples", (0.0, 1.0, 2.0, -3.0, s))
+    yield Case("s = 0 gives p0", (1.5, 4.0, -2.0, 0.5, 0.0))
+    yield Case("s = 1 gives p1", (1.5, 4.0, -2.0, 0.5, 1.0))
+    yield Case("zero tangents (ease in, ease out)", (0.0, 0.0, 1.0, 0.0, s))
+    yield Case("equal ends, tangents only", (0.5, 2.0, 0.5, 2.0, s))
+    yield Case("3D points, s of shape (5, 1)", (np.array([0.0, 1.0, 2.0]), np.array([1.0, 0.0, -1.0]),
+                                               np.array([2.0, -1.0, 0.5]), np.array([0.0, 3.0, 1.0]),
+                                               np.linspace(0, 1, 5)[:, None]))
+    for k in range(4):
+        p0, m0, p1, m1 = rng.normal(size=4) * [1.0, 3.0, 1.0, 3.0]
+        yield Case(f"random {k + 1}", (p0, m0, p1, m1, rng.uniform(0, 1, size=7)))
+
+
+def _hermite_swapped(p0, m0, p1, m1, s):
+    return ref.hermite(p0, p1, m0, m1, s)
+
+
+def _hermite_h11_sign(p0, m0, p1, m1, s):
+    return ref.hermite(p0, m0, p1, -np.asarray(m1, dtype=float), s)
+
+
+def _hermite_no_tangents(p0, m0, p1, m1, s):
+    return ref.hermite(p0, 0.0 * np.asarray(m0, dtype=float), p1, 0.0 * np.asarray(m1, dtype=float), s)
+
+
+HERMITE = Exercise(
+    name="hermite",
+    points=2,
+    oracle=ref.hermite,
+    cases=_hermite_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("basis functions swapped", "h01 = -2s³ + 3s² weighs p1 and h10 = s³ - 2s² + s weighs m0; "
+                      "you swapped them (check p(1) = p1).", _hermite_swapped),
+        Misconception("sign of h11", "h11 = s³ - s² (negative on (0, 1)): with it, p'(1) = m1.", _hermite_h11_sign),
+        Misconception("tangents ignored", "The tangent terms h10·m0 + h11·m1 are missing; only the end points "
+                      "are blended.", _hermite_no_tangents),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- bezier
+
+
+def _bezier_cases(rng):
+    s = np.linspace(0.0, 1.0, 7)
+    yield Case("cubic, 2D control points", (np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]]), s))
+    yield Case("cubic, one angle channel", (np.array([0.0, 1.0, 3.0, 2.0]), s))
+    yield Case("s = 0 and s = 1 only", (np.array([[1.0, 2.0], [0.0, 5.0], [-1.0, 3.0]]), np.array([0.0, 1.0])))
+    yield Case("degree 1 (a line)", (np.array([[0.0, 1.0, 2.0], [2.0, -1.0, 0.0]]), s))
+    yield Case("quadratic, one scalar s", (np.array([0.0, 2.0, 0.0]), 0.5))
+    yield Case("degree 5, 3D", (rng.normal(size=(6, 3)), s))
+    for k in range(3):
+        yield Case(f"random cubic {k + 1}", (rng.normal(size=(4, 2)), rng.uniform(0, 1, size=5)))
+
+
+def _bezier_no_binomials(control_points, s):
+    b = np.asarray(control_points, dtype=float)
+    s = np.asarray(s, dtype=float)
+    n = b.shape[0] - 1
+    s = s.reshape(s.shape + (1,) * (b.ndim - 1))
+    return sum(s**i * (1 - s) ** (n - i) * b[i] for i in range(n + 1))
+
+
+def _bezier_reversed(control_points, s):
+    return ref.bezier(control_points, 1.0 - np.asarray(s, dtype=float))
+
+
+def _bezier_polyline(control_points, s):
+    b = np.asarray(control_points, dtype=float)
+    return ref.interpolate_keys(np.linspace(0.0, 1.0, b.shape[0]), b, s, "linear")
+
+
+BEZIER = Exercise(
+    name="bezier",
+    points=1,
+    oracle=ref.bezier,
+    cases=_bezier_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("binomial coefficients missing", "Each Bernstein weight is C(n, i) sᶦ (1-s)ⁿ⁻ᶦ; "
+                      "de Casteljau's repeated lerps include the C(n, i) for you.", _bezier_no_binomials),
+        Misconception("control points reversed", "b0 is the curve at s = 0: repeated lerps use "
+                      "(1 - s)·b_i + s·b_(i+1).", _bezier_reversed),
+        Misconception("polyline through the control points", "A Bezier curve passes through b0 and bn only; "
+                      "the inner control points pull the curve, it does not visit them.", _bezier_polyline),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- interpolate_keys
+
+
+def _keys_cases(rng):
+    times = np.array([0.0, 1.0, 3.0, 3.5, 6.0])
+    angles = np.array([0.0, 1.2, -0.4, 0.3, 1.0])
+    t = np.linspace(-1.0, 7.0, 33)
+    yield Case("Catmull-Rom, uneven keys, t beyond both ends", (times, angles, t, "catmull_rom"))
+    yield Case("linear, uneven keys, t beyond both ends", (times, angles, t, "linear"))
+    yield Case("step, uneven keys", (times, angles, t, "step"))
+    yield Case("Catmull-Rom at the keys themselves", (times, angles, times, "catmull_rom"))
+    yield Case("Catmull-Rom, keys 10 frames apart", (np.array([0.0, 10.0, 20.0, 30.0]),
+                                                     np.array([0.0, 0.8, 0.2, 1.0]), np.arange(0.0, 31.0, 2.5),
+                                                     "catmull_rom"))
+    yield Case("two keys (one segment)", (np.array([2.0, 4.0]), np.array([1.0, -1.0]),
+                                          np.linspace(1.0, 5.0, 9), "catmull_rom"))
+    yield Case("one key (constant)", (np.array([1.0]), np.array([0.7]), np.array([0.0, 1.0, 2.0]), "linear"))
+    yield Case("3 channels keyed together, Catmull-Rom", (np.array([0.0, 0.5, 2.0, 2.5]),
+                                                         np.array([[0.0, 1.0, 0.0], [0.5, 0.0, 1.0],
+                                                                   [1.0, -1.0, 0.0], [0.0, 0.0, 0.5]]),
+                                                         np.linspace(0.0, 2.5, 11), "catmull_rom"))
+    yield Case("default method (linear), scalar t", (np.array([0.0, 2.0]), np.array([0.0, 1.0]), 0.5))
+    for k in range(4):
+        n = int(rng.integers(3, 7))
+        times = _uneven_times(rng, n)
+        method = ("catmull_rom", "linear", "catmull_rom", "step")[k]
+        t = rng.uniform(times[0] - 1, times[-1] + 1, size=12)
+        yield Case(f"random {method} {k + 1}", (times, rng.normal(size=n), t, method))
+
+
+def _keys_unscaled_tangents(times, values, t, method="linear"):
+    if method != "catmull_rom" or len(np.atleast_1d(times)) < 2:
+        return ref.interpolate_keys(times, values, t, method)
+    times, p = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    k, s = ref.key_segments(times, t)
+    s = s.reshape(s.shape + (1,) * (p.ndim - 1))
+    v = ref.catmull_rom_tangents(times, p)
+    return ref.hermite(p[k], v[k], p[k + 1], v[k + 1], s)
+
+
+def _keys_no_clamp(times, values, t, method="linear"):
+    times, p = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    if times.size < 2 or method == "step":
+        return ref.interpolate_keys(times, values, t, method)
+    t = np.asarray(t, dtype=float)
+    k = np.clip(np.searchsorted(times, t, side="right") - 1, 0, times.size - 2)
+    s = ((t - times[k]) / (times[k + 1] - times[k])).reshape(t.shape + (1,) * (p.ndim - 1))
+    if method == "linear":
+        return (1 - s) * p[k] + s * p[k + 1]
+    v = ref.catmull_rom_tangents(times, p)
+    h = (times[k + 1] - times[k]).reshape(s.shape)
+    return ref.hermite(p[k], h * v[k], p[k + 1], h * v[k + 1], s)
+
+
+def _keys_unnormalized_parameter(times, values, t, method="linear"):
+    times, p = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    if times.size < 2 or method == "step":
+        return ref.interpolate_keys(times, values, t, method)
+    k, s = ref.key_segments(times, t)
+    s = (s * (times[k + 1] - times[k])).reshape(s.shape + (1,) * (p.ndim - 1))  # t - t_k, not divided
+    if method == "linear":
+        return (1 - s) * p[k] + s * p[k + 1]
+    v = ref.catmull_rom_tangents(times, p)
+    h = (times[k + 1] - times[k]).reshape(s.shape)
+    return ref.hermite(p[k], h * v[k], p[k + 1], h * v[k + 1], s)
+
+
+def _keys_even_spacing(times, values, t, method="linear"):
+    times = np.asarray(times, dtype=float)
+    even = np.linspace(times[0], times[-1], times.size)
+    return ref.interpolate_keys(even, values, t, method)
+
+
+def _keys_nearest_step(times, values, t, method="linear"):
+    if method != "step" or len(np.atleast_1d(times)) < 2:
+        return ref.interpolate_keys(times, values, t, method)
+    p = np.asarray(values, dtype=float)
+    k, s = ref.key_segments(times, t)
+    s = s.reshape(s.shape + (1,) * (p.ndim - 1))
+    return np.where(s >= 0.5, p[k + 1], p[k])
+
+
+INTERPOLATE_KEYS = Exercise(
+    name="interpolate_keys",
+    points=3,
+    oracle=ref.interpolate_keys,
+    cases=_keys_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("Hermite tangents not scaled by the interval length", "Catmull-Rom tangents are per unit "
+                      "time; a segment of length h = t_(k+1) - t_k needs m = h·v in the Hermite formula.",
+                      _keys_unscaled_tangents),
+        Misconception("no clamping outside the key range", "Before the first key hold the first value, after "
+                      "the last key hold the last one; do not extrapolate the end segments.", _keys_no_clamp),
+        Misconception("local parameter not normalized", "Use s = (t - t_k)/(t_(k+1) - t_k), which runs from 0 "
+                      "to 1 over every segment, not t - t_k.", _keys_unnormalized_parameter),
+        Misconception("keys assumed evenly spaced", "Each channel has its own key times; find the segment with "
+                      "the actual times, not with evenly spaced ones.", _keys_even_spacing),
+        Misconception("step jumps halfway (nearest key)", "A step channel holds key k until key k + 1 is reached; "
+                      "it does not switch at the midpoint.", _keys_nearest_step),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- slerp_keys
+
+
+def _tumble_keys():
+    """Keys of a tumbling body, with the second and fourth stored with a negative scalar part."""
+    q = np.array([ref.IDENTITY, _aa([1, 0, 0], 2.0), _aa([1, 1, 0], 2.6), _aa([0, 1, 1], 1.0), _aa([0, 0, 1], 3.0)])
+    q = ref.align_hemispheres(q)
+    q[[1, 3]] *= -1.0
+    return q
+
+
+def _slerp_keys_cases(rng):
+    times = np.array([0.0, 0.5, 2.0, 2.5, 4.0])
+    t = np.linspace(-0.5, 4.5, 21)
+    yield Case("tumbling body, sign-flipped keys, uneven times", (times, _tumble_keys(), t))
+    yield Case("quarter turns about z, keys 1 s apart", (np.arange(4.0),
+                                                         np.array([_aa([0, 0, 1], a) for a in (0, 1.57, 3.14, 4.71)]),
+                                                         np.linspace(0, 3, 13)))
+    yield Case("identity keys", (np.array([0.0, 1.0]), np.array([ref.IDENTITY, ref.IDENTITY]), np.linspace(0, 1, 5)))
+    near_half_turn = np.array([ref.IDENTITY, _aa([0, 1, 0], np.pi - 1e-3)])
+    yield Case("near-180° step between keys", (np.array([0.0, 2.0]), near_half_turn, np.linspace(0, 2, 9)))
+    yield Case("one key", (np.array([3.0]), _aa([1, 2, 3], 0.7)[None], np.array([0.0, 3.0, 5.0])))
+    yield Case("scalar t at a key", (times, _tumble_keys(), 2.0))
+    for k in range(3):
+        n = int(rng.integers(3, 6))
+        times = _uneven_times(rng, n)
+        yield Case(f"random {k + 1}", (times, _unit(rng, n), rng.uniform(times[0] - 0.5, times[-1] + 0.5, size=10)))
+
+
+def _raw_slerp(q0, q1, s):
+    dot = np.clip(np.sum(q0 * q1, axis=-1), -1.0, 1.0)
+    omega = np.arccos(dot)[..., None]
+    s = s[..., None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = (np.sin((1 - s) * omega) * q0 + np.sin(s * omega) * q1) / np.sin(omega)
+    return np.where(np.abs(np.sin(omega)) < 1e-12, q0, out)
+
+
+def _slerp_keys_long_way(times, quats, t):
+    q = np.asarray(quats, dtype=float)
+    if q.shape[0] < 2:
+        return ref.slerp_keys(times, quats, t)
+    k, s = ref.key_segments(times, t)
+    return _raw_slerp(q[k], q[k + 1], s)
+
+
+def _slerp_keys_no_clamp(times, quats, t):
+    times, q = np.asarray(times, dtype=float), ref.align_hemispheres(quats)
+    if times.size < 2:
+        return ref.slerp_keys(times, quats, t)
+    t = np.asarray(t, dtype=float)
+    k = np.clip(np.searchsorted(times, t, side="right") - 1, 0, times.size - 2)
+    s = (t - times[k]) / (times[k + 1] - times[k])
+    rel = ref.quat_log(ref.quat_mul(ref.quat_inv(q[k]), q[k + 1]))
+    return ref.quat_mul(q[k], ref.quat_exp(s[..., None] * rel))
+
+
+def _slerp_keys_even_spacing(times, quats, t):
+    times = np.asarray(times, dtype=float)
+    return ref.slerp_keys(np.linspace(times[0], times[-1], times.size), quats, t)
+
+
+def _slerp_keys_nlerp(times, quats, t):
+    q = ref.align_hemispheres(quats)
+    if q.shape[0] < 2:
+        return ref.slerp_keys(times, quats, t)
+    k, s = ref.key_segments(times, t)
+    return ref.nlerp(q[k], q[k + 1], s)
+
+
+SLERP_KEYS = Exercise(
+    name="slerp_keys",
+    points=2,
+    oracle=ref.slerp_keys,
+    cases=_slerp_keys_cases,
+    compare=same_quaternion_rotation(atol=1e-8),
+    misconceptions=(
+        Misconception("long-way slerp between keys (no hemisphere check)", "When q_k · q_(k+1) < 0 use -q_(k+1) "
+                      "(the same rotation) so that the segment takes the short way.", _slerp_keys_long_way),
+        Misconception("no clamping outside the key range", "Before the first key hold the first orientation, "
+                      "after the last key the last one.", _slerp_keys_no_clamp),
+        Misconception("keys assumed evenly spaced", "Find the segment from the actual key times, then "
+                      "s = (t - t_k)/(t_(k+1) - t_k).", _slerp_keys_even_spacing),
+        Misconception("nlerp instead of slerp", "Normalized lerp follows the same arc but not at constant speed; "
+                      "use slerp within each segment.", _slerp_keys_nlerp),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- squad
+
+
+def _squad_cases(rng):
+    times = np.arange(4.0)
+    keys = ref.align_hemispheres(np.array([ref.IDENTITY, _aa([1, 0, 0], 1.2), _aa([1, 1, 0], 2.0),
+                                           _aa([0, 1, 1], 1.5)]))
+    a, b = ref.squad_intermediates(times, keys)
+    h = np.linspace(0, 1, 9)
+    yield Case("middle segment of a tumble", (keys[1], keys[2], a[1], b[2], h))
+    yield Case("h = 0 and h = 1", (keys[0], keys[1], a[0], b[1], np.array([0.0, 1.0])))
+    yield Case("control points on the arc (= slerp)", (keys[1], keys[2], ref.slerp(keys[1], keys[2], 1 / 3),
+                                                        ref.slerp(keys[1], keys[2], 2 / 3), h))
+    yield Case("identity everywhere", (ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, 0.3))
+    for k in range(3):
+        q = ref.align_hemispheres(np.array([ref.slerp(ref.IDENTITY, p, 0.5) for p in _unit(rng, 4)]))
+        a, b = ref.squad_intermediates(np.arange(4.0), q)
+        yield Case(f"random {k + 1}", (q[1], q[2], a[1], b[2], rng.uniform(0, 1, size=6)))
+
+
+def _squad_weight_h(q0, q1, s0, s1, h):
+    return ref.slerp(ref.slerp(q0, q1, h), ref.slerp(s0, s1, h), h)
+
+
+def _squad_weight_no_2(q0, q1, s0, s1, h):
+    h = np.asarray(h, dtype=float)
+    return ref.slerp(ref.slerp(q0, q1, h), ref.slerp(s0, s1, h), h * (1 - h))
+
+
+def _squad_swapped(q0, q1, s0, s1, h):
+    return ref.squad(q0, q1, s1, s0, h)
+
+
+SQUAD = Exercise(
+    name="squad",
+    points=1,
+    oracle=ref.squad,
+    cases=_squad_cases,
+    compare=same_quaternion_rotation(atol=1e-8),
+    misconceptions=(
+        Misconception("outer weight h instead of 2h(1 - h)", "The outer slerp's weight 2h(1 - h) is 0 at both "
+                      "ends, so the curve starts at q0 and ends at q1.", _squad_weight_h),
+        Misconception("outer weight h(1 - h)", "The outer weight is 2h(1 - h); without the 2 the tangents at the "
+                      "keys are wrong and the spline is not C1.", _squad_weight_no_2),
+        Misconception("intermediates swapped", "s0 belongs to q0 and s1 to q1: the inner slerp is "
+                      "slerp(s0, s1, h).", _squad_swapped),
+    ),
+)
+
+
+EXERCISES = [HERMITE, BEZIER, INTERPOLATE_KEYS, SLERP_KEYS, SQUAD]
