@@ -1,0 +1,312 @@
+"""Suite of notebook 05 (joint constraints: cone and twist limits).
+
+Cases: identity, pure twists and pure swings, w = 0 (half turns), a bone
+turned backwards (swing 180°), tiny angles, twists near ±180°, negative w
+(``-q`` for ``q``), non-unit quaternions and bone axes other than x, then
+seeded random ``swing ⊗ twist`` rotations. Angles are compared element-wise
+(with +π and -π the same half turn); clamped rotations up to sign.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import artanim_ref as ref
+from autograder.compare import same_quaternion_rotation
+from autograder.exercise import Case, Comparison, Exercise, Misconception
+
+ASSIGNMENT = "05_joint_constraints"
+
+X, Y, Z = np.eye(3)
+E = ref.IDENTITY.copy()
+
+
+def _aa(axis, angle) -> np.ndarray:
+    return ref.axis_angle_to_quat(np.asarray(axis, dtype=float), angle)
+
+
+def _swing_twist_quat(swing_axis, swing, twist_axis, twist) -> np.ndarray:
+    return ref.quat_mul(_aa(swing_axis, swing), _aa(twist_axis, twist))
+
+
+def _random_joint(rng, swing_max=np.pi - 0.1):
+    """(q, axis): a random bone axis and q = swing ⊗ twist about it."""
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    perp = np.cross(axis, rng.normal(size=3))
+    q = _swing_twist_quat(perp, rng.uniform(0, swing_max), axis, rng.uniform(-3.0, 3.0))
+    return q * rng.choice([-1.0, 1.0]) * rng.uniform(0.5, 2.0), axis
+
+
+def same_angle(atol: float = 1e-9):
+    """Angles compared element-wise; +π and -π count as the same half turn."""
+
+    def compare(expected, received, case: Case) -> Comparison:
+        try:
+            r = np.asarray(received, dtype=float)
+        except (TypeError, ValueError):
+            return Comparison(False, f"expected a number, got {type(received).__name__}")
+        e = np.asarray(expected, dtype=float)
+        if r.shape != e.shape:
+            return Comparison(False, f"expected shape {e.shape}, got shape {r.shape}")
+        if not np.all(np.isfinite(r)):
+            return Comparison(False, "the answer contains NaN or inf")
+        err = np.abs(r - e)
+        half_turn = np.abs(np.abs(e) - np.pi) < 1e-9
+        err = np.where(half_turn, np.minimum(err, np.abs(r + e)), err)
+        ok = bool(np.all(err <= atol))
+        return Comparison(ok, "" if ok else f"differs by {err.max():.3g} rad")
+
+    return compare
+
+
+# --------------------------------------------------------------------------- wrong variants shared by exercises
+
+
+def _twist_no_wrap(q, axis):
+    """2 atan2(v·a, w) on q as given: outside (-π, π] when w < 0."""
+    q = ref.quat_normalize(q)
+    a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    return 2.0 * np.arctan2(q[1:] @ a, q[0])
+
+
+def _twist_about_x(q, axis):
+    return ref.twist_angle(q, X)
+
+
+DEGREES_HINT = "Angles are in radians everywhere in artanim_ref (np.radians / np.degrees only for display)."
+AXIS_HINT = "Use the component of v along the given axis, v·a, not always q_x: the bone is not always along x."
+SIGN_HINT = ("q and -q are the same rotation: with w < 0, 2·atan2(v·a, w) lands outside (-π, π]; "
+             "flip q to w >= 0 first (or wrap the angle).")
+
+
+# --------------------------------------------------------------------------- twist_angle
+
+
+def _angle_cases(rng):
+    yield Case("swing 40° about z, then twist 60° about x", (_swing_twist_quat(Z, 0.7, X, np.pi / 3), X))
+    yield Case("identity", (E, X))
+    yield Case("pure twist -100° about x", (_aa(X, -100 * np.pi / 180), X))
+    yield Case("pure swing 90° about y", (_aa(Y, np.pi / 2), X))
+    yield Case("twist 180° about x (w = 0)", (np.array([0.0, 1.0, 0.0, 0.0]), X))
+    yield Case("twist 179° about x", (_aa(X, np.radians(179)), X))
+    yield Case("tiny twist 1e-7 with a swing", (_swing_twist_quat(Y, 0.5, X, 1e-7), X))
+    yield Case("-q (w < 0): twist 50°, swing 30°", (-_swing_twist_quat(Z, np.pi / 6, X, np.radians(50)), X))
+    yield Case("bone along y: swing 45° about x, twist -70° about y",
+               (_swing_twist_quat(X, np.pi / 4, Y, np.radians(-70)), Y))
+    yield Case("bone along z, non-unit q", (3.0 * _swing_twist_quat([1, 1, 0], 1.0, Z, 2.0), Z))
+    yield Case("oblique axis (1, 1, 1), not normalized",
+               (_swing_twist_quat([1, -1, 0], 0.8, [1, 1, 1], -1.2), np.array([2.0, 2.0, 2.0])))
+    for k in range(6):
+        q, axis = _random_joint(rng)
+        yield Case(f"random {k + 1}", (q, axis))
+
+
+def _twist_degrees(q, axis):
+    return np.degrees(ref.twist_angle(q, axis))
+
+
+def _twist_half(q, axis):
+    return 0.5 * ref.twist_angle(q, axis)
+
+
+def _twist_total_angle(q, axis):
+    return ref.quat_to_axis_angle(q)[1]
+
+
+TWIST_ANGLE = Exercise(
+    name="twist_angle",
+    points=2,
+    oracle=ref.twist_angle,
+    cases=_angle_cases,
+    compare=same_angle(atol=1e-9),
+    misconceptions=(
+        Misconception("twist about x instead of the given axis", AXIS_HINT, _twist_about_x),
+        Misconception("sign of q (no wrap for w < 0)", SIGN_HINT, _twist_no_wrap),
+        Misconception("degrees", DEGREES_HINT, _twist_degrees),
+        Misconception("half angle", "tan(θ/2) = (v·a)/w gives θ/2: double it.", _twist_half),
+        Misconception("total rotation angle", "The twist is only the part of q about the axis "
+                      "(tan(θ/2) = v·a / w), not the whole rotation angle of q.", _twist_total_angle),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- swing_angle
+
+
+def _swing_fixed_x(q, axis):
+    """The slide's cone formula read literally: (1 - cos θ)/2 = q_y² + q_z², whatever the axis."""
+    q = ref.quat_normalize(q)
+    return np.arccos(np.clip(1.0 - 2.0 * (q[2] ** 2 + q[3] ** 2), -1.0, 1.0))
+
+
+def _swing_degrees(q, axis):
+    return np.degrees(ref.swing_angle(q, axis))
+
+
+def _swing_total_angle(q, axis):
+    return ref.quat_to_axis_angle(q)[1]
+
+
+def _swing_half(q, axis):
+    return 0.5 * ref.swing_angle(q, axis)
+
+
+SWING_ANGLE = Exercise(
+    name="swing_angle",
+    points=2,
+    oracle=ref.swing_angle,
+    cases=_angle_cases,
+    compare=same_angle(atol=1e-8),
+    misconceptions=(
+        Misconception("q_y² + q_z² for every axis", "The slide's formula is for a bone along x; for the axis a "
+                      "use |v|² - (v·a)², the part of v perpendicular to a.", _swing_fixed_x),
+        Misconception("total rotation angle", "The swing angle leaves out the twist: it is the angle between "
+                      "the bone a and the rotated bone R a.", _swing_total_angle),
+        Misconception("degrees", DEGREES_HINT, _swing_degrees),
+        Misconception("half angle", "q holds half angles: sin²(θ/2) = |v⊥|², so θ is twice the angle you got.",
+                      _swing_half),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- clamp_cone
+
+
+def _cone_cases(rng):
+    yield Case("swing 80° about z, twist 30°, cone 45°", (_swing_twist_quat(Z, np.radians(80), X, np.pi / 6), X,
+                                                           np.pi / 4))
+    yield Case("identity", (E, X, np.pi / 4))
+    yield Case("inside the cone (unchanged)", (_swing_twist_quat(Y, 0.3, X, 1.0), X, 0.5))
+    yield Case("pure twist 120° (no swing)", (_aa(X, np.radians(120)), X, 0.2))
+    yield Case("bone turned backwards (swing 180° about y)", (np.array([0.0, 0.0, 1.0, 0.0]), X, np.pi / 3))
+    yield Case("cone of 0° (only twists allowed)", (_swing_twist_quat([0, 1, 1], 1.0, X, -0.7), X, 0.0))
+    yield Case("-q (w < 0), twist 150°", (-_swing_twist_quat(Z, 2.0, X, np.radians(150)), X, 1.0))
+    yield Case("bone along y", (_swing_twist_quat([1, 0, 1], 1.4, Y, 0.9), Y, 0.6))
+    yield Case("non-unit q, oblique axis", (2.5 * _swing_twist_quat([1, -1, 0], 2.2, [1, 1, 1], 0.4),
+                                            np.array([1.0, 1.0, 1.0]), 1.0))
+    yield Case("just outside: swing 0.5 + 1e-6, cone 0.5", (_swing_twist_quat(Z, 0.5 + 1e-6, X, 0.3), X, 0.5))
+    for k in range(6):
+        q, axis = _random_joint(rng)
+        yield Case(f"random {k + 1}", (q, axis, float(rng.uniform(0.1, 2.0))))
+
+
+def _cone_scaled_components(q, axis, max_swing):
+    """Shrink the swing's vector part so that |v| = sin(max/2), keep w, renormalize."""
+    swing, twist = ref.swing_twist(q, axis)
+    if ref.swing_angle(q, axis) <= max_swing:
+        return ref.quat_normalize(q)
+    s = swing.copy()
+    s[1:] *= np.sin(max_swing / 2) / np.linalg.norm(s[1:])
+    return ref.quat_mul(ref.quat_normalize(s), twist)
+
+
+def _cone_degrees(q, axis, max_swing):
+    return ref.clamp_cone(q, axis, np.radians(max_swing))
+
+
+def _cone_drops_twist(q, axis, max_swing):
+    return ref.swing_twist(ref.clamp_cone(q, axis, max_swing), axis)[0]
+
+
+def _cone_about_x(q, axis, max_swing):
+    return ref.clamp_cone(q, X, max_swing)
+
+
+CLAMP_CONE = Exercise(
+    name="clamp_cone",
+    points=3,
+    oracle=ref.clamp_cone,
+    cases=_cone_cases,
+    compare=same_quaternion_rotation(atol=1e-8),
+    misconceptions=(
+        Misconception("scaled components", "Scaling the quaternion's components does not set its angle: "
+                      "rebuild the swing from its axis and the limited angle.", _cone_scaled_components),
+        Misconception("degrees", "max_swing is in radians.", _cone_degrees),
+        Misconception("twist dropped", "Keep the twist: return swing' ⊗ twist, not the limited swing alone.",
+                      _cone_drops_twist),
+        Misconception("cone about x instead of the given axis", "Decompose about the given bone axis.",
+                      _cone_about_x),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- clamp_twist
+
+
+def _twist_cases(rng):
+    yield Case("swing 40° about z, twist 90°, range ±30°",
+               (_swing_twist_quat(Z, np.radians(40), X, np.pi / 2), X, -np.pi / 6, np.pi / 6))
+    yield Case("identity", (E, X, -0.5, 0.5))
+    yield Case("inside the range (unchanged)", (_swing_twist_quat(Y, 0.8, X, 0.2), X, -0.5, 0.5))
+    yield Case("below the range", (_swing_twist_quat(Y, 0.8, X, -1.4), X, -0.5, 0.5))
+    yield Case("twist 180° (w = 0), range [-90°, 45°]", (np.array([0.0, 1.0, 0.0, 0.0]), X, -np.pi / 2, np.pi / 4))
+    yield Case("-q (w < 0): twist 50°, range [0°, 60°]",
+               (-_swing_twist_quat(Z, 2.0, X, np.radians(50)), X, 0.0, np.pi / 3))
+    yield Case("-q (w < 0): twist 170°, range ±90°",
+               (-_swing_twist_quat(Y, 0.6, X, np.radians(170)), X, -np.pi / 2, np.pi / 2))
+    yield Case("no twist allowed (range [0, 0])", (_swing_twist_quat([0, 1, 1], 1.1, X, 0.9), X, 0.0, 0.0))
+    yield Case("bone along z, non-unit q", (2.0 * _swing_twist_quat([1, 1, 0], 1.0, Z, 2.0), Z, -1.0, 1.0))
+    yield Case("oblique axis, not normalized",
+               (_swing_twist_quat([1, -1, 0], 0.8, [1, 1, 1], -1.5), np.array([3.0, 3.0, 3.0]), -1.0, 0.0))
+    for k in range(6):
+        q, axis = _random_joint(rng)
+        lo = float(rng.uniform(-2.5, 0.0))
+        yield Case(f"random {k + 1}", (q, axis, lo, float(lo + rng.uniform(0.0, 2.5))))
+
+
+def _twist_order_swapped(q, axis, lo, hi):
+    """q read as twist ⊗ swing: the swing is taken as t* q and put back after the new twist."""
+    q = ref.quat_normalize(q)
+    _, twist = ref.swing_twist(q, axis)
+    swing_right = ref.quat_mul(ref.quat_conj(twist), q)
+    limited = ref.axis_angle_to_quat(axis, np.clip(ref.twist_angle(q, axis), lo, hi))
+    return ref.quat_mul(limited, swing_right)
+
+
+def _twist_clip_unwrapped(q, axis, lo, hi):
+    q = ref.quat_normalize(q)
+    swing, _ = ref.swing_twist(q, axis)
+    return ref.quat_mul(swing, ref.axis_angle_to_quat(axis, np.clip(_twist_no_wrap(q, axis), lo, hi)))
+
+
+def _twist_scaled_components(q, axis, lo, hi):
+    """Set the twist's axis component to sin(limit/2), keep its w, renormalize."""
+    q = ref.quat_normalize(q)
+    theta = ref.twist_angle(q, axis)
+    if lo <= theta <= hi:
+        return q
+    swing, twist = ref.swing_twist(q, axis)
+    a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    limit = hi if theta > hi else lo
+    t = np.concatenate([[abs(twist[0])], np.sin(limit / 2) * a])
+    return ref.quat_mul(swing, ref.quat_normalize(t))
+
+
+def _twist_clamp_degrees(q, axis, lo, hi):
+    return ref.clamp_twist(q, axis, np.radians(lo), np.radians(hi))
+
+
+def _twist_clamp_about_x(q, axis, lo, hi):
+    return ref.clamp_twist(q, X, lo, hi)
+
+
+CLAMP_TWIST = Exercise(
+    name="clamp_twist",
+    points=3,
+    oracle=ref.clamp_twist,
+    cases=_twist_cases,
+    compare=same_quaternion_rotation(atol=1e-8),
+    misconceptions=(
+        Misconception("twist ⊗ swing order", "The convention is q = swing ⊗ twist: the swing is q ⊗ twist*, "
+                      "and the result is swing ⊗ twist'.", _twist_order_swapped),
+        Misconception("sign of q (no wrap for w < 0)", SIGN_HINT, _twist_clip_unwrapped),
+        Misconception("scaled components", "Setting the twist's component to sin(limit/2) does not give the "
+                      "limit angle: rebuild the twist from the clipped angle.", _twist_scaled_components),
+        Misconception("degrees", "lo and hi are in radians.", _twist_clamp_degrees),
+        Misconception("twist about x instead of the given axis", AXIS_HINT, _twist_clamp_about_x),
+    ),
+)
+
+
+EXERCISES = [TWIST_ANGLE, SWING_ANGLE, CLAMP_CONE, CLAMP_TWIST]
