@@ -1,0 +1,369 @@
+"""Figures and widgets for procedural animation: the clock and the walking bug.
+
+Everything is 2D: the clock face is the x-y plane seen from +z, and the bug
+is seen from above (x forward, y to the left). Each widget draws its figure
+once; a slider move only updates the artists in place (``set_data``).
+
+The functions that compute the motion can be swapped, so the notebook can
+drive the figures with the student's own ``clock_hand_tips`` or
+``bug_leg_angles`` (wrapped by ``student_or_reference``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import artanim_ref as ref
+from artanim_ref.procedural import BUG_LEG_NAMES, BUG_TRIPODS
+from artanim_ref.viz.orientation import _canvas_widget, _figure
+
+HAND_STYLES = (
+    {"color": "tab:red", "linewidth": 1.2, "label": "second"},
+    {"color": "0.15", "linewidth": 3.0, "label": "minute"},
+    {"color": "tab:blue", "linewidth": 4.5, "label": "hour"},
+)
+"""Line styles of the second, minute and hour hands."""
+
+TRIPOD_COLORS = ("tab:orange", "tab:purple")
+"""Colour of each tripod's legs in the bug figures."""
+
+SHORT_LEG_NAMES = ("L1", "L2", "L3", "R1", "R2", "R3")
+"""Leg labels for small figures: left/right, 1 = front to 3 = rear."""
+
+
+def time_label(seconds: float) -> str:
+    """``h:mm:ss`` on a 12-hour dial (12 for 0) for ``seconds`` since 12:00:00."""
+    s = int(np.floor(seconds)) % 43200
+    h, rest = divmod(s, 3600)
+    return f"{h or 12}:{rest // 60:02d}:{rest % 60:02d}"
+
+
+# --------------------------------------------------------------------------- the clock
+
+
+class ClockView:
+    """A clock face on a 2D axes whose hands follow ``tips_fn(seconds, lengths)``.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    tips_fn : callable, optional
+        ``tips_fn(seconds, lengths) -> (3, 2)``; default :func:`artanim_ref.clock_hand_tips`.
+    lengths : array_like, shape (3,)
+        Second, minute and hour hand lengths.
+    numerals : bool
+        Write 12, 3, 6 and 9 on the dial.
+    """
+
+    def __init__(self, ax, tips_fn: Callable | None = None, lengths=ref.CLOCK_HAND_LENGTHS, numerals: bool = True):
+        self.ax = ax
+        self.tips_fn = tips_fn or ref.clock_hand_tips
+        self.lengths = np.asarray(lengths, dtype=float)
+        a = np.linspace(0, 2 * np.pi, 121)
+        ax.plot(np.cos(a), np.sin(a), color="0.3", linewidth=1.5)
+        k = np.arange(12) * np.pi / 6
+        ticks = np.full((12, 3, 2), np.nan)
+        ticks[:, 0] = 0.88 * np.stack([np.sin(k), np.cos(k)], -1)
+        ticks[:, 1] = 1.0 * np.stack([np.sin(k), np.cos(k)], -1)
+        ax.plot(*ticks.reshape(-1, 2).T, color="0.3", linewidth=1.5)
+        if numerals:
+            for n, (x, y) in zip((12, 3, 6, 9), ((0, 0.74), (0.74, 0), (0, -0.74), (-0.74, 0)), strict=True):
+                ax.text(x, y, str(n), ha="center", va="center", fontsize=9, color="0.3")
+        self.hands = [ax.plot([0, 0], [0, 0], solid_capstyle="round", **style)[0] for style in HAND_STYLES]
+        ax.plot([0], [0], "o", color="0.15", markersize=4)
+        ax.set_xlim(-1.1, 1.1)
+        ax.set_ylim(-1.1, 1.1)
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+        for spine in ax.spines.values():
+            spine.set_visible(False)
+
+    def update(self, seconds: float) -> np.ndarray:
+        """Move the hands to time ``seconds``; returns their tips ``(3, 2)``."""
+        tips = np.asarray(self.tips_fn(float(seconds), self.lengths), dtype=float).reshape(3, 2)
+        for line, tip in zip(self.hands, tips, strict=True):
+            line.set_data([0.0, tip[0]], [0.0, tip[1]])
+        return tips
+
+
+def plot_clocks(times, tips_fn: Callable | None = None, titles=None, figsize=None):
+    """One small clock per time (seconds since 12:00:00); returns the figure."""
+    times = np.atleast_1d(np.asarray(times, dtype=float))
+    n = times.size
+    fig, axes = plt.subplots(1, n, figsize=figsize or (2.2 * n, 2.5))
+    for k, (ax, s) in enumerate(zip(np.atleast_1d(axes), times, strict=True)):
+        ClockView(ax, tips_fn).update(s)
+        ax.set_title(titles[k] if titles is not None else time_label(s), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_slide_clock_check(seconds: float, figsize=(6.4, 3.2)):
+    """The slide's angles taken literally next to the corrected ones, at one time.
+
+    Left: :math:`\\theta = +2\\pi s/60, \\dots` applied as ``rot_z`` to hands that
+    start along :math:`+x` (the default of ``rot_z``), which turns them
+    counterclockwise from 3 o'clock. Right: :func:`artanim_ref.clock_hand_tips`.
+    """
+    lengths = ref.CLOCK_HAND_LENGTHS
+
+    def literal(s, lengths):
+        theta = -ref.clock_angles(s)          # the slide's 2πs/60, 2πm/60, 2πh/12: no minus sign
+        return lengths[:, None] * ref.rot_z(theta)[:, :2, 0]   # and measured from +x
+
+    fig, (a0, a1) = plt.subplots(1, 2, figsize=figsize)
+    ClockView(a0, literal, lengths).update(seconds)
+    ClockView(a1, None, lengths).update(seconds)
+    a0.set_title("slide, taken literally\n(+θ about z, from +x)", fontsize=9)
+    a1.set_title("corrected: −θ about z, from +y\n(clock_hand_tips)", fontsize=9)
+    fig.suptitle(f"the time is {time_label(seconds)}", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+class ClockWidget:
+    """A time slider (seconds since 12:00:00) driving a clock face.
+
+    Parameters
+    ----------
+    tips_fn : callable, optional
+        ``tips_fn(seconds, lengths)``; the notebook passes ``student_or_reference(clock_hand_tips)``.
+    seconds : float
+        Initial time.
+    step : float
+        Slider step in seconds.
+    figsize : tuple
+
+    Attributes
+    ----------
+    fig, view (ClockView), slider, widget
+    """
+
+    def __init__(self, tips_fn: Callable | None = None, seconds: float = 3 * 3600 + 25 * 60 + 40,
+                 step: float = 5.0, figsize=(3.2, 3.4)):
+        import ipywidgets as widgets
+
+        self.fig = _figure(figsize)
+        ax = self.fig.add_axes((0.02, 0.02, 0.96, 0.88))
+        self.view = ClockView(ax, tips_fn)
+        self.title = ax.set_title("", fontsize=11)
+        self.slider = widgets.FloatSlider(value=seconds, min=0, max=12 * 3600, step=step, description="s (seconds)",
+                                          readout_format=".0f", continuous_update=True,
+                                          style={"description_width": "initial"},
+                                          layout=widgets.Layout(width="520px"))
+        self.slider.observe(self._on_change, names="value")
+        self._widget = None
+        self.update()
+
+    def _on_change(self, change) -> None:
+        self.update()
+
+    def update(self) -> None:
+        s = self.slider.value
+        self.view.update(s)
+        self.title.set_text(f"{time_label(s)}   (s = {s:.0f})")
+        self.fig.canvas.draw_idle()
+
+    @property
+    def widget(self):
+        if self._widget is None:
+            import ipywidgets as widgets
+
+            self._widget = widgets.VBox([self.slider, _canvas_widget(self.fig)])
+        return self._widget
+
+    def _ipython_display_(self):
+        from IPython.display import display
+
+        display(self.widget)
+
+
+def clock_widget(tips_fn: Callable | None = None, **kwargs) -> ClockWidget:
+    """Build the clock widget; see :class:`ClockWidget`."""
+    return ClockWidget(tips_fn, **kwargs)
+
+
+# --------------------------------------------------------------------------- the bug
+
+
+def _body_outline(n: int = 40) -> np.ndarray:
+    """An ellipse around the hips in the body frame (x forward), shape (n, 2)."""
+    a = np.linspace(0, 2 * np.pi, n)
+    return np.stack([0.62 * np.cos(a), 0.22 * np.sin(a)], -1)
+
+
+def bug_stride(**gait) -> float:
+    """How far the stance feet sweep back relative to the body in one half cycle (the middle legs).
+
+    Moving the body forward by twice this per cycle keeps the planted feet
+    roughly still on the ground.
+    """
+    _, legs = ref.bug_pose(np.array([0.0, np.pi - 1e-9]), **gait)
+    return float(legs[0, 4, 2, 0] - legs[1, 4, 2, 0])
+
+
+class BugView:
+    """The bug seen from above: body, six two-segment legs, feet on the ground filled.
+
+    Legs are coloured by tripod; a foot in stance is a filled dot, a foot in the air a ring.
+    """
+
+    def __init__(self, ax, legend: bool = True):
+        self.ax = ax
+        self._outline = _body_outline()
+        (self.body,) = ax.plot([], [], color="0.25", linewidth=2)
+        self.legs = []
+        for t, tripod in enumerate(BUG_TRIPODS):
+            (line,) = ax.plot([], [], color=TRIPOD_COLORS[t], linewidth=2.2,
+                              label=f"tripod {', '.join(BUG_LEG_NAMES[i] for i in tripod)}")
+            self.legs.append((list(tripod), line))
+        (self.planted,) = ax.plot([], [], "o", color="k", markersize=7, label="foot on the ground")
+        (self.lifted,) = ax.plot([], [], "o", markerfacecolor="white", markeredgecolor="k", markersize=7,
+                                 label="foot in the air")
+        (self.head,) = ax.plot([], [], ">", color="0.25", markersize=8)
+        ax.set_aspect("equal")
+        if legend:
+            ax.legend(loc="upper left", fontsize=7, ncol=2, framealpha=0.9)
+
+    def update(self, body, legs, stance) -> None:
+        """Draw one pose: ``body`` (3,), ``legs`` (6, 3, 3) from ``bug_pose``, ``stance`` (6,) bool."""
+        body, legs, stance = np.asarray(body), np.asarray(legs), np.asarray(stance, dtype=bool)
+        ring = self._outline + body[:2]
+        self.body.set_data(ring[:, 0], ring[:, 1])
+        self.head.set_data([body[0] + 0.66], [body[1]])
+        for idx, line in self.legs:
+            pts = np.full((len(idx), 4, 2), np.nan)
+            pts[:, :3] = legs[idx, :, :2]
+            line.set_data(*pts.reshape(-1, 2).T)
+        feet = legs[:, 2, :2]
+        self.planted.set_data(*feet[stance].T)
+        self.lifted.set_data(*feet[~stance].T)
+
+
+def plot_gait_diagram(stance_fn: Callable | None = None, ax=None, n: int = 360, cycles: float = 1.0,
+                      short_names: bool = False):
+    """Which legs are on the ground over the walk phase: one bar per leg, dark = stance.
+
+    Parameters
+    ----------
+    stance_fn : callable, optional
+        ``stance_fn(phase) -> (..., 6) bool``; default :func:`artanim_ref.bug_stance`.
+    ax : matplotlib Axes, optional
+    n : int
+        Samples per cycle.
+    cycles : float
+        How many cycles to show.
+    short_names : bool
+        Label the legs L1-L3, R1-R3 (front to rear) instead of by their full names.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    stance_fn = stance_fn or ref.bug_stance
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 2.4))
+    phase = np.linspace(0, 2 * np.pi * cycles, int(n * cycles) + 1)
+    on = np.asarray(stance_fn(phase), dtype=bool)
+    color = {i: TRIPOD_COLORS[t] for t, tripod in enumerate(BUG_TRIPODS) for i in tripod}
+    deg = np.degrees(phase)
+    for i in range(6):
+        edges = np.flatnonzero(np.diff(np.concatenate([[False], on[:, i], [False]]).astype(int)))
+        runs = [(deg[a], deg[min(b, deg.size - 1)] - deg[a]) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+        ax.broken_barh(runs, (5 - i - 0.35, 0.7), color=color[i], linewidth=0)
+    ax.set_yticks(range(6))
+    names = SHORT_LEG_NAMES if short_names else BUG_LEG_NAMES
+    ax.set_yticklabels([names[i] for i in range(5, -1, -1)], fontsize=8)
+    ax.set_xticks(np.arange(0, deg[-1] + 1, 90 if cycles <= 1 else 180))
+    ax.set_xlim(0, deg[-1])
+    ax.set_ylim(-0.6, 5.6)
+    ax.set_xlabel("walk phase φ (degrees)")
+    ax.set_title("gait diagram: bars = foot on the ground", fontsize=10)
+    return ax
+
+
+class BugWidget:
+    """A walk-phase slider (degrees) driving the bug (top view) and a cursor on its gait diagram.
+
+    Parameters
+    ----------
+    angles_fn : callable, optional
+        ``angles_fn(phase) -> (6, 2)``; default :func:`artanim_ref.bug_leg_angles`. The
+        notebook passes ``student_or_reference(bug_leg_angles)``.
+    walk : bool
+        Move the body forward with the phase (so the planted feet stay nearly still);
+        otherwise the body stays at the origin (a treadmill).
+    cycles : int
+        Slider range in walk cycles.
+    figsize : tuple
+
+    Attributes
+    ----------
+    fig, view (BugView), cursor (gait diagram line), slider, widget
+    """
+
+    def __init__(self, angles_fn: Callable | None = None, walk: bool = True, cycles: int = 2,
+                 figsize=(7.0, 4.6)):
+        import ipywidgets as widgets
+
+        self.angles_fn = angles_fn or ref.bug_leg_angles
+        self.speed = 2 * bug_stride() / (2 * np.pi) if walk else 0.0   # body travel per radian of phase
+        self.fig = _figure(figsize)
+        ax = self.fig.add_axes((0.02, 0.36, 0.96, 0.58))
+        self.view = BugView(ax, legend=False)   # text is the slow part of a redraw
+        reach = 1.6
+        ax.set_xlim(-reach, reach + self.speed * 2 * np.pi * cycles)
+        ax.set_ylim(-1.45, 1.7)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        self.title = ax.set_title("", fontsize=10)
+        axg = self.fig.add_axes((0.08, 0.1, 0.88, 0.2))
+        plot_gait_diagram(ax=axg, cycles=cycles, short_names=True)
+        axg.set_title("")
+        axg.xaxis.label.set_fontsize(8)
+        axg.tick_params(labelsize=7)
+        (self.cursor,) = axg.plot([0, 0], [-0.6, 5.6], color="k", linewidth=1.5)
+        self.slider = widgets.FloatSlider(value=0.0, min=0, max=360 * cycles, step=5, description="walk phase φ°",
+                                          readout_format=".0f", continuous_update=True,
+                                          style={"description_width": "initial"},
+                                          layout=widgets.Layout(width="520px"))
+        self.slider.observe(self._on_change, names="value")
+        self._widget = None
+        self.update()
+
+    def _on_change(self, change) -> None:
+        self.update()
+
+    def update(self) -> None:
+        deg = self.slider.value
+        phase = np.radians(deg)
+        angles = np.asarray(self.angles_fn(phase), dtype=float).reshape(6, 2)
+        body, legs = ref.bug_pose(phase, [self.speed * phase, 0.0, 0.0], angles=angles)
+        on = ref.bug_stance(phase)
+        self.view.update(body, legs, on)
+        self.cursor.set_xdata([deg, deg])
+        planted = " ".join(SHORT_LEG_NAMES[i] for i in np.flatnonzero(on))
+        self.title.set_text(f"φ = {deg:.0f}°, on the ground: {planted}")
+        self.fig.canvas.draw_idle()
+
+    @property
+    def widget(self):
+        if self._widget is None:
+            import ipywidgets as widgets
+
+            self._widget = widgets.VBox([self.slider, _canvas_widget(self.fig)])
+        return self._widget
+
+    def _ipython_display_(self):
+        from IPython.display import display
+
+        display(self.widget)
+
+
+def bug_widget(angles_fn: Callable | None = None, **kwargs) -> BugWidget:
+    """Build the walking-bug widget; see :class:`BugWidget`."""
+    return BugWidget(angles_fn, **kwargs)

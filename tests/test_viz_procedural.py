@@ -1,0 +1,94 @@
+"""Smoke tests of the clock and bug figures and widgets (Agg backend, no browser)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import artanim_ref as ref  # noqa: E402
+from artanim_ref.viz import procedural as pv  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def _close():
+    yield
+    plt.close("all")
+
+
+def test_time_label():
+    assert pv.time_label(0) == "12:00:00"
+    assert pv.time_label(ref.clock_seconds(3, 5, 9)) == "3:05:09"
+    assert pv.time_label(ref.clock_seconds(13, 0, 0)) == "1:00:00"
+
+
+def test_clock_view_puts_the_hands_at_the_tips():
+    _, ax = plt.subplots()
+    view = pv.ClockView(ax)
+    view.update(3 * 3600)
+    np.testing.assert_allclose(np.array(view.hands[2].get_data())[:, 1], [ref.CLOCK_HAND_LENGTHS[2], 0], atol=1e-12)
+    np.testing.assert_allclose(np.array(view.hands[1].get_data())[:, 1], [0, ref.CLOCK_HAND_LENGTHS[1]], atol=1e-12)
+
+
+def test_clock_widget_follows_its_slider_and_its_function():
+    calls = []
+
+    def tips(s, lengths):
+        calls.append(s)
+        return ref.clock_hand_tips(s, lengths)
+
+    w = pv.clock_widget(tips)
+    w.slider.value = 900.0
+    assert calls[-1] == 900.0
+    np.testing.assert_allclose(np.array(w.view.hands[1].get_data())[:, 1], [ref.CLOCK_HAND_LENGTHS[1], 0], atol=1e-12)
+    assert "12:15:00" in w.title.get_text()
+
+
+def test_slide_check_and_small_multiples_draw():
+    assert len(pv.plot_clocks([0, 3600, 7200]).axes) == 3
+    assert len(pv.plot_slide_clock_check(3 * 3600).axes) == 2
+
+
+def test_bug_view_marks_the_planted_feet():
+    _, ax = plt.subplots()
+    view = pv.BugView(ax)
+    body, legs = ref.bug_pose(0.3)
+    stance = ref.bug_stance(0.3)
+    view.update(body, legs, stance)
+    np.testing.assert_allclose(np.array(view.planted.get_data()).T, legs[stance, 2, :2])
+    np.testing.assert_allclose(np.array(view.lifted.get_data()).T, legs[~stance, 2, :2])
+
+
+def test_gait_diagram_has_one_row_per_leg():
+    ax = pv.plot_gait_diagram()
+    assert len(ax.get_yticklabels()) == 6
+    assert len(ax.collections) == 6
+
+
+def test_stride_is_positive_and_walking_keeps_the_planted_middle_foot_nearly_still():
+    stride = pv.bug_stride()
+    assert stride > 0
+    w = pv.bug_widget()
+    feet = []
+    for deg in (10, 90, 170):       # tripod (0, 4, 2) stays in stance
+        w.slider.value = deg
+        feet.append(np.array(w.view.planted.get_data()).T[2])   # planted legs 0, 2, 4: the right middle
+    drift = np.abs(np.diff(np.array(feet)[:, 0])).max()     # along the walk
+    assert drift < 0.1 * stride
+
+
+def test_bug_widget_uses_the_given_angles():
+    seen = []
+
+    def angles(phase):
+        seen.append(phase)
+        return ref.bug_leg_angles(phase)
+
+    w = pv.bug_widget(angles, walk=False)
+    w.slider.value = 90
+    assert np.isclose(seen[-1], np.pi / 2)
+    np.testing.assert_allclose(w.cursor.get_xdata(), [90, 90])
