@@ -1,0 +1,210 @@
+"""Figures for notebook 07: the reachable annulus, both elbow solutions, the wheel widget.
+
+:class:`WheelArmWidget` is the slides' "hard example" live: a slider turns a
+star-shaped wheel (degrees), a pin on one of its points moves, a slotted bar
+pivoted at ``pivot`` keeps pointing at it and a two-link arm keeps its tip on
+it with inverse kinematics. The figure is drawn once; a slider move only
+moves its lines.
+"""
+
+from __future__ import annotations
+
+import ipywidgets as widgets
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Wedge
+
+from artanim_ref.inverse_kinematics import (
+    arm_angle_on_wheel,
+    is_reachable,
+    reach_annulus,
+    two_link_ik,
+    wheel_pin,
+)
+from artanim_ref.skeletons import planar_fk
+
+UP_COLOR, DOWN_COLOR, TARGET_COLOR, FAIL_COLOR = "tab:blue", "tab:orange", "tab:red", "tab:gray"
+
+
+def draw_chain(ax, points, **style):
+    """A planar chain as one ``o-`` line through its joints; returns the Line2D (``set_data`` moves it).
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    points : array_like, shape (n + 1, 2)
+        Joint positions, e.g. from :func:`~artanim_ref.planar_fk`.
+    """
+    P = np.asarray(points, dtype=float)
+    style = {"marker": "o", "lw": 3, "ms": 5, **style}
+    (line,) = ax.plot(P[:, 0], P[:, 1], **style)
+    return line
+
+
+def draw_reach_annulus(ax, lengths, base=(0.0, 0.0), **style):
+    """Shade the ring :math:`r_{\\min} \\le |\\mathbf{t} - \\mathbf{b}| \\le r_{\\max}` the tip can reach."""
+    r_min, r_max = reach_annulus(lengths)
+    style = {"color": "tab:green", "alpha": 0.12, "lw": 0, **style}
+    patch = Wedge(tuple(np.asarray(base, dtype=float)), r_max, 0, 360, width=r_max - r_min, **style)
+    ax.add_patch(patch)
+    return patch
+
+
+def plot_two_link_solutions(l1, l2, target, ax=None, solver=two_link_ik, title=None):
+    """Both elbow solutions for ``target``, over the reachable annulus.
+
+    Parameters
+    ----------
+    l1, l2 : float
+    target : array_like, shape (2,)
+    ax : matplotlib Axes, optional
+    solver : callable
+        ``solver(l1, l2, target, elbow)``; :func:`~artanim_ref.two_link_ik` by default.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    if ax is None:
+        _, ax = plt.subplots(figsize=(4.5, 4.5))
+    t = np.asarray(target, dtype=float)
+    draw_reach_annulus(ax, [l1, l2], label="reachable")
+    for elbow, color in (("up", UP_COLOR), ("down", DOWN_COLOR)):
+        P = planar_fk([l1, l2], solver(l1, l2, t, elbow))
+        draw_chain(ax, P, color=color, label=f'elbow "{elbow}"')
+    ax.plot(*t, "*", ms=14, color=TARGET_COLOR, label="target")
+    reach = l1 + l2
+    ax.set_xlim(-1.1 * reach, 1.1 * reach)
+    ax.set_ylim(-1.1 * reach, 1.1 * reach)
+    ax.set_aspect("equal")
+    ax.legend(loc="lower left", fontsize=8)
+    reachable = bool(is_reachable([l1, l2], t))
+    ax.set_title(title or f"l1 = {l1:g}, l2 = {l2:g}, target {np.round(t, 2).tolist()}"
+                 + ("" if reachable else " (out of reach)"), fontsize=10)
+    return ax
+
+
+def star_outline(center, radius, phase, points: int = 5, inner: float = 0.45) -> np.ndarray:
+    """Vertices ``(2 * points + 1, 2)`` of a closed star; its first point is at angle ``phase``."""
+    k = np.arange(2 * points + 1)
+    r = np.where(k % 2 == 0, radius, inner * radius)
+    a = phase + np.pi * k / points
+    return np.asarray(center, dtype=float) + r[:, None] * np.stack([np.cos(a), np.sin(a)], -1)
+
+
+def _new_figure(figsize):
+    with plt.ioff():
+        fig, ax = plt.subplots(figsize=figsize)
+    canvas = fig.canvas
+    for name, value in (("header_visible", False), ("footer_visible", False), ("resizable", False),
+                        ("toolbar_visible", False)):
+        if hasattr(canvas, name):
+            setattr(canvas, name, value)
+    return fig, ax
+
+
+class WheelArmWidget(widgets.HBox):
+    """A slider for the wheel angle φ (degrees) driving the arm that follows the pin.
+
+    Parameters
+    ----------
+    l1, l2 : float
+        Link lengths of the two-link arm, based at ``base``.
+    base, center : array_like, shape (2,)
+    radius : float
+        Distance of the pin from the wheel's centre.
+    pivot : array_like, shape (2,), optional
+        Pivot of a slotted bar that aims at the pin (:func:`arm_angle_on_wheel`); none if omitted.
+    elbow : {"up", "down"}
+    solver : callable
+        ``solver(l1, l2, target, elbow)``, e.g. the student's ``two_link_ik``.
+    angle : callable
+        ``angle(pivot, center, radius, phase)``, e.g. the student's ``arm_angle_on_wheel``.
+    phase : float
+        Initial φ, radians.
+    figsize : tuple
+
+    Attributes
+    ----------
+    slider : ipywidgets.FloatSlider
+        φ in degrees.
+    figure, ax
+    """
+
+    def __init__(self, l1, l2, base, center, radius, pivot=None, elbow="up", solver=two_link_ik,
+                 angle=arm_angle_on_wheel, phase=0.0, figsize=(4.6, 4.0)):
+        self.l1, self.l2 = float(l1), float(l2)
+        self.base = np.asarray(base, dtype=float)
+        self.center = np.asarray(center, dtype=float)
+        self.radius = float(radius)
+        self.pivot = None if pivot is None else np.asarray(pivot, dtype=float)
+        self.elbow, self.solver, self.angle = elbow, solver, angle
+        self.figure, ax = _new_figure(figsize)
+        self.ax = ax
+        draw_reach_annulus(ax, [self.l1, self.l2], self.base)
+        (self._star,) = ax.plot([], [], color="0.35", lw=1.5)
+        ax.plot(*self.center, "+", color="0.35")
+        (self._pin,) = ax.plot([], [], "o", ms=8, color=TARGET_COLOR, zorder=5)
+        self._bar = None
+        if self.pivot is not None:
+            ax.plot(*self.pivot, "s", color="k", ms=6)
+            self._bar_length = np.linalg.norm(self.center - self.pivot) + 1.3 * self.radius
+            (self._bar,) = ax.plot([], [], color="tab:purple", lw=6, alpha=0.45, solid_capstyle="round")
+        self._arm = draw_chain(ax, np.zeros((3, 2)), color=UP_COLOR, zorder=4)
+        self._text = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=8)
+        pts = [self.base + (self.l1 + self.l2) * np.array([np.cos(a), np.sin(a)])
+               for a in np.linspace(0, 2 * np.pi, 17)]
+        pts += [self.center + self.radius * np.array(v) for v in ((1, 1), (-1, -1), (1, -1), (-1, 1))]
+        if self.pivot is not None:
+            pts.append(self.pivot)
+        pts = np.array(pts)
+        lo, hi = pts.min(0), pts.max(0)
+        pad = 0.05 * (hi - lo).max()
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_title("the arm's tip follows the pin", fontsize=10)
+        self.figure.tight_layout()
+        self.slider = widgets.FloatSlider(value=float(np.degrees(phase)), min=-180, max=180, step=1.0,
+                                          description="φ (°)", readout_format=".0f", continuous_update=True)
+        self.slider.observe(lambda _change: self._redraw(), names="value")
+        children = [self.figure.canvas] if isinstance(self.figure.canvas, widgets.DOMWidget) else []
+        super().__init__(children + [self.slider])
+        self._redraw()
+
+    @property
+    def phase(self) -> float:
+        """φ in radians."""
+        return float(np.radians(self.slider.value))
+
+    def arm_points(self) -> np.ndarray:
+        """Base, elbow and tip of the arm for the current φ, shape (3, 2)."""
+        target = wheel_pin(self.center, self.radius, self.phase) - self.base
+        return self.base + planar_fk([self.l1, self.l2], self.solver(self.l1, self.l2, target, self.elbow))
+
+    def _redraw(self) -> None:
+        phi = self.phase
+        pin = wheel_pin(self.center, self.radius, phi)
+        self._star.set_data(*star_outline(self.center, self.radius, phi).T)
+        self._pin.set_data([pin[0]], [pin[1]])
+        P = self.arm_points()
+        ok = bool(is_reachable([self.l1, self.l2], pin - self.base, tol=1e-9))
+        self._arm.set_data(P[:, 0], P[:, 1])
+        self._arm.set_color(UP_COLOR if ok else FAIL_COLOR)
+        self._arm.set_linestyle("-" if ok else "--")
+        d = np.linalg.norm(pin - self.base)
+        msg = f"|pin − base| = {d:.2f}: " + ("two solutions" if ok else "no solution, stretched towards the pin")
+        if self._bar is not None:
+            alpha = float(self.angle(self.pivot, self.center, self.radius, phi))
+            end = self.pivot + self._bar_length * np.array([np.cos(alpha), np.sin(alpha)])
+            self._bar.set_data([self.pivot[0], end[0]], [self.pivot[1], end[1]])
+            msg += f"\nslotted bar at α = {np.degrees(alpha):.1f}°"
+        self._text.set_text(msg)
+        self.figure.canvas.draw_idle()
+
+
+def wheel_widget(l1, l2, base, center, radius, **kwargs) -> WheelArmWidget:
+    """The slides' hard example as a live figure; see :class:`WheelArmWidget`."""
+    return WheelArmWidget(l1, l2, base, center, radius, **kwargs)

@@ -1,0 +1,62 @@
+"""Smoke and geometry tests of notebook 07's figures and wheel widget (Agg backend, no browser)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import artanim_ref as ref  # noqa: E402
+from artanim_ref.viz import inverse_kinematics as vik  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def _close():
+    yield
+    plt.close("all")
+
+
+def test_two_link_figure_draws_both_elbows_ending_on_the_target():
+    ax = vik.plot_two_link_solutions(0.7, 0.5, [0.6, 0.6])
+    arms = [ln for ln in ax.lines if ln.get_label().startswith("elbow")]
+    assert len(arms) == 2
+    for ln in arms:
+        np.testing.assert_allclose(np.c_[ln.get_data()][-1], [0.6, 0.6], atol=1e-12)
+    elbows = [np.c_[ln.get_data()][1] for ln in arms]
+    assert not np.allclose(*elbows)
+
+
+def test_star_outline_first_point_is_the_pin():
+    S = vik.star_outline([1, 2], 0.5, 0.3)
+    np.testing.assert_allclose(S[0], ref.wheel_pin([1, 2], 0.5, 0.3))
+    np.testing.assert_allclose(S[0], S[-1])
+
+
+def test_wheel_widget_follows_the_pin_and_flags_unreachable_phases():
+    w = vik.wheel_widget(0.6, 0.5, [0, 0], [0.8, 0.0], 0.4, pivot=[-0.2, 0.6])
+    w.slider.value = 180                                     # pin at (0.4, 0): reachable
+    np.testing.assert_allclose(np.c_[w._arm.get_data()][-1], [0.4, 0.0], atol=1e-12)
+    assert "two solutions" in w._text.get_text()
+    bar = np.c_[w._bar.get_data()]
+    d = bar[1] - bar[0]
+    pin_from_pivot = np.array([0.4 + 0.2, 0.0 - 0.6])
+    assert abs(d[0] * pin_from_pivot[1] - d[1] * pin_from_pivot[0]) < 1e-9 and d @ pin_from_pivot > 0
+    w.slider.value = 0                                       # pin at (1.2, 0): beyond 1.1
+    assert "no solution" in w._text.get_text()
+    np.testing.assert_allclose(np.c_[w._arm.get_data()][-1], [1.1, 0.0], atol=1e-12)
+
+
+def test_wheel_widget_uses_the_given_solver():
+    calls = []
+
+    def solver(l1, l2, target, elbow):
+        calls.append(elbow)
+        return ref.two_link_ik(l1, l2, target, elbow)
+
+    w = vik.WheelArmWidget(0.6, 0.5, [0, 0], [0.8, 0.0], 0.4, elbow="down", solver=solver)
+    w.slider.value = 90
+    assert calls and set(calls) == {"down"}
