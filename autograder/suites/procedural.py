@@ -1,0 +1,244 @@
+"""Suite of notebook 06 (procedural animation: the clock and the walking bug).
+
+Each exercise starts with a case that exposes the common mistakes (a time
+such as 3:25:40 where every hand is off its 12 o'clock position, a bent
+leg, a phase inside a swing), then named edge cases (12:00, the hours on the
+quarter, hands that coincide, negative and very large times, straight and
+folded legs, the switch between stance and swing, batches), then seeded
+random cases. Clock angles are compared as rotations about z, so angles that
+differ by whole turns are equal.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from artanim_ref.procedural import (
+    BUG_KNEE_SIGN,
+    BUG_REST_YAW,
+    bug_leg_angles,
+    bug_leg_points,
+    clock_angles,
+    clock_hand_tips,
+)
+from artanim_ref.rotations import rot_z
+from autograder.compare import allclose, same_rotation_via
+from autograder.exercise import Case, Exercise, Misconception
+
+ASSIGNMENT = "06_procedural"
+
+TAU = 2 * np.pi
+HOUR, MINUTE = 3600.0, 60.0
+
+CLOCKWISE_HINT = ("Clock hands turn clockwise, which is a negative angle about z (the axis towards the viewer "
+                  "in a right-handed frame): θs = -2π s/60, θm = -2π m/60, θh = -2π h/12.")
+HOURS_ONLY_HINT = ("The hour hand moves between the hours: use the fractional h = m/60 = s/3600, not the "
+                   "whole hour, or the hand jumps once an hour.")
+MINUTES_ONLY_HINT = "The minute hand moves between the minutes: use m = s/60 as it is, not the whole minute."
+DEGREES_HINT = ("Angles are in radians everywhere in the API (glRotatef takes degrees, rot_z takes radians): "
+                "do not convert with np.degrees or np.radians.")
+
+
+def _time(h=0.0, m=0.0, s=0.0):
+    return float(h * HOUR + m * MINUTE + s)
+
+
+def _clock_times(rng):
+    yield Case("3:25:40", (_time(3, 25, 40),))
+    yield Case("12:00:00 (s = 0): every hand up", (0.0,))
+    yield Case("3:00: minute hand up, hour hand right", (_time(3),))
+    yield Case("6:00", (_time(6),))
+    yield Case("9:45:20", (_time(9, 45, 20),))
+    yield Case("2:30: hour hand half-way between 2 and 3", (_time(2, 30),))
+    yield Case("1:05:27.27: minute and hour hands coincide", (12 * HOUR / 11,))
+    yield Case("fractional seconds 0:00:12.5", (12.5,))
+    yield Case("12 hours later (s = 43200)", (12 * HOUR,))
+    yield Case("before noon: s = -30 (11:59:30)", (-30.0,))
+    yield Case("a week of seconds", (7 * 24 * HOUR + 17.0,))
+    yield Case("batch of times, shape (2, 3)", (rng.uniform(0, 12 * HOUR, size=(2, 3)),))
+    for k in range(4):
+        yield Case(f"random time {k + 1}", (float(rng.uniform(0, 12 * HOUR)),))
+
+
+# --------------------------------------------------------------------------- clock_angles
+
+
+def _angles_wrong(seconds, whole_minutes=False, whole_hours=False):
+    s = np.asarray(seconds, dtype=float)
+    m = s / 60.0
+    h = m / 60.0
+    if whole_minutes:
+        m = np.floor(m)
+    if whole_hours:
+        h = np.floor(h)
+    return -TAU * np.stack([s / 60.0, m / 60.0, h / 12.0], axis=-1)
+
+
+CLOCK_ANGLES = Exercise(
+    name="clock_angles",
+    points=2,
+    oracle=clock_angles,
+    cases=_clock_times,
+    compare=same_rotation_via(lambda a, case: rot_z(a), atol=1e-9),
+    misconceptions=(
+        Misconception("counterclockwise", CLOCKWISE_HINT, lambda s: -clock_angles(s)),
+        Misconception("hour hand from whole hours", HOURS_ONLY_HINT, lambda s: _angles_wrong(s, whole_hours=True)),
+        Misconception("minute hand from whole minutes", MINUTES_ONLY_HINT,
+                      lambda s: _angles_wrong(s, whole_minutes=True)),
+        Misconception("degrees for radians", DEGREES_HINT, lambda s: np.degrees(clock_angles(s))),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- clock_hand_tips
+
+
+def _tips_cases(rng):
+    lengths = [0.9, 0.75, 0.5]
+    for case in _clock_times(rng):
+        yield Case(case.name, (case.args[0], lengths))
+        if case.name.startswith("3:00"):
+            yield Case("3:00 with unit hands", (_time(3), [1.0, 1.0, 1.0]))
+            yield Case("3:00, lengths (1, 2, 3)", (_time(3), [1.0, 2.0, 3.0]))
+
+
+def _tips_from(theta, lengths, start):
+    lengths = np.asarray(lengths, dtype=float)
+    R = rot_z(theta)
+    return lengths[..., None] * (R[..., :2, 0] if start == "x" else R[..., :2, 1])
+
+
+CLOCK_HAND_TIPS = Exercise(
+    name="clock_hand_tips",
+    points=2,
+    oracle=clock_hand_tips,
+    cases=_tips_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("hands start at 3 o'clock", "12 o'clock is +y: turn the hand (0, ℓ, 0) by R_z(θ); "
+                      "(ℓ cos θ, ℓ sin θ) starts the hands at 3 o'clock (+x).",
+                      lambda s, lengths: _tips_from(clock_angles(s), lengths, "x")),
+        Misconception("counterclockwise", CLOCKWISE_HINT,
+                      lambda s, lengths: _tips_from(-clock_angles(s), lengths, "y")),
+        Misconception("hour hand from whole hours", HOURS_ONLY_HINT,
+                      lambda s, lengths: _tips_from(_angles_wrong(s, whole_hours=True), lengths, "y")),
+        Misconception("x and y swapped", "The tip is ℓ (-sin θ, cos θ): x first, then y.",
+                      lambda s, lengths: clock_hand_tips(s, lengths)[..., ::-1]),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- bug_leg_points
+
+
+DEG = np.pi / 180
+
+
+def _leg_cases(rng):
+    yield Case("bent leg θ1 = 60°, θ2 = -45°", (60 * DEG, -45 * DEG, [0.4, 0.45]))
+    yield Case("straight along x", (0.0, 0.0, [0.4, 0.45]))
+    yield Case("θ1 = 90°, θ2 = 90°", (np.pi / 2, np.pi / 2, [1.0, 2.0]))
+    yield Case("knee only: θ2 = 90°", (0.0, np.pi / 2, [1.0, 1.0]))
+    yield Case("folded back: θ2 = 180°", (30 * DEG, np.pi, [1.0, 1.0]))
+    yield Case("tiny angles 1e-9", (1e-9, -1e-9, [0.4, 0.45]))
+    yield Case("batch of 5 poses", (rng.uniform(-np.pi, np.pi, size=5), rng.uniform(-np.pi, np.pi, size=5),
+                                    [0.3, 0.6]))
+    yield Case("one θ1, several θ2 (broadcast)", (0.5, np.linspace(-1, 1, 4), [0.4, 0.45]))
+    for k in range(4):
+        yield Case(f"random {k + 1}", (float(rng.uniform(-np.pi, np.pi)), float(rng.uniform(-np.pi, np.pi)),
+                                       rng.uniform(0.1, 1.0, size=2)))
+
+
+def _leg_absolute(theta1, theta2, lengths):
+    """Each segment at its own angle: the second one forgets the first one's rotation."""
+    t1, t2 = np.broadcast_arrays(np.asarray(theta1, dtype=float), np.asarray(theta2, dtype=float))
+    L1, L2 = np.asarray(lengths, dtype=float)
+    knee = L1 * np.stack([np.cos(t1), np.sin(t1), np.zeros_like(t1)], -1)
+    foot = knee + L2 * np.stack([np.cos(t2), np.sin(t2), np.zeros_like(t2)], -1)
+    return np.stack([np.zeros_like(knee), knee, foot], axis=-2)
+
+
+def _leg_rotate_before_translate(theta1, theta2, lengths):
+    """rotate(θ2) before translate(L1): the knee turns about the hip."""
+    t1, t2 = np.broadcast_arrays(np.asarray(theta1, dtype=float), np.asarray(theta2, dtype=float))
+    L1, L2 = np.asarray(lengths, dtype=float)
+    t = t1 + t2
+    knee = L1 * np.stack([np.cos(t1), np.sin(t1), np.zeros_like(t1)], -1)
+    foot = (L1 + L2) * np.stack([np.cos(t), np.sin(t), np.zeros_like(t)], -1)
+    return np.stack([np.zeros_like(knee), knee, foot], axis=-2)
+
+
+BUG_LEG_POINTS = Exercise(
+    name="bug_leg_points",
+    points=3,
+    oracle=bug_leg_points,
+    cases=_leg_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("forgot the first segment's rotation", "The stack keeps rotate(θ1) when it draws the "
+                      "second segment: the foot's direction is θ1 + θ2, not θ2.", _leg_absolute),
+        Misconception("rotated before translating", "In draw_bug_leg, translate(L1, 0, 0) comes before "
+                      "rotate(θ2): the knee must first move to the end of segment 1, then turn.",
+                      _leg_rotate_before_translate),
+        Misconception("degrees for radians", DEGREES_HINT,
+                      lambda t1, t2, lengths: bug_leg_points(np.degrees(t1), np.degrees(t2), lengths)),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- bug_leg_angles
+
+
+def _gait_cases(rng):
+    yield Case("φ = 100° (first tripod in stance)", (100 * DEG,))
+    yield Case("φ = 0: first tripod starts its stance", (0.0,))
+    yield Case("φ = 90°: mid-stance, legs at rest direction", (np.pi / 2,))
+    yield Case("φ = 180°: the tripods switch", (np.pi,))
+    yield Case("φ = 270°: mid-swing of the first tripod", (3 * np.pi / 2,))
+    yield Case("just before a full cycle", (TAU - 1e-9,))
+    yield Case("negative phase -100°", (-100 * DEG,))
+    yield Case("ten cycles later", (20 * np.pi + 1.0,))
+    yield Case("other gait parameters", (2.0,), {"amplitude": 0.5, "knee": 0.3, "lift": 0.8})
+    yield Case("no knee and no lift", (4.0,), {"amplitude": 0.2, "knee": 0.0, "lift": 0.0})
+    yield Case("batch of phases, shape (2, 4)", (rng.uniform(0, TAU, size=(2, 4)),))
+    for k in range(4):
+        yield Case(f"random {k + 1}", (float(rng.uniform(-TAU, 2 * TAU)),),
+                   {"amplitude": float(rng.uniform(0.1, 0.6)), "knee": float(rng.uniform(0, 1)),
+                    "lift": float(rng.uniform(0, 1))})
+
+
+def _gait(phase, offsets, side, amplitude=0.35, knee=0.6, lift=0.5):
+    phi = np.asarray(phase, dtype=float)
+    u = np.mod(phi[..., None] + np.asarray(offsets), TAU) / TAU
+    stance = u < 0.5
+    v = np.clip(2 * u - 1, 0, 1)
+    psi = np.where(stance, amplitude * (1 - 4 * u), -amplitude * np.cos(np.pi * v))
+    fold = np.where(stance, 0.0, lift * np.sin(np.pi * v))
+    return np.stack([BUG_REST_YAW - np.asarray(side) * psi, BUG_KNEE_SIGN * (knee + fold)], axis=-1)
+
+
+_TRIPOD = [0, np.pi, 0, np.pi, 0, np.pi]
+_MIRROR = [1, 1, 1, -1, -1, -1]
+
+BUG_LEG_ANGLES = Exercise(
+    name="bug_leg_angles",
+    points=3,
+    oracle=bug_leg_angles,
+    cases=_gait_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("all legs in phase", "In a tripod gait the legs (3, 1, 5) run half a cycle (π) behind "
+                      "(0, 4, 2), so three legs are always on the ground.",
+                      lambda p, **k: _gait(p, np.zeros(6), _MIRROR, **k)),
+        Misconception("left and right sides as the tripods", "A tripod is front and rear of one side with the "
+                      "middle of the other: (0, 4, 2) and (3, 1, 5), not the three left and the three right legs.",
+                      lambda p, **k: _gait(p, [0, 0, 0, np.pi, np.pi, np.pi], _MIRROR, **k)),
+        Misconception("right legs not mirrored", "About +z a positive turn moves a left foot back but a right "
+                      "foot forward: θ1 = γ - σ ψ with σ = -1 on the right.",
+                      lambda p, **k: _gait(p, _TRIPOD, np.ones(6), **k)),
+        Misconception("phase in degrees", DEGREES_HINT, lambda p, **k: bug_leg_angles(np.radians(p), **k)),
+    ),
+)
+
+
+EXERCISES = [CLOCK_ANGLES, CLOCK_HAND_TIPS, BUG_LEG_POINTS, BUG_LEG_ANGLES]
