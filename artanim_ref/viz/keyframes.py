@@ -138,7 +138,7 @@ class KeyframedArmWidget:
     """
 
     def __init__(self, skeleton, channels, method: str = "catmull_rom", interpolate: Callable | None = None,
-                 plane: str = "xy", ghosts: int = 0, figsize=(9.5, 3.8), n: int = 300):
+                 plane: str = "xy", ghosts: int = 0, figsize=(8, 3.2), n: int = 300):
         import ipywidgets as widgets
 
         self.skeleton, self.channels, self.method = skeleton, channels, method
