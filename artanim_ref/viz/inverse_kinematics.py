@@ -73,7 +73,7 @@ def plot_two_link_solutions(l1, l2, target, ax=None, solver=two_link_ik, title=N
         P = planar_fk([l1, l2], solver(l1, l2, t, elbow))
         draw_chain(ax, P, color=color, label=f'elbow "{elbow}"')
     ax.plot(*t, "*", ms=14, color=TARGET_COLOR, label="target")
-    reach = l1 + l2
+    reach = max(l1 + l2, float(np.linalg.norm(t)))
     ax.set_xlim(-1.1 * reach, 1.1 * reach)
     ax.set_ylim(-1.1 * reach, 1.1 * reach)
     ax.set_aspect("equal")

@@ -250,12 +250,13 @@ ARM_ANGLE_ON_WHEEL = Exercise(
 # --------------------------------------------------------------------------- ccd_ik
 
 
-def _iterative_cases(rng, extra=()):
+def _iterative_cases(rng, extra=(), unreachable=True):
     yield Case("3 links, target (0.6, 0.5)", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([0.6, 0.5])))
     yield Case("target behind the base", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([-0.5, -0.6])))
     yield Case("from a straight arm", (LENGTHS, np.zeros(3), np.array([0.3, 0.8])))
     yield Case("target near the base", (LENGTHS, np.array([0.4, 0.4, 0.4]), np.array([0.1, 0.05])))
-    yield Case("target out of reach", (LENGTHS, np.array([0.3, 0.2, 0.1]), np.array([-3.0, 4.0])))
+    if unreachable:   # DLS near a stretched arm depends on rounding: only CCD is graded there
+        yield Case("target out of reach", (LENGTHS, np.array([0.3, 0.2, 0.1]), np.array([-3.0, 4.0])))
     yield Case("5 links, target (-0.4, 0.9)", ([0.4, 0.35, 0.3, 0.25, 0.2], np.full(5, 0.2),
                                                np.array([-0.4, 0.9])))
     yield from extra
@@ -336,7 +337,7 @@ def _dls(mistake):
 
 
 def _dls_cases(rng):
-    yield from _iterative_cases(rng, extra=(
+    yield from _iterative_cases(rng, unreachable=False, extra=(
         Case("strong damping 0.3", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([0.2, 0.9])), {"damping": 0.3}),
     ))
 
