@@ -43,6 +43,10 @@ True
 True
 """
 
+from artanim_ref import inverse_kinematics as _ik
+from artanim_ref import joint_limits as _jl
+from artanim_ref import keyframes as _kf
+from artanim_ref import procedural as _proc
 from artanim_ref.euler import (
     EULER_SEQUENCES,
     PROPER_EULER_SEQUENCES,
@@ -60,6 +64,10 @@ from artanim_ref.euler_rates import (
     unreachable_axis,
 )
 from artanim_ref.interpolation import euler_lerp, nlerp, slerp
+from artanim_ref.inverse_kinematics import *  # noqa: F403  (names in inverse_kinematics.__all__)
+from artanim_ref.joint_limits import *  # noqa: F403  (names in joint_limits.__all__)
+from artanim_ref.keyframes import *  # noqa: F403  (names in keyframes.__all__)
+from artanim_ref.procedural import *  # noqa: F403  (names in procedural.__all__)
 from artanim_ref.quaternion import (
     IDENTITY,
     axis_angle_to_quat,
@@ -158,3 +166,7 @@ __all__ = [
     "unreachable_axis",
     "world_transforms",
 ]
+
+
+# The topic modules of notebooks 04-07 list their public names in their own __all__.
+__all__ += [*_kf.__all__, *_jl.__all__, *_proc.__all__, *_ik.__all__]

@@ -9,8 +9,8 @@ lengths look right.
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
-from matplotlib.ticker import MaxNLocator
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 FRAME_COLORS = ("tab:red", "tab:green", "tab:blue")
 """Colours of a frame's x, y and z axes."""

@@ -35,6 +35,7 @@ import artanim_ref as ref
 from artanim_ref.euler import parse_sequence
 from artanim_ref.euler_rates import distance_to_gimbal_lock, euler_rate_jacobian, unreachable_axis
 from artanim_ref.viz.orientation import OrientedBody, setup_axes3d
+from artanim_ref.viz.widgets import widget_figure
 
 AXIS_LETTERS = "xyz"
 AXIS_COLORS = {"x": "tab:red", "y": "tab:green", "z": "tab:blue"}
@@ -192,15 +193,6 @@ class GimbalView:
         return text
 
 
-def _figure(figsize):
-    with plt.ioff():
-        fig = plt.figure(figsize=figsize)
-    for name, value in (("header_visible", False), ("toolbar_position", "left")):
-        if hasattr(fig.canvas, name):
-            setattr(fig.canvas, name, value)
-    return fig
-
-
 class GimbalWidget:
     """Three angle sliders (degrees) driving a :class:`GimbalView`.
 
@@ -228,7 +220,7 @@ class GimbalWidget:
         angles_deg = np.asarray(angles_deg, dtype=float)
         if angles_deg.shape != (3,) or not np.all(np.isfinite(angles_deg)):
             raise ValueError(f"angles_deg must be three finite numbers, got {angles_deg!r}")
-        self.figure = _figure(figsize)
+        self.figure = widget_figure(figsize)
         ax = self.figure.add_subplot(projection="3d")
         self.view = GimbalView(ax, seq, extrinsic, np.radians(angles_deg))
         self.figure.subplots_adjust(left=0, right=1, bottom=0, top=1)

@@ -22,6 +22,7 @@ from artanim_ref.inverse_kinematics import (
     wheel_pin,
 )
 from artanim_ref.skeletons import planar_fk
+from artanim_ref.viz.widgets import widget_figure
 
 UP_COLOR, DOWN_COLOR, TARGET_COLOR, FAIL_COLOR = "tab:blue", "tab:orange", "tab:red", "tab:gray"
 
@@ -93,14 +94,8 @@ def star_outline(center, radius, phase, points: int = 5, inner: float = 0.45) ->
 
 
 def _new_figure(figsize):
-    with plt.ioff():
-        fig, ax = plt.subplots(figsize=figsize)
-    canvas = fig.canvas
-    for name, value in (("header_visible", False), ("footer_visible", False), ("resizable", False),
-                        ("toolbar_visible", False)):
-        if hasattr(canvas, name):
-            setattr(canvas, name, value)
-    return fig, ax
+    fig = widget_figure(figsize, toolbar=False)
+    return fig, fig.add_subplot()
 
 
 class WheelArmWidget(widgets.HBox):

@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 
 import artanim_ref as ref
-from artanim_ref.viz.orientation import _canvas_widget, _figure, _slider
+from artanim_ref.viz.widgets import canvas_widget, degree_slider, widget_figure
 
 REQUESTED_STYLE = {"color": "0.45", "linestyle": "--", "linewidth": 1.8}
 CLAMPED_STYLE = {"color": "tab:red", "linestyle": "-", "linewidth": 2.6}
@@ -151,7 +151,7 @@ class JointLimitWidget:
                  angles_deg=(70.0, -40.0, 60.0), max_swing_deg=45.0, twist_limit_deg=30.0, figsize=(8.4, 4.0)):
         self._clamp_cone = clamp_cone_fn or ref.clamp_cone
         self._clamp_twist = clamp_twist_fn or ref.clamp_twist
-        self.fig = _figure(figsize)
+        self.fig = widget_figure(figsize)
         ax = self.fig.add_axes((0.0, 0.0, 0.55, 0.92), projection="3d")
         _setup_sphere_axes(ax)
         ax.view_init(elev=22, azim=-55)
@@ -177,11 +177,11 @@ class JointLimitWidget:
         axd.text(1.08, 0, "0°", fontsize=8, va="center")
         self.dial_title = axd.set_title("", fontsize=9)
         self.sliders = {
-            "z": _slider("swing about z ", angles_deg[0], -180, 180, 1),
-            "y": _slider("swing about y ", angles_deg[1], -90, 90, 1),
-            "x": _slider("twist about x ", angles_deg[2], -180, 180, 1),
-            "cone": _slider("cone half-angle ", max_swing_deg, 0, 180, 1),
-            "twist": _slider("twist limit ± ", twist_limit_deg, 0, 180, 1),
+            "z": degree_slider("swing about z ", angles_deg[0], -180, 180, 1),
+            "y": degree_slider("swing about y ", angles_deg[1], -90, 90, 1),
+            "x": degree_slider("twist about x ", angles_deg[2], -180, 180, 1),
+            "cone": degree_slider("cone half-angle ", max_swing_deg, 0, 180, 1),
+            "twist": degree_slider("twist limit ± ", twist_limit_deg, 0, 180, 1),
         }
         for s in self.sliders.values():
             s.observe(self._on_change, names="value")
@@ -223,7 +223,7 @@ class JointLimitWidget:
             names = list(self.sliders)
             controls = widgets.HBox([widgets.VBox([self.sliders[k] for k in names[:3]]),
                                      widgets.VBox([self.sliders[k] for k in names[3:]])])
-            self._widget = widgets.VBox([controls, _canvas_widget(self.fig)])
+            self._widget = widgets.VBox([controls, canvas_widget(self.fig)])
         return self._widget
 
     def _ipython_display_(self):

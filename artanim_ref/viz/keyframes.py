@@ -20,8 +20,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import artanim_ref as ref
-from artanim_ref.viz.orientation import _canvas_widget, _figure, axis_tip_path, draw_unit_sphere, setup_axes3d
+from artanim_ref.viz.orientation import axis_tip_path, draw_unit_sphere, setup_axes3d
 from artanim_ref.viz.skeleton import SkeletonView2D
+from artanim_ref.viz.widgets import canvas_widget, widget_figure
 
 METHOD_STYLES = {
     "step": {"color": "0.55", "linestyle": ":"},
@@ -146,7 +147,7 @@ class KeyframedArmWidget:
         starts = [np.asarray(c[0], dtype=float)[0] for c in channels]
         ends = [np.asarray(c[0], dtype=float)[-1] for c in channels]
         self.t0, self.t1 = min(starts), max(ends)
-        self.fig = _figure(figsize)
+        self.fig = widget_figure(figsize)
         ax_arm = self.fig.add_subplot(1, 2, 1)
         ax_ch = self.fig.add_subplot(1, 2, 2)
         reach = float(np.sum(np.linalg.norm(skeleton.offsets, axis=-1)))
@@ -176,7 +177,7 @@ class KeyframedArmWidget:
                                           description="time t", readout_format=".2f", continuous_update=True,
                                           layout=widgets.Layout(width="420px"))
         self.slider.observe(self._on_change, names="value")
-        self._box = widgets.VBox([self.slider, _canvas_widget(self.fig)])
+        self._box = widgets.VBox([self.slider, canvas_widget(self.fig)])
 
     def angles(self, t) -> np.ndarray:
         """All DOF angles at time(s) ``t``, shape ``np.shape(t) + (n_dofs,)``."""

@@ -23,6 +23,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 import artanim_ref as ref
 from artanim_ref.interpolation import euler_lerp
 from artanim_ref.viz.axes3d import set_equal_aspect
+from artanim_ref.viz.widgets import canvas_widget, degree_slider, widget_figure
 
 AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
 """Colours of the body's x, y and z axes."""
@@ -266,40 +267,6 @@ def plot_angular_speed(q0, q1, methods: dict[str, Callable] | None = None, n: in
 # --------------------------------------------------------------------------- widgets
 
 
-def _figure(figsize):
-    """A figure that is not displayed on its own (the widget places its canvas)."""
-    with plt.ioff():
-        fig = plt.figure(figsize=figsize)
-    canvas = fig.canvas
-    for name, value in (("header_visible", False), ("toolbar_position", "left")):
-        if hasattr(canvas, name):
-            setattr(canvas, name, value)
-    return fig
-
-
-def _canvas_widget(fig):
-    """The figure as an ipywidget: the ipympl canvas itself, or an Output showing it."""
-    import ipywidgets as widgets
-
-    if isinstance(fig.canvas, widgets.DOMWidget):
-        return fig.canvas
-    out = widgets.Output()
-    with out:
-        from IPython.display import display
-
-        display(fig)
-    return out
-
-
-def _slider(description, value, lo, hi, step, readout_format=".0f", suffix="°"):
-    import ipywidgets as widgets
-
-    return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=f"{description}{suffix}",
-                               readout_format=readout_format, continuous_update=True,
-                               style={"description_width": "initial"},
-                               layout=widgets.Layout(width="330px"))
-
-
 def spherical_axis(azimuth_deg: float, elevation_deg: float) -> np.ndarray:
     """Unit vector at ``azimuth`` (about z, from x) and ``elevation`` (from the xy-plane), in degrees."""
     az, el = np.radians(azimuth_deg), np.radians(elevation_deg)
@@ -328,7 +295,7 @@ class QuaternionExplorer:
     def __init__(self, azimuth=30.0, elevation=40.0, angle=90.0, figsize=(9, 4.2),
                  to_quat: Callable | None = None):
         self._to_quat = to_quat or ref.axis_angle_to_quat
-        self.fig = _figure(figsize)
+        self.fig = widget_figure(figsize)
         ax3 = self.fig.add_subplot(1, 2, 1, projection="3d")
         setup_axes3d(ax3, title="body rotated by q (faint: start)")
         OrientedBody(ax3, ref.IDENTITY, ghost=True)
@@ -342,9 +309,9 @@ class QuaternionExplorer:
         self.bar_labels = [axb.text(i, 0, "", ha="center", fontsize=9) for i in range(4)]
         self.fig.tight_layout()
         self.sliders = {
-            "azimuth": _slider("axis azimuth ", azimuth, -180, 180, 1),
-            "elevation": _slider("axis elevation ", elevation, -90, 90, 1),
-            "angle": _slider("angle θ ", angle, -360, 720, 1),
+            "azimuth": degree_slider("axis azimuth ", azimuth, -180, 180, 1),
+            "elevation": degree_slider("axis elevation ", elevation, -90, 90, 1),
+            "angle": degree_slider("angle θ ", angle, -360, 720, 1),
         }
         for s in self.sliders.values():
             s.observe(self._on_change, names="value")
@@ -374,7 +341,7 @@ class QuaternionExplorer:
         if self._widget is None:
             import ipywidgets as widgets
 
-            self._widget = widgets.VBox([widgets.HBox(list(self.sliders.values())), _canvas_widget(self.fig)])
+            self._widget = widgets.VBox([widgets.HBox(list(self.sliders.values())), canvas_widget(self.fig)])
         return self._widget
 
     def _ipython_display_(self):
@@ -417,7 +384,7 @@ class SlerpExplorer:
         self.body_axis = np.asarray(body_axis, dtype=float)
         every = interpolators(slerp_fn, euler_seq if "euler" in compare else None)
         self.methods = {name: f for name, f in every.items() if name == "slerp" or name in compare}
-        self.fig = _figure(figsize)
+        self.fig = widget_figure(figsize)
         axb = self.fig.add_subplot(1, 2, 1, projection="3d")
         setup_axes3d(axb, title="body at slerp(q0, q1, t)")
         OrientedBody(axb, self.q0, ghost=True)
@@ -482,7 +449,7 @@ class SlerpExplorer:
         if self._widget is None:
             import ipywidgets as widgets
 
-            self._widget = widgets.VBox([self.slider, _canvas_widget(self.fig)])
+            self._widget = widgets.VBox([self.slider, canvas_widget(self.fig)])
         return self._widget
 
     def _ipython_display_(self):

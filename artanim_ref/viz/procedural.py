@@ -18,7 +18,7 @@ import numpy as np
 
 import artanim_ref as ref
 from artanim_ref.procedural import BUG_LEG_NAMES, BUG_TRIPODS
-from artanim_ref.viz.orientation import _canvas_widget, _figure
+from artanim_ref.viz.widgets import canvas_widget, widget_figure
 
 HAND_STYLES = (
     {"color": "tab:red", "linewidth": 1.2, "label": "second"},
@@ -147,7 +147,7 @@ class ClockWidget:
                  step: float = 5.0, figsize=(3.2, 3.4)):
         import ipywidgets as widgets
 
-        self.fig = _figure(figsize)
+        self.fig = widget_figure(figsize)
         ax = self.fig.add_axes((0.02, 0.02, 0.96, 0.88))
         self.view = ClockView(ax, tips_fn)
         self.title = ax.set_title("", fontsize=11)
@@ -173,7 +173,7 @@ class ClockWidget:
         if self._widget is None:
             import ipywidgets as widgets
 
-            self._widget = widgets.VBox([self.slider, _canvas_widget(self.fig)])
+            self._widget = widgets.VBox([self.slider, canvas_widget(self.fig)])
         return self._widget
 
     def _ipython_display_(self):
@@ -312,7 +312,7 @@ class BugWidget:
 
         self.angles_fn = angles_fn or ref.bug_leg_angles
         self.speed = 2 * bug_stride() / (2 * np.pi) if walk else 0.0   # body travel per radian of phase
-        self.fig = _figure(figsize)
+        self.fig = widget_figure(figsize)
         ax = self.fig.add_axes((0.02, 0.36, 0.96, 0.58))
         self.view = BugView(ax, legend=False)   # text is the slow part of a redraw
         reach = 1.6
@@ -355,7 +355,7 @@ class BugWidget:
         if self._widget is None:
             import ipywidgets as widgets
 
-            self._widget = widgets.VBox([self.slider, _canvas_widget(self.fig)])
+            self._widget = widgets.VBox([self.slider, canvas_widget(self.fig)])
         return self._widget
 
     def _ipython_display_(self):

@@ -11,23 +11,12 @@ figure is never rebuilt.
 from __future__ import annotations
 
 import ipywidgets as widgets
-import matplotlib.pyplot as plt
 import numpy as np
 
 from artanim_ref.skeleton import Skeleton, forward_kinematics
 from artanim_ref.viz.axes3d import make_axes3d, set_equal_aspect
 from artanim_ref.viz.skeleton import SkeletonView2D, SkeletonView3D, skeleton_extent
-
-
-def _new_figure(figsize):
-    with plt.ioff():
-        fig = plt.figure(figsize=figsize)
-    canvas = fig.canvas
-    for name, value in (("header_visible", False), ("footer_visible", False), ("resizable", False),
-                        ("toolbar_position", "left")):
-        if hasattr(canvas, name):
-            setattr(canvas, name, value)
-    return fig
+from artanim_ref.viz.widgets import widget_figure
 
 
 class SkeletonWidget(widgets.HBox):
@@ -79,7 +68,7 @@ class SkeletonWidget(widgets.HBox):
             raise ValueError(f"angles must have shape ({skeleton.n_dofs},), got {angles.shape}")
         t0 = np.zeros(3) if root_translation is None else np.asarray(root_translation, dtype=float)
 
-        self.figure = _new_figure(figsize)
+        self.figure = widget_figure(figsize)
         if dims == 3:
             ax = make_axes3d(self.figure, title=title)
             self.view = SkeletonView3D(ax, skeleton, frames=frames, sensor=sensor, trace=trace)

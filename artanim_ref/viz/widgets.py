@@ -1,0 +1,59 @@
+"""Building blocks shared by the notebooks' widgets: the figure, its canvas, a slider.
+
+Widgets draw into a figure created once; slider callbacks move its artists
+and call ``fig.canvas.draw_idle()``. With ipympl (``%matplotlib widget``) the
+canvas is itself an ipywidget; with another backend it is shown in an
+``Output`` widget.
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+
+
+def widget_figure(figsize, toolbar: bool = True):
+    """A figure that is not displayed on its own (the widget places its canvas).
+
+    Parameters
+    ----------
+    figsize : tuple of float
+        Width and height in inches.
+    toolbar : bool
+        Keep ipympl's toolbar (on the left), e.g. to rotate or zoom a 3D view.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    with plt.ioff():
+        fig = plt.figure(figsize=figsize)
+    settings = {"header_visible": False, "footer_visible": False, "resizable": False}
+    settings.update({"toolbar_position": "left"} if toolbar else {"toolbar_visible": False})
+    for name, value in settings.items():
+        if hasattr(fig.canvas, name):
+            setattr(fig.canvas, name, value)
+    return fig
+
+
+def canvas_widget(fig):
+    """The figure as an ipywidget: the ipympl canvas itself, or an Output showing it."""
+    import ipywidgets as widgets
+
+    if isinstance(fig.canvas, widgets.DOMWidget):
+        return fig.canvas
+    out = widgets.Output()
+    with out:
+        from IPython.display import display
+
+        display(fig)
+    return out
+
+
+def degree_slider(description, value, lo, hi, step, readout_format=".0f", suffix="°"):
+    """A continuous ``FloatSlider`` labelled ``description`` + ``suffix`` (degrees by default)."""
+    import ipywidgets as widgets
+
+    return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=f"{description}{suffix}",
+                               readout_format=readout_format, continuous_update=True,
+                               style={"description_width": "initial"},
+                               layout=widgets.Layout(width="330px"))
