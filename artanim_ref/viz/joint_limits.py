@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 
 import artanim_ref as ref
-from artanim_ref.viz.widgets import canvas_widget, degree_slider, widget_figure
+from artanim_ref.viz.widgets import FigureWidget, degree_slider, widget_figure
 
 REQUESTED_STYLE = {"color": "0.45", "linestyle": "--", "linewidth": 1.8}
 CLAMPED_STYLE = {"color": "tab:red", "linestyle": "-", "linewidth": 2.6}
@@ -121,7 +121,7 @@ def plot_swing_twist(q, axis=(1.0, 0.0, 0.0), figsize=(5.2, 4.6)):
     return fig
 
 
-class JointLimitWidget:
+class JointLimitWidget(FigureWidget):
     """A shoulder with a cone and a twist limit: requested vs clamped bone.
 
     Sliders (degrees): the requested rotation as ``"zyx"`` Euler angles (swing
@@ -215,21 +215,12 @@ class JointLimitWidget:
         self.dial_title.set_text(f"twist: requested {np.degrees(t_req):+.0f}°, clamped {np.degrees(t_out):+.0f}°")
         self.fig.canvas.draw_idle()
 
-    @property
-    def widget(self):
-        if self._widget is None:
-            import ipywidgets as widgets
+    def controls(self) -> list:
+        import ipywidgets as widgets
 
-            names = list(self.sliders)
-            controls = widgets.HBox([widgets.VBox([self.sliders[k] for k in names[:3]]),
-                                     widgets.VBox([self.sliders[k] for k in names[3:]])])
-            self._widget = widgets.VBox([controls, canvas_widget(self.fig)])
-        return self._widget
-
-    def _ipython_display_(self):
-        from IPython.display import display
-
-        display(self.widget)
+        names = list(self.sliders)
+        return [widgets.HBox([widgets.VBox([self.sliders[k] for k in names[:3]]),
+                              widgets.VBox([self.sliders[k] for k in names[3:]])])]
 
 
 def joint_limit_widget(**kwargs) -> JointLimitWidget:

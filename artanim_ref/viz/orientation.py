@@ -23,7 +23,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 import artanim_ref as ref
 from artanim_ref.interpolation import euler_lerp
 from artanim_ref.viz.axes3d import set_equal_aspect
-from artanim_ref.viz.widgets import canvas_widget, degree_slider, widget_figure
+from artanim_ref.viz.widgets import FigureWidget, degree_slider, widget_figure
 
 AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
 """Colours of the body's x, y and z axes."""
@@ -273,7 +273,7 @@ def spherical_axis(azimuth_deg: float, elevation_deg: float) -> np.ndarray:
     return np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
 
 
-class QuaternionExplorer:
+class QuaternionExplorer(FigureWidget):
     """Axis-angle sliders, the unit quaternion they give, and the body it rotates.
 
     Sliders: axis azimuth and elevation (degrees) and the rotation angle θ
@@ -336,21 +336,13 @@ class QuaternionExplorer:
         self.info.set_text(f"q = (w, x, y, z),  θ/2 = {half:.0f}°,  |q| = {np.linalg.norm(self.q):.3f}")
         self.fig.canvas.draw_idle()
 
-    @property
-    def widget(self):
-        if self._widget is None:
-            import ipywidgets as widgets
+    def controls(self) -> list:
+        import ipywidgets as widgets
 
-            self._widget = widgets.VBox([widgets.HBox(list(self.sliders.values())), canvas_widget(self.fig)])
-        return self._widget
-
-    def _ipython_display_(self):
-        from IPython.display import display
-
-        display(self.widget)
+        return [widgets.HBox(list(self.sliders.values()))]
 
 
-class SlerpExplorer:
+class SlerpExplorer(FigureWidget):
     """A ``t`` slider between two orientations, with the body axis path on the unit sphere.
 
     Left: the body at ``slerp(q0, q1, t)`` with faint ghosts at ``q0`` and ``q1``.
@@ -443,19 +435,6 @@ class SlerpExplorer:
         a1 = np.degrees(ref.quat_angle(self.q, self.q1))
         self.info.set_text(f"t = {t:.2f}:  {a0:.1f}° from q0, {a1:.1f}° to q1 (slerp)")
         self.fig.canvas.draw_idle()
-
-    @property
-    def widget(self):
-        if self._widget is None:
-            import ipywidgets as widgets
-
-            self._widget = widgets.VBox([self.slider, canvas_widget(self.fig)])
-        return self._widget
-
-    def _ipython_display_(self):
-        from IPython.display import display
-
-        display(self.widget)
 
 
 def quaternion_explorer(**kwargs) -> QuaternionExplorer:

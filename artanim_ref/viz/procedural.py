@@ -18,7 +18,7 @@ import numpy as np
 
 import artanim_ref as ref
 from artanim_ref.procedural import BUG_LEG_NAMES, BUG_TRIPODS
-from artanim_ref.viz.widgets import canvas_widget, widget_figure
+from artanim_ref.viz.widgets import FigureWidget, widget_figure
 
 HAND_STYLES = (
     {"color": "tab:red", "linewidth": 1.2, "label": "second"},
@@ -125,7 +125,7 @@ def plot_slide_clock_check(seconds: float, figsize=(6.4, 3.2)):
     return fig
 
 
-class ClockWidget:
+class ClockWidget(FigureWidget):
     """A time slider (seconds since 12:00:00) driving a clock face.
 
     Parameters
@@ -167,19 +167,6 @@ class ClockWidget:
         self.view.update(s)
         self.title.set_text(f"{time_label(s)}   (s = {s:.0f})")
         self.fig.canvas.draw_idle()
-
-    @property
-    def widget(self):
-        if self._widget is None:
-            import ipywidgets as widgets
-
-            self._widget = widgets.VBox([self.slider, canvas_widget(self.fig)])
-        return self._widget
-
-    def _ipython_display_(self):
-        from IPython.display import display
-
-        display(self.widget)
 
 
 def clock_widget(tips_fn: Callable | None = None, **kwargs) -> ClockWidget:
@@ -286,7 +273,7 @@ def plot_gait_diagram(stance_fn: Callable | None = None, ax=None, n: int = 360, 
     return ax
 
 
-class BugWidget:
+class BugWidget(FigureWidget):
     """A walk-phase slider (degrees) driving the bug (top view) and a cursor on its gait diagram.
 
     Parameters
@@ -349,19 +336,6 @@ class BugWidget:
         planted = " ".join(SHORT_LEG_NAMES[i] for i in np.flatnonzero(on))
         self.title.set_text(f"φ = {deg:.0f}°, on the ground: {planted}")
         self.fig.canvas.draw_idle()
-
-    @property
-    def widget(self):
-        if self._widget is None:
-            import ipywidgets as widgets
-
-            self._widget = widgets.VBox([self.slider, canvas_widget(self.fig)])
-        return self._widget
-
-    def _ipython_display_(self):
-        from IPython.display import display
-
-        display(self.widget)
 
 
 def bug_widget(angles_fn: Callable | None = None, **kwargs) -> BugWidget:

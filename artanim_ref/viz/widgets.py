@@ -57,3 +57,32 @@ def degree_slider(description, value, lo, hi, step, readout_format=".0f", suffix
                                readout_format=readout_format, continuous_update=True,
                                style={"description_width": "initial"},
                                layout=widgets.Layout(width="330px"))
+
+
+class FigureWidget:
+    """Base of the widgets that show controls above one figure.
+
+    A subclass sets ``self.fig`` and returns its sliders (or boxes of them)
+    from :meth:`controls`; the ipywidget is built on first use, and a widget
+    left as the last expression of a cell displays itself.
+    """
+
+    _widget = None
+
+    def controls(self) -> list:
+        """The widgets shown above the figure."""
+        return [self.slider]
+
+    @property
+    def widget(self):
+        """The controls and the figure's canvas, as one ipywidgets ``VBox``."""
+        if self._widget is None:
+            import ipywidgets as widgets
+
+            self._widget = widgets.VBox([*self.controls(), canvas_widget(self.fig)])
+        return self._widget
+
+    def _ipython_display_(self):
+        from IPython.display import display
+
+        display(self.widget)
