@@ -106,7 +106,7 @@ def test_solution_notebook_runs_and_widgets_respond(served, source, notebook_pag
     try:
         _run_all_and_check(notebook, lab.lab_url(served))
 
-        counts = notebook.widget_counts()
+        counts = _counts_when_drawn(notebook)
         assert counts["figures"] == counts["drawn_canvases"], (
             f"{counts['figures']} ipympl figures but only {counts['drawn_canvases']} drew an image: {counts}"
         )
@@ -135,6 +135,20 @@ def test_solution_notebook_runs_and_widgets_respond(served, source, notebook_pag
         assert not problems, "error output after moving the sliders:\n" + "\n".join(map(str, problems))
     finally:
         _save_screenshot(notebook, screenshots_dir / _screenshot_name(served))
+
+
+def _counts_when_drawn(notebook: NotebookPage, timeout_s: float = 30.0) -> dict:
+    """Widget counts, polled until every ipympl figure has drawn or ``timeout_s`` passes.
+
+    A figure's first image is requested by the page once its view exists, so on a
+    loaded machine it can arrive after the kernel went idle.
+    """
+    deadline = time.monotonic() + timeout_s
+    while True:
+        counts = notebook.widget_counts()
+        if counts["figures"] == counts["drawn_canvases"] or time.monotonic() > deadline:
+            return counts
+        time.sleep(0.25)
 
 
 def _output_text_when_shown(notebook: NotebookPage, cell: int, expected: str, timeout_s: float = 15.0) -> str:
