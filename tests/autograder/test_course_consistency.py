@@ -46,4 +46,5 @@ def test_every_exercise_has_its_cells_metadata_points_and_oracle(path):
         assert check.source.strip() == f"check({name})"
         meta = check.metadata["nbgrader"]
         assert meta["grade"] is True and meta["locked"] is True
-        assert meta["points"] == exercise.points, f"{name}: notebook says {meta['points']} points, suite {exercise.points}"
+        assert meta["points"] == exercise.points, (
+            f"{name}: notebook says {meta['points']} points, suite {exercise.points}")
