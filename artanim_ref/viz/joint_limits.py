@@ -188,9 +188,6 @@ class JointLimitWidget(FigureWidget):
         self._widget = None
         self.update()
 
-    def _on_change(self, change) -> None:
-        self.update()
-
     def update(self) -> None:
         """Clamp the requested rotation and move the artists (in place)."""
         v = {k: np.radians(s.value) for k, s in self.sliders.items()}

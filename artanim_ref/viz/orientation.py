@@ -318,9 +318,6 @@ class QuaternionExplorer(FigureWidget):
         self._widget = None
         self.update()
 
-    def _on_change(self, change) -> None:
-        self.update()
-
     def update(self) -> None:
         """Recompute ``q`` from the sliders and update the artists in place."""
         r = spherical_axis(self.sliders["azimuth"].value, self.sliders["elevation"].value)
@@ -416,9 +413,6 @@ class SlerpExplorer(FigureWidget):
                                           readout_format=".2f", layout=widgets.Layout(width="500px"))
         self.slider.observe(self._on_change, names="value")
         self._widget = None
-        self.update()
-
-    def _on_change(self, change) -> None:
         self.update()
 
     def update(self) -> None:

@@ -159,9 +159,6 @@ class ClockWidget(FigureWidget):
         self._widget = None
         self.update()
 
-    def _on_change(self, change) -> None:
-        self.update()
-
     def update(self) -> None:
         s = self.slider.value
         self.view.update(s)
@@ -320,9 +317,6 @@ class BugWidget(FigureWidget):
                                           layout=widgets.Layout(width="520px"))
         self.slider.observe(self._on_change, names="value")
         self._widget = None
-        self.update()
-
-    def _on_change(self, change) -> None:
         self.update()
 
     def update(self) -> None:

@@ -62,12 +62,20 @@ def degree_slider(description, value, lo, hi, step, readout_format=".0f", suffix
 class FigureWidget:
     """Base of the widgets that show controls above one figure.
 
-    A subclass sets ``self.fig`` and returns its sliders (or boxes of them)
-    from :meth:`controls`; the ipywidget is built on first use, and a widget
-    left as the last expression of a cell displays itself.
+    A subclass sets ``self.fig``, implements :meth:`update`, observes its
+    sliders with ``_on_change`` and returns them (or boxes of them) from
+    :meth:`controls`; the ipywidget is built on first use, and a widget left
+    as the last expression of a cell displays itself.
     """
 
     _widget = None
+
+    def update(self) -> None:
+        """Redraw from the controls' values (subclasses move their artists here)."""
+        raise NotImplementedError
+
+    def _on_change(self, change) -> None:
+        self.update()
 
     def controls(self) -> list:
         """The widgets shown above the figure."""

@@ -16,6 +16,7 @@ import numpy as np
 import artanim_ref as ref
 from autograder.compare import _as_float_array, allclose
 from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.hints import DEGREES_HINT
 
 ASSIGNMENT = "07_closed_chains_ik"
 
@@ -24,7 +25,6 @@ LENGTHS = [0.5, 0.4, 0.3]
 
 ATAN_HINT = ("Use np.arctan2(y, x), not np.arctan(y / x): atan loses the quadrant, so every target "
              "with x < 0 comes out pointing the opposite way.")
-DEGREES_HINT = "Angles are radians everywhere in the API; do not convert them with np.degrees."
 
 
 def _cross(a, b):

@@ -24,6 +24,7 @@ from artanim_ref.skeleton import (
 from artanim_ref.skeletons import LEG_OFFSETS, LEG_SENSOR, humanoid, leg, leg_sensor_position, planar_fk
 from autograder.compare import allclose, each
 from autograder.exercise import Case, Exercise, Misconception
+from autograder.hints import DEGREES_HINT
 
 ASSIGNMENT = "01_hierarchies"
 
@@ -35,7 +36,6 @@ PARENT_HINT = ("Each joint must carry its parent's transform: W_j = W_parent @ L
                "from the root, not just its own local transform.")
 RT_HINT = ("Translate, then rotate: a joint's local transform is T(offset) @ R(angles). With R @ T the "
            "joint's own rotation swings its offset from the parent.")
-DEGREES_HINT = "Angles are in radians everywhere in the API; do not convert them with np.radians."
 
 
 # --------------------------------------------------------------------------- generic wrong kinematics

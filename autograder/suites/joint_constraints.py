@@ -14,6 +14,7 @@ import numpy as np
 import artanim_ref as ref
 from autograder.compare import same_quaternion_rotation
 from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.hints import DEGREES_HINT
 
 ASSIGNMENT = "05_joint_constraints"
 
@@ -74,7 +75,6 @@ def _twist_about_x(q, axis):
     return ref.twist_angle(q, X)
 
 
-DEGREES_HINT = "Angles are in radians everywhere in artanim_ref (np.radians / np.degrees only for display)."
 AXIS_HINT = "Use the component of v along the given axis, v·a, not always q_x: the bone is not always along x."
 SIGN_HINT = ("q and -q are the same rotation: with w < 0, 2·atan2(v·a, w) lands outside (-π, π]; "
              "flip q to w >= 0 first (or wrap the angle).")

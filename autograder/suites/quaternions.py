@@ -16,6 +16,7 @@ import numpy as np
 import artanim_ref as ref
 from autograder.compare import allclose, same_quaternion_rotation
 from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.hints import XYZW_HINT
 
 ASSIGNMENT = "03_quaternions"
 
@@ -52,7 +53,6 @@ def _write_xyzw(q):
     return np.roll(np.asarray(q, dtype=float), -1, axis=-1)
 
 
-XYZW_HINT = "Quaternions here are scalar first, (w, x, y, z): q[0] is w, not q[3]."
 
 
 # --------------------------------------------------------------------------- quat_mul
