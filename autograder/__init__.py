@@ -1,11 +1,12 @@
 """The artanim autograder.
 
-Student notebooks use :func:`check` and :func:`student_or_reference`;
+Student notebooks use :func:`check`, :func:`hint`, :func:`student_or_reference`
+and :func:`from_notebook`;
 instructors use the command line (``python -m autograder --help``).
 Importing this package stays light: the grading machinery (kernels,
 sandbox) is imported only by the command line.
 """
 
-from autograder.notebook import CheckResult, check, student_or_reference
+from autograder.notebook import CheckResult, check, from_notebook, hint, student_or_reference
 
-__all__ = ["CheckResult", "check", "student_or_reference"]
+__all__ = ["CheckResult", "check", "from_notebook", "hint", "student_or_reference"]

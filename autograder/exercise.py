@@ -19,6 +19,9 @@ from typing import Any
 
 import numpy as np
 
+KINDS = ("function", "prediction")
+"""What an exercise asks for: an implementation, or a committed answer."""
+
 PUBLIC_SEED = 20260101
 """Seed of the random cases that ``check(fn)`` runs in the student's notebook."""
 
@@ -98,6 +101,13 @@ class Exercise:
         Known wrong variants, tried in order when a case fails.
     timeout : float
         Seconds allowed for one call of the student's function.
+    hint : str
+        Markdown the student opens on purpose with ``hint(fn)`` (the formula,
+        or the idea that unlocks it); ``check(fn)`` mentions it after a failure.
+    kind : str
+        ``"function"`` (an implementation, judged against ``oracle``) or
+        ``"prediction"`` (a zero-argument function returning the student's
+        answer to a question; see :func:`prediction`).
     """
 
     name: str
@@ -107,7 +117,96 @@ class Exercise:
     compare: Comparator
     misconceptions: tuple[Misconception, ...] = ()
     timeout: float = 5.0
+    hint: str = ""
+    kind: str = "function"
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"exercise {self.name!r}: kind must be one of {KINDS}, not {self.kind!r}")
 
     def make_cases(self, seed: int) -> list[Case]:
         """The exercise's cases for ``seed``, as a list."""
         return list(self.cases(np.random.default_rng(seed)))
+
+
+def _normalise_choice(answer) -> str:
+    return str(answer).strip().strip("'\"").lower()
+
+
+def prediction(name: str, answer, *, points: float = 1.0, choices=None, tolerance: float = 0.0,
+               wrong: dict | None = None, hint: str = "") -> Exercise:
+    """A graded prediction: the student commits to an answer before a cell shows the truth.
+
+    In the notebook the student completes a zero-argument function that
+    returns the answer::
+
+        def predict_lost_axis():
+            ### BEGIN SOLUTION
+            return "z"
+            ### END SOLUTION
+
+    and the check cell ``check(predict_lost_axis)`` grades it with the same
+    engine as every other exercise ("not answered yet" before the student
+    writes anything; the right answer is never printed by the check).
+
+    Parameters
+    ----------
+    name : str
+        The function's name, by convention ``predict_<topic>``.
+    answer : str or float
+        The right answer: one of ``choices`` (compared case-insensitively,
+        surrounding blanks and quotes ignored), or a number.
+    points : float
+        Weight of the prediction.
+    choices : sequence of str, optional
+        The allowed answers of a multiple choice; any other answer is
+        reported as "not one of the choices".
+    tolerance : float
+        For a numeric answer: the largest accepted ``|received - answer|``.
+    wrong : dict, optional
+        ``{wrong answer: hint}``: what to tell a student who chose it.
+    hint : str
+        Markdown opened with ``hint(fn)``.
+
+    Returns
+    -------
+    Exercise
+        With ``kind="prediction"`` and a single case.
+
+    Examples
+    --------
+    >>> ex = prediction("predict_lost_axis", "z", choices=["x", "y", "z"])
+    >>> ex.compare(ex.oracle(), " Z ", ex.make_cases(0)[0]).ok
+    True
+    >>> ex.compare(ex.oracle(), "w", ex.make_cases(0)[0]).detail
+    "'w' is not one of the choices: x, y, z"
+    """
+    numeric = choices is None and isinstance(answer, (int, float)) and not isinstance(answer, bool)
+    if choices is not None:
+        choices = tuple(_normalise_choice(c) for c in choices)
+        if _normalise_choice(answer) not in choices:
+            raise ValueError(f"prediction {name!r}: the answer {answer!r} is not one of its choices {choices}")
+
+    def oracle():
+        return answer
+
+    oracle.__name__ = oracle.__qualname__ = name
+
+    def compare(expected, received, case) -> Comparison:
+        if numeric:
+            try:
+                value = float(received)
+            except (TypeError, ValueError):
+                return Comparison(False, f"answer with a number, not {received!r}")
+            if not np.isfinite(value):
+                return Comparison(False, f"answer with a finite number, not {received!r}")
+            return Comparison(abs(value - float(expected)) <= tolerance, "")
+        given = _normalise_choice(received)
+        if choices is not None and given not in choices:
+            return Comparison(False, f"{received!r} is not one of the choices: {', '.join(choices)}")
+        return Comparison(given == _normalise_choice(expected), "")
+
+    mistakes = tuple(
+        Misconception(f"predicted {key!r}", text, (lambda key=key: key)) for key, text in (wrong or {}).items())
+    return Exercise(name=name, points=points, oracle=oracle, cases=lambda rng: [Case("your prediction")],
+                    compare=compare, misconceptions=mistakes, timeout=1.0, hint=hint, kind="prediction")

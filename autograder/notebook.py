@@ -1,18 +1,22 @@
-"""What a student notebook calls: ``check(fn)`` and ``student_or_reference(fn)``.
+"""What a student notebook calls: ``check(fn)``, ``hint(fn)``, ``student_or_reference(fn)``
+and ``from_notebook(stem, name)``.
 
-Both run in the student's own kernel, on the public cases
+All run in the student's own kernel, on the public cases
 (:data:`autograder.exercise.PUBLIC_SEED`). They are feedback only: the grade
 comes from the grader, which runs its own cases in a separate process.
 """
 
 from __future__ import annotations
 
+import ast
 import contextlib
 import html
+import json
 import os
 import signal
 import threading
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from autograder.exercise import PUBLIC_SEED, Exercise
 from autograder.formatting import short, short_args, short_text
@@ -60,6 +64,7 @@ class CheckResult:
     total: int = 0
     failure: CaseResult | None = None
     message: str = ""
+    kind: str = "function"
     _shown: bool = field(default=False, repr=False, compare=False)
 
     def __bool__(self) -> bool:
@@ -75,7 +80,7 @@ class CheckResult:
         if self.message:
             lines.append(f"  {self.message}")
         if self.failure is not None:
-            for label, value in _failure_rows(self.failure):
+            for label, value in _failure_rows(self.failure, self.kind):
                 lines.append(f"  {label:<10} {value}")
         return "\n".join(lines)
 
@@ -88,7 +93,7 @@ class CheckResult:
         if self.message:
             rows.append(f'<tr><td></td><td style="text-align:left">{html.escape(self.message)}</td></tr>')
         if self.failure is not None:
-            for label, value in _failure_rows(self.failure):
+            for label, value in _failure_rows(self.failure, self.kind):
                 rows.append(f'<tr><td style="text-align:left">{html.escape(label)}</td>'
                             f'<td style="text-align:left"><code>{html.escape(value)}</code></td></tr>')
         return '<table style="border-collapse:collapse">' + "".join(rows) + "</table>"
@@ -114,8 +119,15 @@ class CheckResult:
             self.show()
 
 
-def _failure_rows(result: CaseResult) -> list[tuple[str, str]]:
+def _failure_rows(result: CaseResult, kind: str = "function") -> list[tuple[str, str]]:
     case = result.case
+    if kind == "prediction":  # never print the right answer of a prediction
+        rows = [("answered", short(result.received))] if result.outcome == "failed" else []
+        if result.detail:
+            rows.append(("problem", short_text(result.detail, 300)))
+        if result.misconception is not None:
+            rows.append(("hint", result.misconception.hint))
+        return rows
     rows = [("case", case.name), ("input", short_args(case.args, case.kwargs))]
     if result.outcome == "failed":
         rows += [("expected", short(result.expected)), ("received", short(result.received))]
@@ -174,27 +186,67 @@ def check(fn, assignment: str | None = None) -> CheckResult:
         result = CheckResult(name, "unknown", message=f"there is no exercise called {name!r}")
         result.show()
         return result
+    prediction = exercise.kind == "prediction"
     results = []
     for case in exercise.make_cases(PUBLIC_SEED):
         outcome = _run_case(exercise, fn, case)
         if outcome.outcome == "not_implemented" and not results:
+            if prediction:
+                print(f"{name}: not answered yet")
+                return CheckResult(name, "not answered", 0, 0, kind="prediction", _shown=True)
             print(f"{name}: not implemented yet")
             return CheckResult(name, "not implemented", 0, 0, _shown=True)
         results.append(outcome)
     passed = sum(r.passed for r in results)
     failure = next((r for r in results if not r.passed), None)
     status = "passed" if failure is None else "failed"
-    result = CheckResult(name, status, passed, len(results), failure)
+    message = ""
+    if failure is not None and exercise.hint:
+        message = f"Stuck? hint({name}) shows a hint."
+    if prediction:
+        status = "right" if failure is None else "not right"
+        passed = total = 0
+        message = ("" if failure is None else "Think again, then run the next cell to see. ") + message
+    else:
+        total = len(results)
+    result = CheckResult(name, status, passed, total, failure, message.strip(), kind=exercise.kind)
     result.show()
     return result
 
 
-def student_or_reference(fn, assignment: str | None = None):
+def hint(fn, assignment: str | None = None) -> None:
+    """Show the hint of the exercise named ``fn.__name__`` (or ``fn`` itself, a string).
+
+    The hint is the part of an exercise a student opens on purpose: the
+    formula, or the idea that unlocks the derivation.
+    """
+    name = fn if isinstance(fn, str) else getattr(fn, "__name__", repr(fn))
+    exercise = _exercise(name, assignment)
+    if exercise is None:
+        text = f"There is no exercise called {name!r}."
+    elif not exercise.hint:
+        text = f"{name} has no hint: reread the exercise text and run check({name})."
+    else:
+        text = exercise.hint
+    try:
+        from IPython import get_ipython
+        from IPython.display import Markdown, display
+    except ImportError:
+        print(text)
+        return
+    if get_ipython() is None:
+        print(text)
+        return
+    display(Markdown(f"**Hint for `{name}`**\n\n{text}"))
+
+
+def student_or_reference(fn, assignment: str | None = None, *, origin: str = ""):
     """``fn`` when it passes all its public cases, else ``artanim_ref``'s function.
 
     Lets a demo run on the student's own code, falling back to the reference
     with a visible note when the student's function is not written yet or
-    gives a wrong answer.
+    gives a wrong answer. ``origin`` (e.g. ``" (from 03_quaternions.ipynb)"``)
+    is added to the note after the function's name.
     """
     import artanim_ref
 
@@ -212,8 +264,78 @@ def student_or_reference(fn, assignment: str | None = None):
     else:
         return fn
     if outcome.outcome == "not_implemented":
-        print(f"Your {name} is not written yet: this demo uses artanim_ref.{name}")
+        print(f"Your {name}{origin} is not written yet: this demo uses artanim_ref.{name}")
     else:
-        print(f"Your {name} does not pass check({name}) yet (case {outcome.case.name!r}: "
+        print(f"Your {name}{origin} does not pass check({name}) yet (case {outcome.case.name!r}: "
               f"{outcome.outcome}): this demo uses artanim_ref.{name}")
     return reference
+
+
+def _definitions(path: Path) -> list[ast.stmt]:
+    """Imports, function and class definitions of a notebook's code cells (nothing else runs)."""
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    keep = []
+    for cell in nb.get("cells", []):
+        if cell.get("cell_type") != "code":
+            continue
+        source = cell.get("source", "")
+        source = "".join(source) if isinstance(source, list) else str(source)
+        lines = [line for line in source.splitlines() if not line.lstrip().startswith(("%", "!"))]
+        try:
+            tree = ast.parse("\n".join(lines))
+        except SyntaxError:
+            continue
+        keep += [node for node in tree.body
+                 if isinstance(node, (ast.Import, ast.ImportFrom, ast.FunctionDef, ast.ClassDef))]
+    return keep
+
+
+def from_notebook(stem: str, name: str, folder: str | os.PathLike | None = None):
+    """The student's own ``name`` from their notebook ``stem``, when it passes its check.
+
+    Later notebooks reuse what the student wrote earlier (their ``slerp`` of
+    notebook 03 in notebook 04's demos). This reads ``<stem>.ipynb`` in
+    ``folder`` (default: the working directory, which Jupyter sets to the
+    notebook's folder), runs only its imports and its function and class
+    definitions in a fresh namespace (no demo cell runs), and returns the
+    function if it passes all its public cases. Otherwise it prints why and
+    returns ``artanim_ref``'s function, as :func:`student_or_reference` does.
+
+    Parameters
+    ----------
+    stem : str
+        The notebook's name without ``.ipynb``, e.g. ``"03_quaternions"``
+        (also the assignment whose suite checks the function).
+    name : str
+        The function's name, e.g. ``"slerp"``.
+    folder : path, optional
+        Where the notebook is.
+
+    Returns
+    -------
+    callable
+        The student's function or the reference.
+    """
+    import artanim_ref
+
+    reference = getattr(artanim_ref, name)
+    path = Path(folder if folder is not None else os.getcwd()) / f"{stem}.ipynb"
+    origin = f" (from {stem}.ipynb)"
+    try:
+        nodes = _definitions(path)
+    except (OSError, ValueError) as exc:
+        reason = "is not here" if isinstance(exc, FileNotFoundError) else f"could not be read ({exc})"
+        print(f"{stem}.ipynb {reason}: this demo uses artanim_ref.{name}")
+        return reference
+    namespace: dict = {"__name__": f"_artanim_from_{stem}"}
+    for node in nodes:
+        module = ast.Module(body=[node], type_ignores=[])
+        try:
+            exec(compile(module, str(path), "exec"), namespace)  # the student's own code, in their kernel
+        except Exception:  # one bad import or definition must not hide the rest
+            continue
+    fn = namespace.get(name)
+    if not callable(fn):
+        print(f"{stem}.ipynb defines no {name}: this demo uses artanim_ref.{name}")
+        return reference
+    return student_or_reference(fn, stem, origin=origin)

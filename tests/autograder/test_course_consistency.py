@@ -33,7 +33,10 @@ def test_every_exercise_has_its_cells_metadata_points_and_oracle(path):
     cells = _cells_by_grade_id(nb)
     for exercise in all_suites()[path.stem].exercises:
         name = exercise.name
-        assert getattr(artanim_ref, name, None) is not None, f"artanim_ref has no {name} (its oracle)"
+        if exercise.kind == "function":
+            assert getattr(artanim_ref, name, None) is not None, f"artanim_ref has no {name} (its oracle)"
+        else:
+            assert name.startswith("predict_"), f"prediction {name!r} should be called predict_<topic>"
         solution = cells.get(name)
         assert solution is not None, f"no cell with grade_id {name!r}"
         meta = solution.metadata["nbgrader"]

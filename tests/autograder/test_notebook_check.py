@@ -83,3 +83,130 @@ def test_student_or_reference_needs_every_public_case_not_just_the_first(capsys)
 
     assert student_or_reference(slerp) is ref.slerp
     assert "does not pass check(slerp) yet" in capsys.readouterr().out
+
+
+# --------------------------------------------------------------------------- hints and predictions
+
+PREDICTION_SUITE = '''
+from autograder.exercise import prediction
+
+ASSIGNMENT = "99_predictions"
+EXERCISES = [
+    prediction("predict_lost_axis", "z", choices=["x", "y", "z"],
+               wrong={"x": "x is the first axis, and it never moves."}, hint="Look at the middle rotation."),
+    prediction("predict_jump_degrees", 180.0, tolerance=1.0),
+]
+'''
+
+
+def _prediction_suite(tmp_path, monkeypatch):
+    from autograder.suites import SUITE_PATH_ENV
+    (tmp_path / "predictions_suite.py").write_text(PREDICTION_SUITE)
+    monkeypatch.setenv(SUITE_PATH_ENV, str(tmp_path / "predictions_suite.py"))
+
+
+def test_unanswered_prediction_says_not_answered_yet(tmp_path, monkeypatch, capsys):
+    _prediction_suite(tmp_path, monkeypatch)
+
+    def predict_lost_axis():
+        raise NotImplementedError("predict_lost_axis: write your solution here")
+
+    assert check(predict_lost_axis).status == "not answered"
+    assert "predict_lost_axis: not answered yet" in capsys.readouterr().out
+
+
+def test_prediction_is_graded_without_printing_the_right_answer(tmp_path, monkeypatch, capsys):
+    _prediction_suite(tmp_path, monkeypatch)
+
+    def predict_lost_axis():
+        return "y"
+
+    result = check(predict_lost_axis)
+    text = result.text()
+    assert result.status == "not right" and not result
+    assert "'y'" in text and "'z'" not in text and "expected" not in text
+    assert "hint(predict_lost_axis)" in text
+
+    def predict_lost_axis():  # noqa: F811 - the student answers again
+        return " Z"
+
+    assert check(predict_lost_axis).status == "right"
+
+
+def test_a_named_wrong_prediction_gets_its_explanation(tmp_path, monkeypatch):
+    _prediction_suite(tmp_path, monkeypatch)
+
+    def predict_lost_axis():
+        return "x"
+
+    assert "never moves" in check(predict_lost_axis).text()
+
+
+def test_numeric_prediction_within_tolerance(tmp_path, monkeypatch):
+    _prediction_suite(tmp_path, monkeypatch)
+
+    def predict_jump_degrees():
+        return 179.5
+
+    assert check(predict_jump_degrees).status == "right"
+
+    def predict_jump_degrees():  # noqa: F811
+        return "a lot"
+
+    assert "answer with a number" in check(predict_jump_degrees).text()
+
+
+def test_prediction_choices_must_contain_the_answer():
+    import pytest
+
+    from autograder.exercise import prediction
+    with pytest.raises(ValueError, match="not one of its choices"):
+        prediction("predict_x", "w", choices=["x", "y"])
+
+
+def test_hint_shows_the_exercise_hint(tmp_path, monkeypatch, capsys):
+    from autograder import hint
+    _prediction_suite(tmp_path, monkeypatch)
+    hint("predict_lost_axis")
+    assert "Look at the middle rotation." in capsys.readouterr().out
+    hint("predict_jump_degrees")
+    assert "has no hint" in capsys.readouterr().out
+
+
+# --------------------------------------------------------------------------- from_notebook
+
+def _notebook(path, *sources):
+    import nbformat
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell(s) for s in sources]
+    nbformat.write(nb, path)
+
+
+def test_from_notebook_uses_the_students_passing_function_and_runs_no_demo(tmp_path, capsys):
+    from autograder import from_notebook
+    marker = tmp_path / "demo_ran"
+    _notebook(tmp_path / "03_quaternions.ipynb",
+              "%matplotlib widget\nimport numpy as np\nimport artanim_ref as ref",
+              "def _helper(p, q):\n    return ref.quat_mul(q, p)\n\n"
+              "def quat_mul(p, q):\n    return _helper(q, p)  # a student's detour, still right",
+              f"open({str(marker)!r}, 'w').write('x')\nraise RuntimeError('a demo cell')")
+    fn = from_notebook("03_quaternions", "quat_mul", folder=tmp_path)
+    assert fn is not ref.quat_mul and fn.__name__ == "quat_mul"
+    assert np.allclose(fn(np.eye(4)[1], np.eye(4)[2]), np.eye(4)[3])
+    assert not marker.exists()
+    assert capsys.readouterr().out == ""
+
+
+def test_from_notebook_falls_back_with_a_note(tmp_path, capsys):
+    from autograder import from_notebook
+    assert from_notebook("03_quaternions", "quat_mul", folder=tmp_path) is ref.quat_mul
+    assert "03_quaternions.ipynb is not here: this demo uses artanim_ref.quat_mul" in capsys.readouterr().out
+    _notebook(tmp_path / "03_quaternions.ipynb",
+              "import artanim_ref as ref\ndef quat_mul(p, q):\n    return ref.quat_mul(q, p)",
+              "def broken(:\n    pass")
+    assert from_notebook("03_quaternions", "quat_mul", folder=tmp_path) is ref.quat_mul
+    out = capsys.readouterr().out
+    assert "Your quat_mul (from 03_quaternions.ipynb) does not pass check(quat_mul)" in out
+    _notebook(tmp_path / "03_quaternions.ipynb", "x = 1")
+    assert from_notebook("03_quaternions", "quat_mul", folder=tmp_path) is ref.quat_mul
+    assert "defines no quat_mul" in capsys.readouterr().out
