@@ -57,3 +57,17 @@ def short_args(args: tuple, kwargs: dict, max_chars: int = MAX_VALUE_CHARS) -> s
 def short_text(text: str, max_chars: int) -> str:
     """``text`` cut to ``max_chars`` characters."""
     return text if len(text) <= max_chars else text[: max_chars - 1] + "…"
+
+
+def angle(radians: float, digits: int = 3) -> str:
+    """An angle as every message of the course writes it: degrees first, radians in parentheses.
+
+    Examples
+    --------
+    >>> angle(0.4363323)
+    '25° (0.436 rad)'
+    >>> angle(-np.pi)
+    '-180° (-3.14 rad)'
+    """
+    value = float(radians)
+    return f"{np.degrees(value):.{digits}g}° ({value:.{digits}g} rad)"

@@ -18,3 +18,11 @@ def test_non_finite_values_and_long_arrays():
     long = short(np.arange(1000.0), max_chars=40)
     assert "..." in long and len(long) <= 40
     assert short(list(range(100)), max_chars=20).endswith("…")
+
+
+def test_angles_read_degrees_first_then_radians():
+    import numpy as np
+
+    from autograder.formatting import angle
+    assert angle(np.pi / 2) == "90° (1.57 rad)"
+    assert angle(np.radians(-30)) == "-30° (-0.524 rad)"
