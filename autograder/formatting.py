@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 import numpy as np
 
 MAX_VALUE_CHARS = 240
+MAX_DETAIL_CHARS = 600
+"""Longest detail (what differs, and where) shown for one failing case."""
 
 
 def short(value, max_chars: int = MAX_VALUE_CHARS, digits: int = 4) -> str:
@@ -71,3 +74,233 @@ def angle(radians: float, digits: int = 3) -> str:
     """
     value = float(radians)
     return f"{np.degrees(value):.{digits}g}° ({value:.{digits}g} rad)"
+
+
+# -- where two answers differ ------------------------------------------------------------------
+MAX_DIFFERENCES_SHOWN = 3
+"""How many differing entries (joints, rows, columns) a message names before it says how many in all."""
+
+_AXIS_SEQUENCE = re.compile(r"^[xyz]{3}$")
+_PLURAL = {"entry": "entries", "matrix": "matrices", "vertex": "vertices"}
+
+
+def _index(idx: tuple) -> str:
+    return "[" + ", ".join(str(int(i)) for i in idx) + "]"
+
+
+def _pair(expected, received, digits: int = 4) -> str:
+    """``expected …, received …``, with the difference when both round to the same text."""
+    exp, rec = short(np.asarray(expected), 120, digits), short(np.asarray(received), 120, digits)
+    text = f"expected {exp}, received {rec}"
+    if exp == rec:
+        gap = float(np.max(np.abs(np.asarray(received, dtype=float) - np.asarray(expected, dtype=float))))
+        text += f" (they differ by {gap:.2g})"
+    return text
+
+
+def _listing(expected, received, bad, unit: str, label=lambda idx: _index(idx)) -> str:
+    """``n of N <unit>s differ: <label> expected …, received …; …`` for the first few."""
+    where = list(zip(*np.nonzero(bad), strict=True)) if bad.ndim else ([()] if bool(bad) else [])
+    shown = "; ".join(f"{label(idx)}: {_pair(expected[idx], received[idx])}"
+                      for idx in where[:MAX_DIFFERENCES_SHOWN])
+    more = "; …" if len(where) > MAX_DIFFERENCES_SHOWN else ""
+    total = int(np.prod(bad.shape)) if bad.ndim else 1
+    plural = _PLURAL.get(unit, unit + "s")
+    if len(where) == total and total > 1:
+        head = f"all {total} {plural} differ"
+    else:
+        head = f"{len(where)} of {total} {plural} " + ("differs" if len(where) == 1 else "differ")
+    return f"{head}: {shown}{more}"
+
+
+def _joint_table(case) -> tuple[list[int], list[str] | None] | None:
+    """Parents (and names, from a skeleton) among the case's arguments, if any."""
+    if case is None:
+        return None
+    for arg in list(case.args) + list(case.kwargs.values()):
+        names = None
+        parents = arg
+        if hasattr(arg, "parents") and hasattr(arg, "names"):
+            parents, names = arg.parents, [str(n) for n in arg.names]
+        if isinstance(parents, (list, tuple, np.ndarray)) and not isinstance(parents, str):
+            values = np.asarray(parents)
+            if (values.ndim == 1 and values.size and values.dtype.kind in "iu"
+                    and values[0] == -1 and all(0 <= p < j for j, p in enumerate(values[1:], start=1))):
+                return [int(p) for p in values], names
+            if (values.ndim == 1 and values.size and values.dtype.kind == "O"
+                    and all(isinstance(p, (int, np.integer)) for p in values)
+                    and values[0] == -1 and all(0 <= p < j for j, p in enumerate(values[1:], start=1))):
+                return [int(p) for p in values], names
+    return None
+
+
+def _joint_axis(shape: tuple, n_joints: int) -> int | None:
+    """The axis of an answer that runs over the joints: ``(..., J, 4, 4)``, ``(..., J, 3)`` or ``(..., J)``."""
+    candidates = []
+    if len(shape) >= 3 and shape[-2:] in ((4, 4), (3, 3)):
+        candidates.append(len(shape) - 3)
+    if len(shape) >= 2 and shape[-1] in (2, 3, 4):
+        candidates.append(len(shape) - 2)
+    if len(shape) >= 1:
+        candidates.append(len(shape) - 1)
+    return next((axis for axis in candidates if shape[axis] == n_joints), None)
+
+
+def _batch_prefix(batch: tuple, batch_shape: tuple, what: str) -> str:
+    if not batch_shape:
+        return ""
+    return f"in {what} {_index(batch)} of the batch, "
+
+
+def _joints(expected, received, bad, parents, names, axis: int) -> str:
+    """Name the first joint that differs."""
+    lead = bad.shape[:axis]
+    per_joint = bad.reshape(bad.shape[: axis + 1] + (-1,)).any(axis=-1) if bad.ndim > axis + 1 else bad
+    first = tuple(np.argwhere(per_joint)[0])
+    batch, joint = first[:-1], int(first[-1])
+    count = int(per_joint[batch].sum())
+    name = f" `{names[joint]}`" if names else ""
+    parent = parents[joint]
+    relation = "the root" if parent < 0 else f"parent {parent}" + (f" `{names[parent]}`" if names else "")
+    others = "" if count == 1 else f" ({count} of {len(parents)} joints differ)"
+    return (f"{_batch_prefix(batch, lead, 'pose')}joint {joint}{name} ({relation}) is the first that "
+            f"differs{others}: {_joint_value(expected[first], received[first], bad[first])}")
+
+
+def _joint_value(expected, received, bad) -> str:
+    """One joint's value; of a transform, the part that differs (its position, else a row of its rotation)."""
+    if expected.shape in ((4, 4), (3, 3)) and bad.shape == expected.shape:
+        if expected.shape == (4, 4) and bad[:3, 3].any():
+            return f"its position (column 3) {_pair(expected[:3, 3], received[:3, 3])}"
+        r = int(np.nonzero(bad[:3].any(axis=-1))[0][0]) if bad[:3].any() else 3
+        part = "its rotation" if r < 3 else "the last row"
+        cols = slice(0, 3) if r < 3 else slice(None)
+        return f"{part}, row {r}: {_pair(expected[r, cols], received[r, cols])}"
+    return _pair(expected, received)
+
+
+def _matrices(expected, received, bad, columns: str | None, sequence: str | None) -> str:
+    """Name the first row or column (or the one entry) of a matrix that differs."""
+    lead = bad.shape[:-2]
+    per_matrix = bad.reshape(lead + (-1,)).any(axis=-1)
+    batch = tuple(np.argwhere(per_matrix)[0]) if lead else ()
+    prefix = ""
+    if lead:
+        count = int(per_matrix.sum())
+        prefix = f"{count} of {per_matrix.size} matrices differ; in matrix {_index(batch)}, "
+    E, R, B = expected[batch], received[batch], bad[batch]
+    rows, cols = np.nonzero(B.any(axis=1))[0], np.nonzero(B.any(axis=0))[0]
+    n_bad = int(B.sum())
+    if n_bad == 1 and columns is None:
+        r, c = int(rows[0]), int(cols[0])
+        return f"{prefix}only entry {_index((r, c))} (row {r}, column {c}) differs: {_pair(E[r, c], R[r, c])}"
+    by_column = columns is not None or len(cols) < len(rows)
+    if by_column:
+        c = int(cols[0])
+        label = f"column {c}"
+        if columns == "joint":
+            label += (f" (angle {c}, axis {sequence[c]})" if sequence and c < len(sequence)
+                      else f" (joint {c})")
+        also = "" if len(cols) == 1 else f" (columns {', '.join(str(int(k)) for k in cols)} differ)"
+        return f"{prefix}{label} is the first that differs{also}: {_pair(E[:, c], R[:, c])}"
+    r = int(rows[0])
+    also = "" if len(rows) == 1 else f" (rows {', '.join(str(int(k)) for k in rows)} differ)"
+    return f"{prefix}row {r} is the first that differs{also}: {_pair(E[r], R[r])}"
+
+
+def _unit_of(expected, bad) -> str:
+    if bad.ndim == expected.ndim - 1:
+        return {2: "point", 3: "vector", 4: "quaternion"}.get(expected.shape[-1], "row")
+    return "block"
+
+
+def _aligned_input_label(case, shape: tuple, arg_names) -> Callable | None:
+    """Label ``[i] (t = 0.5)`` when exactly one numeric argument has one value per differing unit."""
+    if case is None or not shape:
+        return None
+    found = []
+    for i, arg in enumerate(case.args):
+        if isinstance(arg, (np.ndarray, list, tuple)) and not isinstance(arg, str):
+            try:
+                values = np.asarray(arg, dtype=float)
+            except (TypeError, ValueError):
+                continue
+            if values.shape == shape:
+                name = arg_names[i] if arg_names and i < len(arg_names) else f"argument {i + 1}"
+                found.append((name, values))
+    if len(found) != 1:
+        return None
+    name, values = found[0]
+    return lambda idx: f"{_index(idx)} ({name} = {short(values[idx])})"
+
+
+def differences(expected, received, bad, case=None, *, columns: str | None = None,
+                unit: str | None = None, arg_names=None) -> str:
+    """Where ``received`` differs from ``expected``, in words a student can act on.
+
+    Parameters
+    ----------
+    expected, received : array_like, same shape ``S``
+        The reference answer and the student's, as the comparator saw them.
+    bad : array_like of bool, shape ``S[:k]``
+        Which entries (``k = len(S)``) or which sub-arrays (``k < len(S)``,
+        e.g. one flag per quaternion) differ beyond the tolerance.
+    case : Case, optional
+        The case; a ``parents`` list or a skeleton among its arguments lets the
+        message name the first joint that differs.
+    columns : {None, "joint"}
+        ``"joint"`` for a Jacobian: its columns are joints (or Euler angles).
+    unit : str, optional
+        What one flag of ``bad`` stands for, e.g. ``"joint"`` for joint
+        positions ``(..., J, 2)``; by default named from the shape.
+    arg_names : sequence of str, optional
+        The exercise's parameter names: when one argument has one value per
+        differing entry (the times ``t`` of an interpolation), each entry is
+        labelled with it, ``[8] (t = 1)``.
+
+    Returns
+    -------
+    str
+        ``""`` when nothing differs. Otherwise, depending on the answer: the
+        first differing joint of a skeleton-valued answer, the first row or
+        column of a matrix, the first few differing rows of a batch of
+        vectors, or the first few differing entries, each with its index and
+        both values, and how many differ in all.
+
+    Examples
+    --------
+    >>> e = np.array([0.0, 0.5, 1.0, 1.0])
+    >>> r = np.array([0.0, 0.25, 1.0, 0.5])
+    >>> differences(e, r, np.abs(r - e) > 1e-9)
+    '2 of 4 entries differ: [1]: expected 0.5, received 0.25; [3]: expected 1, received 0.5'
+    """
+    expected = np.asarray(expected, dtype=float)
+    received = np.asarray(received, dtype=float)
+    bad = np.asarray(bad, dtype=bool)
+    if expected.shape != received.shape or bad.shape != expected.shape[: bad.ndim] or not bad.any():
+        return ""
+    table = _joint_table(case)
+    if table is not None:
+        parents, names = table
+        axis = _joint_axis(expected.shape, len(parents))
+        if axis is not None and axis < bad.ndim:
+            return _joints(expected, received, bad, parents, names, axis)
+    sequence = None
+    if case is not None:
+        sequence = next((a for a in case.args if isinstance(a, str) and _AXIS_SEQUENCE.match(a)), None)
+    if bad.ndim == expected.ndim and expected.ndim >= 2 and min(expected.shape[-2:]) >= 2 and (
+            expected.shape[-1] > 4 or expected.shape[-2] == expected.shape[-1] or columns is not None):
+        return _matrices(expected, received, bad, columns, sequence)
+    if bad.ndim == expected.ndim and expected.ndim >= 2:
+        bad = bad.any(axis=-1)
+    if bad.ndim == 0:
+        return ""  # a single value, already shown in full
+    if unit == "joint":
+        return _listing(expected, received, bad, unit, label=lambda idx: (
+            f"pose {_index(idx[:-1])}, " if len(idx) > 1 else "") + f"joint {int(idx[-1])}")
+    label = None
+    if bad.ndim < expected.ndim or bad.shape[0] > 4:  # not a short vector of the same kind as an input
+        label = _aligned_input_label(case, bad.shape, arg_names)
+    if bad.ndim < expected.ndim:
+        return _listing(expected, received, bad, unit or _unit_of(expected, bad), label=label or _index)
+    return _listing(expected, received, bad, unit or "entry", label=label or _index)

@@ -7,9 +7,11 @@ by ``check(fn)`` in the student's own notebook, so both say the same thing.
 from __future__ import annotations
 
 import copy
+import inspect
 from dataclasses import dataclass
 from typing import Any
 
+from autograder.compare import explain
 from autograder.exercise import Case, Comparison, Exercise, Misconception
 
 OUTCOMES = ("passed", "failed", "error", "timeout", "not_implemented", "not_run")
@@ -72,5 +74,27 @@ def judge(exercise: Exercise, case: Case, received, expected=None) -> CaseResult
     verdict = _compare(exercise, expected, received, case)
     if verdict.ok:
         return CaseResult(case, "passed", expected, received)
-    return CaseResult(case, "failed", expected, received, verdict.detail,
+    return CaseResult(case, "failed", expected, received, where_different(exercise, expected, received, case,
+                                                                          verdict.detail),
                       diagnose(exercise, case, received))
+
+
+def _parameter_names(fn) -> list[str] | None:
+    try:
+        return list(inspect.signature(fn).parameters)
+    except (TypeError, ValueError):
+        return None
+
+
+def where_different(exercise: Exercise, expected, received, case: Case, detail: str = "") -> str:
+    """``detail`` followed by where the answer differs (see :func:`autograder.compare.explain`).
+
+    The columns of an exercise whose name contains ``jacobian`` are read as
+    joints (or Euler angles), so a wrong column is named by its joint.
+    """
+    columns = "joint" if "jacobian" in exercise.name else None
+    where = explain(exercise.compare, expected, received, case, columns=columns,
+                    arg_names=_parameter_names(exercise.oracle))
+    if not where:
+        return detail
+    return f"{detail}; {where}" if detail else where

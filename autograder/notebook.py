@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from autograder.exercise import PUBLIC_SEED, Exercise
-from autograder.formatting import short, short_args, short_text
+from autograder.formatting import MAX_DETAIL_CHARS, short, short_args, short_text
 from autograder.judge import CaseResult, call_with, judge
 
 GRADING_ENV = "ARTANIM_GRADING"
@@ -124,7 +124,7 @@ def _failure_rows(result: CaseResult, kind: str = "function") -> list[tuple[str,
     if kind == "prediction":  # never print the right answer of a prediction
         rows = [("answered", short(result.received))] if result.outcome == "failed" else []
         if result.detail:
-            rows.append(("problem", short_text(result.detail, 300)))
+            rows.append(("problem", short_text(result.detail, MAX_DETAIL_CHARS)))
         if result.misconception is not None:
             rows.append(("hint", result.misconception.hint))
         return rows
@@ -132,7 +132,7 @@ def _failure_rows(result: CaseResult, kind: str = "function") -> list[tuple[str,
     if result.outcome == "failed":
         rows += [("expected", short(result.expected)), ("received", short(result.received))]
     if result.detail:
-        rows.append(("problem", short_text(result.detail, 300)))
+        rows.append(("problem", short_text(result.detail, MAX_DETAIL_CHARS)))
     if result.misconception is not None:
         rows.append(("hint", result.misconception.hint))
     return rows
