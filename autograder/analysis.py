@@ -20,6 +20,25 @@ class Definition:
     cell: int
     node: ast.FunctionDef | ast.AsyncFunctionDef
 
+    @property
+    def reads(self) -> set[str]:
+        """Global names the function reads (nested functions, lambdas and comprehensions included).
+
+        A name the function binds itself (a parameter, an assignment, an inner
+        ``def``, an import) is local, not a global it reads.
+        """
+        loads, local = set(), set()
+        for node in ast.walk(self.node):
+            if node is not self.node and isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                local.add(node.name)
+            if isinstance(node, ast.arg):
+                local.add(node.arg)
+            elif isinstance(node, ast.Name):
+                (loads if isinstance(node.ctx, ast.Load) else local).add(node.id)
+            elif isinstance(node, (ast.Import, ast.ImportFrom)):
+                local.update((a.asname or a.name).split(".")[0] for a in node.names)
+        return loads - local
+
 
 @dataclass
 class Analysis:
@@ -88,3 +107,33 @@ def calls_own_reference(definition: Definition, aliases: dict[str, str]) -> bool
 
 def defined_names(analysis: Analysis) -> set[str]:
     return set(analysis.definitions)
+
+
+def exercise_functions_used(analysis: Analysis, name: str, exercises: set[str]) -> list[str]:
+    """The student's own exercise functions that the definition ``name`` uses, sorted.
+
+    Followed through the student's helper functions (definitions that are not
+    exercises); names bound to ``artanim_ref`` functions are not the
+    student's and are left out, and so is ``name`` itself (recursion).
+
+    Examples
+    --------
+    >>> a = analyze([(0, "def quat_conj(q):\\n    return q"),
+    ...              (1, "def _c(q):\\n    return quat_conj(q)\\ndef quat_inv(q):\\n    return _c(q)")])
+    >>> exercise_functions_used(a, "quat_inv", {"quat_conj", "quat_inv"})
+    ['quat_conj']
+    """
+    start = analysis.definitions.get(name)
+    if start is None:
+        return []
+    used, seen, todo = set(), {name}, [start]
+    while todo:
+        for read in todo.pop().reads:
+            if read in seen or read in analysis.reference_aliases or read not in analysis.definitions:
+                continue
+            seen.add(read)
+            if read in exercises:
+                used.add(read)
+            else:
+                todo.append(analysis.definitions[read])
+    return sorted(used)

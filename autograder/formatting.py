@@ -304,3 +304,35 @@ def differences(expected, received, bad, case=None, *, columns: str | None = Non
     if bad.ndim < expected.ndim:
         return _listing(expected, received, bad, unit or _unit_of(expected, bad), label=label or _index)
     return _listing(expected, received, bad, unit or "entry", label=label or _index)
+
+
+def _names(names: list[str]) -> str:
+    quoted = [f"`{n}`" for n in names]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
+
+
+def follow_on(name: str, failing: list[str], unwritten: list[str] = ()) -> str:
+    """The sentence that puts a failing function's own failing helpers first.
+
+    ``failing`` are the student's exercise functions that ``name`` uses and
+    that fail their own checks; ``unwritten`` those not written yet.
+
+    Examples
+    --------
+    >>> follow_on("quat_inv", ["quat_conj"])
+    '`quat_inv` uses your `quat_conj`, which fails its check: fix that one first.'
+    >>> follow_on("quat_rotate", ["quat_mul", "quat_conj"])
+    '`quat_rotate` uses your `quat_mul` and `quat_conj`, which fail their checks: fix those first.'
+    """
+    parts = []
+    if failing:
+        one = len(failing) == 1
+        parts.append(f"`{name}` uses your {_names(list(failing))}, "
+                     + ("which fails its check: fix that one first." if one
+                        else "which fail their checks: fix those first."))
+    if unwritten:
+        one = len(unwritten) == 1
+        parts.append(f"`{name}` uses your {_names(list(unwritten))}, "
+                     + ("which is not written yet: write that one first." if one
+                        else "which are not written yet: write those first."))
+    return " ".join(parts)

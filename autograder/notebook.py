@@ -15,11 +15,12 @@ import json
 import os
 import signal
 import threading
-from dataclasses import dataclass, field
+import types
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from autograder.exercise import PUBLIC_SEED, Exercise
-from autograder.formatting import MAX_DETAIL_CHARS, short, short_args, short_text
+from autograder.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
 from autograder.judge import CaseResult, call_with, judge
 
 GRADING_ENV = "ARTANIM_GRADING"
@@ -146,6 +147,11 @@ def _exercise(name: str, assignment: str | None) -> Exercise | None:
         return None
 
 
+def _assignment_of(exercise: Exercise) -> str | None:
+    from autograder.suites import all_suites
+    return next((s.assignment for s in all_suites().values() if any(e is exercise for e in s.exercises)), None)
+
+
 def _run_case(exercise: Exercise, fn, case) -> CaseResult:
     try:
         with _time_limit(max(exercise.timeout, 1.0) * 4):
@@ -157,6 +163,68 @@ def _run_case(exercise: Exercise, fn, case) -> CaseResult:
     except Exception as exc:
         return CaseResult(case, "error", detail=f"{type(exc).__name__}: {exc}")
     return judge(exercise, case, received)
+
+
+def _code_names(code: types.CodeType) -> set[str]:
+    """Global names a code object reads, with those of the functions, lambdas and comprehensions inside it."""
+    names = set(code.co_names)
+    for const in code.co_consts:
+        if isinstance(const, types.CodeType):
+            names |= _code_names(const)
+    return names
+
+
+def own_exercise_functions(fn, assignment: str | None = None) -> list[tuple[Exercise, types.FunctionType]]:
+    """The student's own exercise functions that ``fn`` uses, directly or through their own helpers.
+
+    Reads the global names in ``fn``'s code (nested functions included),
+    resolves them in ``fn``'s globals, and keeps the functions defined in the
+    same namespace (the notebook) whose name is an exercise; a helper of the
+    student's that is not an exercise is followed into. ``artanim_ref``'s
+    functions, ``fn`` itself and anything imported are left out.
+    """
+    own_globals = getattr(fn, "__globals__", None)
+    if own_globals is None or not hasattr(fn, "__code__"):
+        return []
+    found: dict[str, tuple[Exercise, types.FunctionType]] = {}
+    seen = {id(fn)}
+    todo = [fn]
+    while todo:
+        current = todo.pop()
+        for name in sorted(_code_names(current.__code__)):
+            obj = own_globals.get(name)
+            if not isinstance(obj, types.FunctionType) or obj.__globals__ is not own_globals or id(obj) in seen:
+                continue
+            seen.add(id(obj))
+            exercise = _exercise(obj.__name__, assignment) or _exercise(obj.__name__, None)
+            if exercise is None:
+                todo.append(obj)  # a helper of the student's: look at what it uses
+            elif exercise.kind == "function" and obj.__name__ != fn.__name__:
+                found.setdefault(obj.__name__, (exercise, obj))
+    return list(found.values())
+
+
+def _passes_silently(exercise: Exercise, fn) -> str:
+    """``"passed"``, ``"failed"`` or ``"not implemented"`` for ``fn`` on the public cases, showing nothing."""
+    for case in exercise.make_cases(PUBLIC_SEED):
+        outcome = _run_case(exercise, fn, case)
+        if outcome.outcome == "not_implemented":
+            return "not implemented"
+        if not outcome.passed:
+            return "failed"
+    return "passed"
+
+
+def _follow_on(fn, name: str, assignment: str | None) -> str:
+    """The sentence naming the student's own exercise functions that ``fn`` uses and that fail."""
+    failing, unwritten = [], []
+    for exercise, used in own_exercise_functions(fn, assignment):
+        status = _passes_silently(exercise, used)
+        if status == "failed":
+            failing.append(exercise.name)
+        elif status == "not implemented":
+            unwritten.append(exercise.name)
+    return follow_on(name, failing, unwritten)
 
 
 def check(fn, assignment: str | None = None) -> CheckResult:
@@ -187,6 +255,7 @@ def check(fn, assignment: str | None = None) -> CheckResult:
         result.show()
         return result
     prediction = exercise.kind == "prediction"
+    exercise_assignment = assignment or _assignment_of(exercise)
     results = []
     for case in exercise.make_cases(PUBLIC_SEED):
         outcome = _run_case(exercise, fn, case)
@@ -194,15 +263,21 @@ def check(fn, assignment: str | None = None) -> CheckResult:
             if prediction:
                 print(f"{name}: not answered yet")
                 return CheckResult(name, "not answered", 0, 0, kind="prediction", _shown=True)
-            print(f"{name}: not implemented yet")
-            return CheckResult(name, "not implemented", 0, 0, _shown=True)
+            waiting = _follow_on(fn, name, exercise_assignment)
+            print(f"{name}: not implemented yet" + (f" ({waiting})" if waiting else ""))
+            return CheckResult(name, "not implemented", 0, 0, message=waiting, _shown=True)
         results.append(outcome)
     passed = sum(r.passed for r in results)
     failure = next((r for r in results if not r.passed), None)
     status = "passed" if failure is None else "failed"
     message = ""
+    if failure is not None and not prediction:
+        message = _follow_on(fn, name, exercise_assignment)
+        if message and failure.misconception is not None:
+            # the answer may match a known mistake only because of the broken helper
+            failure = replace(failure, misconception=None)
     if failure is not None and exercise.hint:
-        message = f"Stuck? hint({name}) shows a hint."
+        message += f" Stuck? hint({name}) shows a hint."
     if prediction:
         status = "right" if failure is None else "not right"
         passed = total = 0
