@@ -1,7 +1,9 @@
 """Grading one submission: load, read, run in a sandbox, call, judge, score.
 
 :func:`grade_submission` returns the ``result.json`` dictionary (schema in
-DESIGN.md, plus ``isolation``, ``cells`` and per-exercise ``cases``). It
+DESIGN.md, plus ``isolation``, ``cells``, ``notes`` (remarks that are not
+problems, e.g. which of several notebooks was graded) and per-exercise
+``cases`` and, for a follow-on failure, ``follow_on``). It
 never raises because of the submission: a notebook that cannot be read, a
 notebook of another assignment, syntax errors, crashing or hanging cells
 and functions all end up as statuses and messages in the result.
@@ -18,9 +20,9 @@ from pathlib import Path
 import nbformat
 
 from autograder import codec
-from autograder.analysis import analyze, calls_own_reference
+from autograder.analysis import Analysis, analyze, calls_own_reference, exercise_functions_used
 from autograder.exercise import Case, Exercise
-from autograder.formatting import short, short_args, short_text
+from autograder.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
 from autograder.judge import CaseResult, expected_for, judge
 from autograder.sandbox import Kernel, Limits, read_limited
 from autograder.suites import Suite, all_suites
@@ -283,7 +285,7 @@ def _case_entry(r: CaseResult) -> dict:
         entry["expected"] = short(r.expected)
         entry["received"] = short(r.received)
     if r.detail:
-        entry["detail"] = short_text(r.detail, 300)
+        entry["detail"] = short_text(r.detail, MAX_DETAIL_CHARS)
     if r.misconception is not None:
         entry["hint"] = r.misconception.hint
     return entry
@@ -305,6 +307,36 @@ def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_re
     return short_text(text, 600)
 
 
+_HINT_SEPARATOR = ". Hint: "  # how _summary appends the first case's hint
+
+
+def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
+    """Put follow-on failures first in one submission's ``exercises[]`` entries.
+
+    An exercise that is not passed and whose code uses the student's own
+    exercise function that fails (or is not written), directly or through the
+    student's helpers, gets the sentence "`quat_inv` uses your `quat_conj`,
+    which fails its check: fix that one first." at the start of its feedback
+    and ``"follow_on": [names]``; its misconception hints are dropped, since the
+    broken helper may be what made the answer look like a known mistake.
+    """
+    status = {e["id"]: e["status"] for e in entries}
+    for entry in entries:
+        if entry["status"] == "passed" or entry["id"] not in analysis.definitions:
+            continue
+        used = exercise_functions_used(analysis, entry["id"], set(status))
+        failing = [n for n in used if status[n] in ("failed", "error", "timeout")]
+        unwritten = [n for n in used if status[n] == "missing"]
+        sentence = follow_on(entry["id"], failing, unwritten)
+        if not sentence:
+            continue
+        entry["follow_on"] = failing + unwritten
+        for case in entry.get("cases", []):
+            case.pop("hint", None)
+        rest = entry["feedback"].split(_HINT_SEPARATOR)[0]
+        entry["feedback"] = short_text(f"{sentence} {rest}".strip(), 600)
+
+
 # -- the pipeline ----------------------------------------------------------
 def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                      limits: Limits | None = None, notes: list[str] | None = None) -> dict:
@@ -312,7 +344,7 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     limits = limits or Limits()
     started = time.monotonic()
     result = {"student": student, "assignment": suite.assignment, "score": 0.0,
-              "max_score": suite.max_score, "seed": int(seed), "errors": list(notes or []),
+              "max_score": suite.max_score, "seed": int(seed), "errors": [], "notes": list(notes or []),
               "exercises": [], "notebook": path.name if path else None,
               "isolation": None, "cells": []}
     definitions = {}
@@ -331,6 +363,7 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                 f"this notebook looks like assignment {other}, not {suite.assignment}: "
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
         result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result)
+        mark_follow_on(result["exercises"], analysis)
         graded = True
     except SubmissionError as exc:
         result["errors"].append(str(exc))
