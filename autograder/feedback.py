@@ -2,12 +2,21 @@
 
 Per exercise one line (status, score, summary), then up to a few failing
 cases with input, expected and received values (already rounded and cut in
-the result) and the hint. The whole text is capped at :data:`MAX_CHARS`.
+the result) and the hint. Exercises are listed in the order of the course
+notebook (:func:`notebook_order`). Notes (e.g. which of several notebooks
+was graded) are not problems and have their own section. The whole text is
+capped at :data:`MAX_CHARS`.
 """
 
 from __future__ import annotations
 
+import ast
+import functools
 import html
+import json
+from pathlib import Path
+
+PROJECT_ROOT = Path(__file__).resolve().parents[1]
 
 MAX_CHARS = 20_000
 
@@ -24,22 +33,69 @@ def _cap(text: str) -> str:
     return text[: MAX_CHARS - 60] + "\n\n… (feedback cut: too long)\n"
 
 
+@functools.lru_cache(maxsize=32)
+def notebook_order(assignment: str, root: str = str(PROJECT_ROOT)) -> tuple[str, ...]:
+    """Names of the functions defined in the course notebook ``assignment``, in the order of its cells.
+
+    Reads ``notebooks/<assignment>.ipynb`` (else ``solutions/``) under
+    ``root``; empty when there is no such notebook (the result's order is
+    then kept: the order of the suite's exercises).
+    """
+    for folder in ("notebooks", "solutions"):
+        path = Path(root) / folder / f"{assignment}.ipynb"
+        try:
+            cells = json.loads(path.read_text(encoding="utf-8")).get("cells", [])
+        except (OSError, ValueError):
+            continue
+        names: list[str] = []
+        for cell in cells:
+            if cell.get("cell_type") != "code":
+                continue
+            source = cell.get("source", "")
+            source = "".join(source) if isinstance(source, list) else str(source)
+            lines = [line for line in source.splitlines() if not line.lstrip().startswith(("%", "!"))]
+            try:
+                tree = ast.parse("\n".join(lines))
+            except SyntaxError:
+                continue
+            names += [node.name for node in tree.body
+                      if isinstance(node, ast.FunctionDef) and node.name not in names]
+        return tuple(names)
+    return ()
+
+
+def in_notebook_order(result: dict) -> list[dict]:
+    """The result's exercises in the order the course notebook asks for them."""
+    order = notebook_order(str(result.get("assignment", "")))
+    position = {name: i for i, name in enumerate(order)}
+    exercises = list(result.get("exercises", []))
+    return sorted(exercises, key=lambda ex: (position.get(ex["id"], len(order)), exercises.index(ex)))
+
+
 def markdown(result: dict) -> str:
     lines = [f"# Feedback: {result['assignment']}, {result['student']}", "",
              f"**Score: {_fmt(result['score'])} / {_fmt(result['max_score'])}**"
              f" (random cases from seed {result['seed']})", ""]
+    if result.get("notes"):
+        lines += ["## Notes", ""]
+        lines += [f"- {n}" for n in result["notes"][:20]] + [""]
     if result.get("errors"):
         lines += ["## Problems with the notebook", ""]
         lines += [f"- {e}" for e in result["errors"][:20]] + [""]
+    exercises = in_notebook_order(result)
     lines += ["## Exercises", "", "| exercise | status | score | |", "| --- | --- | --- | --- |"]
-    for ex in result["exercises"]:
+    for ex in exercises:
         summary = ex["feedback"].replace("|", "\\|").replace("\n", " ")
         lines.append(f"| `{ex['id']}` | {_ICON.get(ex['status'], '')} {ex['status']} | "
                      f"{_fmt(ex['score'])} / {_fmt(ex['max_score'])} | {summary} |")
-    for ex in result["exercises"]:
+    for ex in exercises:
         if not ex.get("cases"):
             continue
         lines += ["", f"### `{ex['id']}`: failing cases", ""]
+        if ex.get("follow_on"):
+            lines += [f"Fix {', '.join(f'`{n}`' for n in ex['follow_on'])} first: `{ex['id']}` uses "
+                      f"{'it' if len(ex['follow_on']) == 1 else 'them'}, so these cases may fail because of "
+                      f"{'it' if len(ex['follow_on']) == 1 else 'them'}.", ""]
         for case in ex["cases"]:
             lines.append(f"- **{case['case']}** ({case['outcome']})")
             lines.append(f"  - input: `{case['input']}`")
@@ -62,13 +118,17 @@ def to_html(result: dict) -> str:
              f"<h1>{esc(result['assignment'])}: {esc(result['student'])}</h1>",
              f"<p><b>Score: {_fmt(result['score'])} / {_fmt(result['max_score'])}</b>"
              f" (random cases from seed {result['seed']})</p>"]
+    if result.get("notes"):
+        parts.append("<h2>Notes</h2><ul>")
+        parts += [f"<li>{esc(n)}</li>" for n in result["notes"][:20]]
+        parts.append("</ul>")
     if result.get("errors"):
         parts.append("<h2>Problems with the notebook</h2><ul>")
         parts += [f"<li>{esc(e)}</li>" for e in result["errors"][:20]]
         parts.append("</ul>")
     parts.append("<h2>Exercises</h2><table><tr><th>exercise</th><th>status</th><th>score</th>"
                  "<th>feedback</th></tr>")
-    for ex in result["exercises"]:
+    for ex in in_notebook_order(result):
         detail = ""
         for case in ex.get("cases", []):
             rows = [f"<b>{esc(case['case'])}</b> ({esc(case['outcome'])})",
