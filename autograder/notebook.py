@@ -13,6 +13,7 @@ import contextlib
 import html
 import json
 import os
+import re
 import signal
 import threading
 import types
@@ -92,7 +93,8 @@ class CheckResult:
         rows = [f'<tr><th style="text-align:left">{html.escape(self.name)}</th>'
                 f'<td style="text-align:left;color:{colour}"><b>{html.escape(self.status)}</b>{count}</td></tr>']
         if self.message:
-            rows.append(f'<tr><td></td><td style="text-align:left">{html.escape(self.message)}</td></tr>')
+            message = re.sub(r"`([^`]+)`", r"<code>\1</code>", html.escape(self.message))
+            rows.append(f'<tr><td></td><td style="text-align:left">{message}</td></tr>')
         if self.failure is not None:
             for label, value in _failure_rows(self.failure, self.kind):
                 rows.append(f'<tr><td style="text-align:left">{html.escape(label)}</td>'

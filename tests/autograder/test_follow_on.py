@@ -140,3 +140,9 @@ def test_analysis_knows_which_exercise_functions_a_definition_uses():
 def test_analysis_ignores_names_bound_to_the_reference():
     analysis = analyze(_cells("from artanim_ref import quat_conj", INV))
     assert exercise_functions_used(analysis, "quat_inv", {"quat_conj", "quat_inv"}) == []
+
+
+def test_the_html_table_shows_the_names_as_code():
+    nb = _notebook(FORGOT_TO_NEGATE, INV)
+    page = check(nb["quat_inv"]).html()
+    assert "<code>quat_inv</code> uses your <code>quat_conj</code>, which fails its check" in page
