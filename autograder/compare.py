@@ -184,8 +184,8 @@ def same_points_via(to_points: Callable, atol: float = 1e-9, what: str = "joint 
             return Comparison(False, why)
         err = np.abs(Pr - Pe).max()
         ok = bool(err <= atol)
-        return Comparison(ok, "" if ok else f"{what} differ by up to {err:.3g} (the answers above are angles; "
-                                            f"these are the positions they give)")
+        return Comparison(ok, "" if ok else f"{what} differ by up to {err:.3g} (answers are compared by "
+                                            f"the {what} they give)")
 
     def mismatch(expected, received, case, columns=None, arg_names=None):
         Pe, Pr, _ = _points(expected, received, case)

@@ -186,8 +186,10 @@ def _matrices(expected, received, bad, columns: str | None, sequence: str | None
     batch = tuple(np.argwhere(per_matrix)[0]) if lead else ()
     prefix = ""
     if lead:
-        count = int(per_matrix.sum())
-        prefix = f"{count} of {per_matrix.size} matrices differ; in matrix {_index(batch)}, "
+        count, total = int(per_matrix.sum()), per_matrix.size
+        head = (f"all {total} matrices differ" if count == total
+                else f"{count} of {total} matrices " + ("differs" if count == 1 else "differ"))
+        prefix = f"{head}; in matrix {_index(batch)}, "
     E, R, B = expected[batch], received[batch], bad[batch]
     rows, cols = np.nonzero(B.any(axis=1))[0], np.nonzero(B.any(axis=0))[0]
     n_bad = int(B.sum())

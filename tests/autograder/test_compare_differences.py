@@ -115,7 +115,7 @@ def test_a_batch_of_matrices_names_the_matrix_first():
     received = np.stack([np.eye(3)] * 3)
     received[2, :, 1] = [1.0, 1.0, 1.0]
     detail = _detail(exercise, Case("batch", (np.zeros(3),)), received)
-    assert "1 of 3 matrices differ; in matrix [2], column 1 is the first that differs" in detail
+    assert "1 of 3 matrices differs; in matrix [2], column 1 is the first that differs" in detail
 
 
 def test_a_jacobian_names_the_column_of_the_joint():
