@@ -122,14 +122,10 @@ def _joint_table(case) -> tuple[list[int], list[str] | None] | None:
         parents = arg
         if hasattr(arg, "parents") and hasattr(arg, "names"):
             parents, names = arg.parents, [str(n) for n in arg.names]
-        if isinstance(parents, (list, tuple, np.ndarray)) and not isinstance(parents, str):
+        if isinstance(parents, (list, tuple, np.ndarray)):
             values = np.asarray(parents)
-            if (values.ndim == 1 and values.size and values.dtype.kind in "iu"
-                    and values[0] == -1 and all(0 <= p < j for j, p in enumerate(values[1:], start=1))):
-                return [int(p) for p in values], names
-            if (values.ndim == 1 and values.size and values.dtype.kind == "O"
-                    and all(isinstance(p, (int, np.integer)) for p in values)
-                    and values[0] == -1 and all(0 <= p < j for j, p in enumerate(values[1:], start=1))):
+            if (values.ndim == 1 and values.size >= 2 and values.dtype.kind in "iu" and values[0] == -1
+                    and all(0 <= p < j for j, p in enumerate(values[1:], start=1))):
                 return [int(p) for p in values], names
     return None
 

@@ -198,11 +198,11 @@ def own_exercise_functions(fn, assignment: str | None = None) -> list[tuple[Exer
             if not isinstance(obj, types.FunctionType) or obj.__globals__ is not own_globals or id(obj) in seen:
                 continue
             seen.add(id(obj))
-            exercise = _exercise(obj.__name__, assignment) or _exercise(obj.__name__, None)
+            exercise = _exercise(name, assignment) or _exercise(name, None)
             if exercise is None:
                 todo.append(obj)  # a helper of the student's: look at what it uses
-            elif exercise.kind == "function" and obj.__name__ != fn.__name__:
-                found.setdefault(obj.__name__, (exercise, obj))
+            elif exercise.kind == "function" and name != fn.__name__:
+                found.setdefault(name, (exercise, obj))
     return list(found.values())
 
 

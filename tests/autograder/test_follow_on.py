@@ -146,3 +146,8 @@ def test_the_html_table_shows_the_names_as_code():
     nb = _notebook(FORGOT_TO_NEGATE, INV)
     page = check(nb["quat_inv"]).html()
     assert "<code>quat_inv</code> uses your <code>quat_conj</code>, which fails its check" in page
+
+
+def test_a_function_bound_to_an_exercise_name_counts_by_that_name():
+    nb = _notebook("import numpy as np\nquat_conj = lambda q: np.asarray(q, float)", INV)
+    assert "uses your `quat_conj`, which fails its check" in check(nb["quat_inv"]).text()
