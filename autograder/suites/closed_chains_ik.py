@@ -14,8 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 import artanim_ref as ref
-from autograder.compare import _as_float_array, allclose
+from autograder.compare import _as_float_array, allclose, same_points_via
 from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.formatting import angle
 from autograder.hints import DEGREES_HINT
 
 ASSIGNMENT = "07_closed_chains_ik"
@@ -36,18 +37,7 @@ def _cross(a, b):
 
 def _same_arm(lengths_of, atol=1e-9):
     """Angles compared by the joint positions they give (planar_fk): 2π turns do not matter."""
-
-    def compare(expected, received, case):
-        exp = np.asarray(expected, dtype=float)
-        arr, why = _as_float_array(received, exp.shape)
-        if arr is None:
-            return Comparison(False, why)
-        L = lengths_of(case)
-        err = np.abs(ref.planar_fk(L, arr) - ref.planar_fk(L, exp)).max()
-        ok = bool(err <= atol)
-        return Comparison(ok, "" if ok else f"the joints are up to {err:.3g} away from the expected ones")
-
-    return compare
+    return same_points_via(lambda angles, case: ref.planar_fk(lengths_of(case), angles), atol)
 
 
 def _reaches(atol=1e-4):
@@ -82,7 +72,7 @@ def _same_angle(atol=1e-9):
             return Comparison(False, why)
         err = np.abs(np.angle(np.exp(1j * (arr - exp))))
         ok = bool(np.all(err <= atol))
-        return Comparison(ok, "" if ok else f"the angles differ by up to {np.degrees(err.max()):.3g}°")
+        return Comparison(ok, "" if ok else f"the angles differ by up to {angle(err.max())}")
 
     return compare
 

@@ -14,6 +14,7 @@ import numpy as np
 import artanim_ref as ref
 from autograder.compare import same_quaternion_rotation
 from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.formatting import angle
 from autograder.hints import DEGREES_HINT
 
 ASSIGNMENT = "05_joint_constraints"
@@ -56,7 +57,7 @@ def same_angle(atol: float = 1e-9):
         half_turn = np.abs(np.abs(e) - np.pi) < 1e-9
         err = np.where(half_turn, np.minimum(err, np.abs(r + e)), err)
         ok = bool(np.all(err <= atol))
-        return Comparison(ok, "" if ok else f"differs by {err.max():.3g} rad")
+        return Comparison(ok, "" if ok else f"differs by {angle(err.max())}")
 
     return compare
 

@@ -185,3 +185,18 @@ def test_check_prints_the_differences(capsys):
     out = capsys.readouterr().out
     assert result.status == "failed"
     assert "entries differ" in out and "(t = " in out
+
+
+def test_the_suites_ik_and_angle_messages_speak_with_one_voice():
+    # two_link_ik is judged by joint positions: two unit links, target (2, 0), the arm straight
+    two_link = find_exercise("two_link_ik", "07_closed_chains_ik")
+    detail = _detail(two_link, Case("straight", (1.0, 1.0, np.array([2.0, 0.0]), "up")), np.array([0.0, np.pi / 2]))
+    assert detail.startswith("joint positions differ by up to 1")
+    assert "joint 2: expected [2, 0], received [1, 1]" in detail
+    # angles in messages: degrees first, radians in parentheses
+    wheel = find_exercise("arm_angle_on_wheel", "07_closed_chains_ik")
+    pin_right = Case("pin to the right", (np.zeros(2), np.array([2.0, 0.0]), 1.0, 0.0))   # pin (3, 0): angle 0
+    assert "the angles differ by up to 30° (0.524 rad)" in _detail(wheel, pin_right, np.radians(30))
+    twist = find_exercise("twist_angle", "05_joint_constraints")
+    about_z = Case("40° about z", (ref.axis_angle_to_quat([0, 0, 1], np.radians(40)), np.array([0.0, 0, 1])))
+    assert "differs by 10° (0.175 rad)" in _detail(twist, about_z, np.radians(30))
