@@ -21,8 +21,8 @@ def _shortest(q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
 
 
 @blockwise((4,), (4,), ())
-def slerp(q0, q1, t) -> np.ndarray:
-    """Spherical linear interpolation along the shortest arc.
+def slerp(q0, q1, t, short_way: bool = True) -> np.ndarray:
+    """Spherical linear interpolation along the shortest arc (or along the arc as given).
 
     .. math::
 
@@ -38,6 +38,11 @@ def slerp(q0, q1, t) -> np.ndarray:
     nearly equal inputs need no special case, and :math:`\\Omega` is
     :math:`2\\,\\mathrm{atan2}(|q_1 - q_0|, |q_1 + q_0|)`, accurate for tiny arcs.
 
+    With ``short_way=False`` no sign is changed and the path is the great arc
+    from ``q0`` to ``q1`` as given (up to 360° of rotation). A construction
+    built from slerps, such as :func:`~artanim_ref.keyframes.squad`, needs
+    this: a sign choice inside it would jump to the antipode mid-segment.
+
     Parameters
     ----------
     q0, q1 : array_like, shape (..., 4)
@@ -46,17 +51,25 @@ def slerp(q0, q1, t) -> np.ndarray:
         Interpolation parameters; 0 gives ``q0`` exactly and 1 gives ``q1``
         (or ``-q1`` when that is the short way) exactly. Broadcasts with the
         leading dimensions of ``q0`` and ``q1``.
+    short_way : bool
+        Replace ``q1`` by ``-q1`` when that is closer to ``q0`` (default). With
+        ``False``, interpolate along the arc to ``q1`` itself; ``q0`` and ``q1``
+        must then not be antipodal.
 
     Returns
     -------
     ndarray, shape (..., 4)
     """
     q0 = as_unit_quat(q0, "q0")
-    q1 = _shortest(q0, as_unit_quat(q1, "q1"))
+    q1 = as_unit_quat(q1, "q1")
+    if short_way:
+        q1 = _shortest(q0, q1)
     t = as_float_array(t, "t", ())[..., None]
     omega = 2.0 * np.arctan2(
         np.linalg.norm(q1 - q0, axis=-1), np.linalg.norm(q1 + q0, axis=-1)
     )[..., None]
+    if not short_way and np.any(np.pi - omega < 1e-12):
+        raise ValueError("slerp(short_way=False): q0 and q1 are antipodal (q1 = -q0), so no single arc joins them")
     sinc_omega = np.sinc(omega / np.pi)
     w0 = (1.0 - t) * np.sinc((1.0 - t) * omega / np.pi) / sinc_omega
     w1 = t * np.sinc(t * omega / np.pi) / sinc_omega

@@ -20,7 +20,8 @@ first value and a time after the last key holds the last one (clamping).
 
 References
 ----------
-K. Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985.
+K. Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985 (slerp, spherical Bezier curves).
+K. Shoemake, "Quaternion calculus and fast animation", SIGGRAPH 1987 course notes (squad).
 """
 
 from __future__ import annotations
@@ -363,8 +364,12 @@ def squad(q0, q1, s0, s1, h) -> np.ndarray:
 
     the spherical analogue of a cubic Bezier segment with inner control
     points ``s0`` and ``s1`` (:func:`squad_intermediates`). ``h = 0`` gives
-    ``q0`` and ``h = 1`` gives ``q1``. Inputs should lie on one hemisphere
-    (as :func:`squad_keys` arranges); each slerp takes the short arc.
+    ``q0`` and ``h = 1`` gives ``q1``. The three slerps follow the arcs *as
+    given* (``short_way=False``, Shoemake 1987): signs are chosen once, on the
+    keys, before the intermediates are computed (:func:`squad_keys`). A slerp
+    that picked the short way inside the construction would flip the outer
+    slerp's end point to its antipode when the inner results cross
+    hemispheres, a 180° jump in the middle of the segment.
 
     Parameters
     ----------
@@ -380,7 +385,8 @@ def squad(q0, q1, s0, s1, h) -> np.ndarray:
     ndarray, shape (..., 4)
     """
     h = as_float_array(h, "h", ())
-    return slerp(slerp(q0, q1, h), slerp(s0, s1, h), 2.0 * h * (1.0 - h))
+    return slerp(slerp(q0, q1, h, short_way=False), slerp(s0, s1, h, short_way=False), 2.0 * h * (1.0 - h),
+                 short_way=False)
 
 
 def squad_intermediates(times, quats) -> tuple[np.ndarray, np.ndarray]:
@@ -431,7 +437,7 @@ def squad_intermediates(times, quats) -> tuple[np.ndarray, np.ndarray]:
     return quat_mul(q, quat_exp(a_log)), quat_mul(q, quat_exp(b_log))
 
 
-def squad_keys(times, quats, t) -> np.ndarray:
+def squad_keys(times, quats, t, segment=None) -> np.ndarray:
     """Smooth spherical spline through key orientations (Shoemake's squad).
 
     Segment ``k`` is :func:`squad` ``(q_k, q_{k+1}, a_k, b_{k+1}, s)`` with the
@@ -447,6 +453,10 @@ def squad_keys(times, quats, t) -> np.ndarray:
         Unit key quaternions.
     t : array_like, shape (...)
         Query times.
+    segment : callable, optional
+        The one-segment function, called as ``segment(q0, q1, s0, s1, h)``
+        with arrays of shape ``(..., 4)`` and ``(...)``; default :func:`squad`
+        (a notebook passes the student's own squad here).
 
     Returns
     -------
@@ -458,7 +468,7 @@ def squad_keys(times, quats, t) -> np.ndarray:
         return np.broadcast_to(q[0], t.shape + (4,)).copy()
     a, b = squad_intermediates(times, q)
     k, s = key_segments(times, t)
-    return squad(q[k], q[k + 1], a[k], b[k + 1], s)
+    return np.asarray((squad if segment is None else segment)(q[k], q[k + 1], a[k], b[k + 1], s), dtype=float)
 
 
 def angular_velocity(times, quats) -> tuple[np.ndarray, np.ndarray]:

@@ -156,3 +156,17 @@ def test_nlerp_is_not_constant_speed(rng):
     path = ref.nlerp(q0, q1, np.linspace(0, 1, 11))
     steps = ref.quat_angle(path[:-1], path[1:])
     assert steps.max() - steps.min() > 1e-2
+
+
+def test_slerp_as_given_follows_the_long_arc_and_refuses_antipodes():
+    # q1 on the far hemisphere: the arc as given turns through 360° - 60° about the same axis
+    q0 = ref.IDENTITY
+    q1 = -ref.axis_angle_to_quat([0, 0, 1], np.radians(60.0))
+    t = np.linspace(0, 1, 7)
+    path = ref.slerp(q0, q1, t, short_way=False)
+    expected = ref.axis_angle_to_quat([0, 0, 1], -np.radians(360.0 - 60.0) * t)    # ends at -q(60°) = q(-300°)
+    np.testing.assert_allclose(path, expected, atol=1e-12)
+    np.testing.assert_allclose(ref.slerp(q0, q1, t), ref.axis_angle_to_quat([0, 0, 1], np.radians(60.0) * t),
+                               atol=1e-12)
+    with pytest.raises(ValueError, match="antipodal"):
+        ref.slerp(q0, -q0, 0.5, short_way=False)

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.interpolate import CubicHermiteSpline
 from scipy.spatial.transform import Rotation, Slerp
 from scipy.special import comb
@@ -322,3 +324,57 @@ def test_quaternion_channels_reject_bad_input():
         ref.squad_keys([0.0, 1.0], [[1.0, 0, 0]] * 2, 0.5)
     with pytest.raises(ValueError):
         ref.slerp_keys([0.0, 1.0, 2.0], _random_quats(RNG, 2), 0.5)
+
+
+# --------------------------------------------------------------------------- squad never flips inside a segment
+
+
+def _keys_with_steps(rng, n, step):
+    """n key quaternions, each `step` radians from the previous one about a random axis."""
+    keys = [ref.IDENTITY]
+    for _ in range(n - 1):
+        keys.append(ref.quat_mul(ref.axis_angle_to_quat(rng.normal(size=3), step), keys[-1]))
+    return np.array(keys)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), step_deg=st.floats(10.0, 170.0), uneven=st.booleans())
+def test_squad_keys_never_jumps_for_keys_up_to_170_degrees_apart(seed, step_deg, uneven):
+    # Shoemake 1987: only the keys are brought to one hemisphere; the slerps inside the construction must not
+    # take the short way, or the outer slerp flips to the antipode halfway through a segment (a 180° jump).
+    rng = np.random.default_rng(seed)
+    keys = _keys_with_steps(rng, 5, np.radians(step_deg))
+    keys[rng.uniform(size=5) < 0.5] *= -1.0           # any stored signs
+    times = _uneven_times(rng, 5) if uneven else np.arange(5.0)
+    t = np.arange(times[0], times[-1], 1e-3)
+    q = ref.squad_keys(times, keys, t)
+    largest_step = np.degrees(ref.quat_angle(q[:-1], q[1:])).max()
+    assert largest_step < 1.0, f"squad jumps by {largest_step:.1f}° between samples 1e-3 apart"
+
+
+def test_squad_keys_with_120_degree_steps_is_continuous():
+    # the case of the report: keys 120° apart, jumps at t = 1.5 and t = 2.5 before the fix
+    keys = _keys_with_steps(np.random.default_rng(0), 5, np.radians(120.0))
+    t = np.arange(0.0, 4.0, 1e-3)
+    q = ref.squad_keys(np.arange(5.0), keys, t)
+    assert np.degrees(ref.quat_angle(q[:-1], q[1:])).max() < 1.0
+
+
+def test_squad_inner_slerps_follow_the_arc_as_given():
+    # s0 on the far hemisphere of q0: squad must still start at q0 along the direct arc, which equals
+    # q0 (q0* s0)^t with the log taken of the unflipped product (an independent construction by exp/log)
+    q0 = ref.IDENTITY
+    q1 = ref.axis_angle_to_quat([0, 0, 1], 1.0)
+    s0 = -ref.axis_angle_to_quat([1, 0, 0], 0.4)        # q0 · s0 < 0
+    s1 = ref.axis_angle_to_quat([0, 1, 0], 0.3)
+
+    def arc(p, q, u):
+        rel = ref.quat_mul(ref.quat_conj(p), q)
+        angle = np.arccos(np.clip(rel[..., :1], -1, 1))
+        axis = rel[..., 1:] / np.linalg.norm(rel[..., 1:], axis=-1, keepdims=True)
+        u = np.asarray(u)[..., None]
+        return ref.quat_mul(p, np.concatenate([np.cos(u * angle), np.sin(u * angle) * axis], axis=-1))
+
+    h = np.linspace(0.05, 0.95, 7)
+    expected = arc(arc(q0, q1, h), arc(s0, s1, h), 2 * h * (1 - h))
+    np.testing.assert_allclose(ref.squad(q0, q1, s0, s1, h), expected, atol=1e-12)

@@ -14,7 +14,7 @@ import numpy as np
 
 import artanim_ref as ref
 from autograder.compare import allclose, same_quaternion_rotation
-from autograder.exercise import Case, Exercise, Misconception
+from autograder.exercise import Case, Exercise, Misconception, prediction
 
 ASSIGNMENT = "04_keyframes"
 
@@ -323,6 +323,19 @@ SLERP_KEYS = Exercise(
 # --------------------------------------------------------------------------- squad
 
 
+def _stepped_keys(step_degrees, seed) -> np.ndarray:
+    """Five keys on one hemisphere, each ``step_degrees`` from the previous one about a seeded random axis."""
+    axes = np.random.default_rng(seed).normal(size=(4, 3))
+    keys = [ref.IDENTITY]
+    for axis in axes:
+        keys.append(ref.quat_mul(_aa(axis, np.radians(step_degrees)), keys[-1]))
+    return ref.align_hemispheres(np.array(keys))
+
+
+# (step between keys, seed of the axes) where segment 1's inner slerps end on opposite hemispheres
+_FAR_KEYS = ((100, 5), (120, 4), (150, 0), (170, 0))
+
+
 def _squad_cases(rng):
     times = np.arange(4.0)
     keys = ref.align_hemispheres(np.array([ref.IDENTITY, _aa([1, 0, 0], 1.2), _aa([1, 1, 0], 2.0),
@@ -334,6 +347,15 @@ def _squad_cases(rng):
     yield Case("control points on the arc (= slerp)", (keys[1], keys[2], ref.slerp(keys[1], keys[2], 1 / 3),
                                                         ref.slerp(keys[1], keys[2], 2 / 3), h))
     yield Case("identity everywhere", (ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, 0.3))
+    for step, seed in _FAR_KEYS:
+        keys = _stepped_keys(step, seed)
+        a, b = ref.squad_intermediates(np.arange(5.0), keys)
+        yield Case(f"keys {step}° apart, segment 1 (inner slerps on opposite hemispheres)",
+                   (keys[1], keys[2], a[1], b[2], np.linspace(0, 1, 21)))
+    keys = _stepped_keys(150, 0)
+    a, b = ref.squad_intermediates(np.arange(5.0), keys)
+    yield Case("batched: all four segments at once, keys 150° apart",
+               (keys[:-1], keys[1:], a[:-1], b[1:], np.array([0.2, 0.4, 0.6, 0.8])))
     for k in range(3):
         q = ref.align_hemispheres(np.array([ref.slerp(ref.IDENTITY, p, 0.5) for p in _unit(rng, 4)]))
         a, b = ref.squad_intermediates(np.arange(4.0), q)
@@ -349,13 +371,32 @@ def _squad_weight_no_2(q0, q1, s0, s1, h):
     return ref.slerp(ref.slerp(q0, q1, h), ref.slerp(s0, s1, h), h * (1 - h))
 
 
+def _squad_flipping_slerps(q0, q1, s0, s1, h):
+    h = np.asarray(h, dtype=float)
+    return ref.slerp(ref.slerp(q0, q1, h), ref.slerp(s0, s1, h), 2 * h * (1 - h))
+
+
+def _squad_pairing(q0, q1, s0, s1, h):
+    h = np.asarray(h, dtype=float)
+    return ref.slerp(ref.slerp(q0, s0, h, short_way=False), ref.slerp(q1, s1, h, short_way=False),
+                     2 * h * (1 - h), short_way=False)
+
+
 def _squad_swapped(q0, q1, s0, s1, h):
     return ref.squad(q0, q1, s1, s0, h)
 
 
+SQUAD_HINT = r"""The quadratic with $w(0) = w(1) = 0$ is $w = c\,h(1-h)$, and $w'(0) = c = 2$:
+
+$$\mathrm{squad}(q_0, q_1, s_0, s_1, h) = \mathrm{slerp}\big(\mathrm{slerp}(q_0, q_1, h),\;
+\mathrm{slerp}(s_0, s_1, h),\; 2h(1-h)\big),$$
+
+every slerp with `short_way=False` (Shoemake 1987)."""
+
 SQUAD = Exercise(
     name="squad",
     points=1,
+    hint=SQUAD_HINT,
     oracle=ref.squad,
     cases=_squad_cases,
     compare=same_quaternion_rotation(atol=1e-8),
@@ -366,8 +407,25 @@ SQUAD = Exercise(
                       "keys are wrong and the spline is not C1.", _squad_weight_no_2),
         Misconception("intermediates swapped", "s0 belongs to q0 and s1 to q1: the inner slerp is "
                       "slerp(s0, s1, h).", _squad_swapped),
+        Misconception("flipping slerp inside squad", "A slerp that takes the short way flips its end point "
+                      "to the antipode whenever the two inner results land on opposite hemispheres: the "
+                      "curve jumps by 180° in mid-segment. Inside squad every slerp follows its arc as given "
+                      "(ref.slerp(..., short_way=False)); only the keys are brought to one hemisphere, before "
+                      "the intermediates are computed.", _squad_flipping_slerps),
+        Misconception("wrong pairing (slerp(q0, s0, h), slerp(q1, s1, h))", "The inner slerps pair the ends "
+                      "with each other and the intermediates with each other: slerp(q0, q1, h) and "
+                      "slerp(s0, s1, h); your pairing ends at s0, not at q1.", _squad_pairing),
     ),
 )
 
 
-EXERCISES = [HERMITE, BEZIER, INTERPOLATE_KEYS, SLERP_KEYS, SQUAD]
+PREDICT_SQUAD_JUMP = prediction(
+    "predict_squad_jump", "b", points=1, choices=["a", "b", "c"],
+    wrong={"a": "Each inner slerp is smooth on its own, but a short-way slerp changes the sign of its end point "
+                "when the dot product changes sign. What happens to the outer slerp at that moment?",
+           "c": "At the keys the outer weight 2h(1 - h) is 0, so neighbouring segments meet exactly at the key. "
+                "Look inside the segment, where the two inner results can cross hemispheres."},
+    hint="Follow the dot product of the two inner results, slerp(q0, q1, h) and slerp(s0, s1, h), along the "
+         "segment: keys 150° apart are 75° apart on the sphere, and the intermediates lie beyond them.")
+
+EXERCISES = [HERMITE, BEZIER, INTERPOLATE_KEYS, SLERP_KEYS, SQUAD, PREDICT_SQUAD_JUMP]
