@@ -105,6 +105,15 @@ def _bezier_reversed(control_points, s):
     return ref.bezier(control_points, 1.0 - np.asarray(s, dtype=float))
 
 
+def _bezier_no_trailing_axis(control_points, s):
+    b = np.asarray(control_points, dtype=float)
+    s = np.asarray(s, dtype=float)            # not reshaped to S + (1,) * len(D): broadcasts against D instead
+    points = [b[i] for i in range(b.shape[0])]
+    while len(points) > 1:
+        points = [(1 - s) * a + s * c for a, c in zip(points[:-1], points[1:], strict=True)]
+    return points[0]
+
+
 def _bezier_polyline(control_points, s):
     b = np.asarray(control_points, dtype=float)
     return ref.interpolate_keys(np.linspace(0.0, 1.0, b.shape[0]), b, s, "linear")
@@ -121,6 +130,11 @@ BEZIER = Exercise(
                       "de Casteljau's repeated lerps include the C(n, i) for you.", _bezier_no_binomials),
         Misconception("control points reversed", "b0 is the curve at s = 0: repeated lerps use "
                       "(1 - s)·b_i + s·b_(i+1).", _bezier_reversed),
+        Misconception("s without a trailing axis for the point dimensions", "For points of shape D, give s one "
+                      "trailing axis per point dimension, s.reshape(s.shape + (1,) * len(D)), so that (1 - s)·b_i "
+                      "pairs every s with a whole point. Without it numpy broadcasts s against the coordinates: "
+                      "'operands could not be broadcast together', or, when len(s) equals the point dimension, "
+                      "silently mixed coordinates.", _bezier_no_trailing_axis),
         Misconception("polyline through the control points", "A Bezier curve passes through b0 and bn only; "
                       "the inner control points pull the curve, it does not visit them.", _bezier_polyline),
     ),

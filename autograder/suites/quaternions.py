@@ -15,7 +15,7 @@ import numpy as np
 
 import artanim_ref as ref
 from autograder.compare import allclose, same_quaternion_rotation
-from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.exercise import Case, Comparison, Exercise, Misconception, prediction
 from autograder.hints import XYZW_HINT
 
 ASSIGNMENT = "03_quaternions"
@@ -66,6 +66,7 @@ def _mul_cases(rng):
     yield Case("pure quaternions (w = 0)", (np.array([0.0, 1.0, 2.0, -1.0]), np.array([0.0, -0.5, 0.3, 2.0])))
     yield Case("same axis (these commute)", (_aa([1, 2, 3], 0.4), _aa([1, 2, 3], -1.3)))
     yield Case("non-unit inputs", (np.array([2.0, 0.0, 1.0, 0.0]), np.array([0.5, 1.0, 0.0, -1.0])))
+    yield Case("batched: (3, 4) times (3, 4)", (np.array([E, I, J]), np.array([J, J, I])))
     for k in range(6):
         yield Case(f"random {k + 1}", (_nonunit(rng), _nonunit(rng)))
 
@@ -99,6 +100,7 @@ def _conj_cases(rng):
     yield Case("identity", (E,))
     yield Case("pure quaternion (w = 0)", (np.array([0.0, 1.0, -2.0, 3.0]),))
     yield Case("non-unit", (np.array([2.0, 1.0, 0.0, -1.0]),))
+    yield Case("batched: shape (2, 4)", (np.array([[1.0, 2.0, 3.0, 4.0], [0.0, -1.0, 0.5, 2.0]]),))
     for k in range(4):
         yield Case(f"random {k + 1}", (_nonunit(rng),))
 
@@ -142,6 +144,7 @@ def _inv_cases(rng):
     yield Case("|q| = 2", (np.array([2.0, 0.0, 0.0, 0.0]),))
     yield Case("|q| = 0.5, w = 0", (np.array([0.0, 0.3, 0.4, 0.0]),))
     yield Case("non-unit rotation", (3.0 * _aa([1, -1, 2], 2.5),))
+    yield Case("batched: shape (2, 4), |q| = 2 and 0.5", (np.array([[2.0, 0.0, 0.0, 0.0], [0.0, 0.3, 0.4, 0.0]]),))
     for k in range(5):
         yield Case(f"random non-unit {k + 1}", (_nonunit(rng),))
 
@@ -166,8 +169,9 @@ QUAT_INV = Exercise(
     cases=_inv_cases,
     compare=allclose(atol=1e-12),
     misconceptions=(
-        Misconception("the slide's inverse (divided by |q|)", "The slide's q*/|q| is wrong: q* q = |q|², "
-                      "so the inverse is q*/|q|² (check q⁻¹ ⊗ q = 1).", _inv_slide),
+        Misconception("the slide's inverse (divided by the norm, not its square)",
+                      "The slide's q*/|q| is wrong: q* q = |q|², so the inverse is q*/|q|² (check q⁻¹ ⊗ q = 1).",
+                      _inv_slide),
         Misconception("conjugate only (not normalized)", "q* is the inverse only when |q| = 1; "
                       "divide by |q|² for other quaternions.", _inv_conj_only),
         Misconception("not conjugated", "Negate the vector part: the inverse is (w, -v)/|q|².", _inv_no_conj),
@@ -254,6 +258,13 @@ def same_axis_angle(atol: float = 1e-7):
         if np.any(np.abs(norm - 1.0) > 1e-6):
             return Comparison(False, f"the axis must be a unit vector (|axis| = {np.max(norm):.6g})")
         verdict = same(ref.axis_angle_to_quat(*expected), ref.axis_angle_to_quat(axis, angle), case)
+        tiny = np.abs(np.asarray(expected[1], dtype=float)) < 1e-4
+        if verdict.ok and np.any(tiny):
+            reduced = np.abs((angle + np.pi) % (2 * np.pi) - np.pi)   # angle + 2πk and -angle are equivalent
+            want = np.abs(np.asarray(expected[1], dtype=float))
+            if np.any(tiny & (np.abs(reduced - want) > 1e-6 * want + 1e-300)):
+                return Comparison(False, f"the angle of a tiny rotation lost its digits: expected "
+                                         f"{np.max(want):.6e} rad, received {np.max(reduced):.6e} rad")
         if verdict.ok:
             return verdict
         return Comparison(False, f"axis and angle describe a different rotation: {verdict.detail}")
@@ -268,6 +279,7 @@ def _q2aa_cases(rng):
     yield Case("w < 0 (the same rotation as -q)", (-_aa([0, 1, 0], 2.0),))
     yield Case("non-unit q (|q| = 2)", (2.0 * _aa([1, 1, 1], 1.0),))
     yield Case("tiny angle 1e-9", (_aa([0, 0, 1], 1e-9),))
+    yield Case("small angle 1e-7 (arccos keeps 2 digits)", (_aa([1, 2, 2], 1e-7),))
     yield Case("near 180°", (_aa([1, -2, 0.5], np.pi - 1e-6),))
     for k in range(5):
         yield Case(f"random {k + 1}", (_unit(rng),))
@@ -289,6 +301,12 @@ def _q2aa_not_normalized(q):
     return axis, 2.0 * np.arccos(np.clip(q[..., 0], -1.0, 1.0))
 
 
+def _q2aa_arccos(q):
+    axis, _ = ref.quat_to_axis_angle(q)
+    q = ref.quat_canonical(ref.quat_normalize(q))
+    return axis, 2.0 * np.arccos(np.clip(q[..., 0], -1.0, 1.0))
+
+
 def _q2aa_xyzw(q):
     return ref.quat_to_axis_angle(_read_xyzw(q))
 
@@ -296,6 +314,10 @@ def _q2aa_xyzw(q):
 QUAT_TO_AXIS_ANGLE = Exercise(
     name="quat_to_axis_angle",
     points=2,
+    hint=r"""$w = \cos\frac\theta2$ and $|\mathbf v| = \sin\frac\theta2$ both hold, so
+$\theta = 2\,\mathrm{atan2}(|\mathbf v|, w)$ and $\mathbf r = \mathbf v / |\mathbf v|$. `2·arccos(w)` is the same
+in exact arithmetic, but arccos is flat at $w = 1$: for $\theta = 10^{-9}$, $\cos\frac\theta2$ rounds to exactly 1
+and the angle comes back as 0.""",
     oracle=ref.quat_to_axis_angle,
     cases=_q2aa_cases,
     compare=same_axis_angle(atol=1e-7),
@@ -303,6 +325,9 @@ QUAT_TO_AXIS_ANGLE = Exercise(
         Misconception("half angle returned", "w = cos(θ/2): the rotation angle is twice the angle you get "
                       "from w.", _q2aa_half_angle),
         Misconception("degrees for radians", "Return the angle in radians.", _q2aa_degrees),
+        Misconception("angle by 2·arccos(w)", "arccos is flat at w = 1: cos(θ/2) rounds to 1 for tiny θ and "
+                      "the angle loses its digits. Use θ = 2·atan2(|v|, w), accurate at every angle.",
+                      _q2aa_arccos),
         Misconception("not normalized", "Normalize q first: w = cos(θ/2) holds only for |q| = 1.",
                       _q2aa_not_normalized),
         Misconception("xyzw order", XYZW_HINT, _q2aa_xyzw),
@@ -387,6 +412,13 @@ def _to_matrix_not_normalized(q):
 
 QUAT_TO_MATRIX = Exercise(
     name="quat_to_matrix",
+    hint=r"""For a unit $q = (w, x, y, z)$ and column vectors,
+
+$$R = \begin{pmatrix}
+1 - 2y^2 - 2z^2 & 2xy - 2wz & 2xz + 2wy \\
+2xy + 2wz & 1 - 2x^2 - 2z^2 & 2yz - 2wx \\
+2xz - 2wy & 2yz + 2wx & 1 - 2x^2 - 2y^2
+\end{pmatrix}.$$""",
     points=2,
     oracle=ref.quat_to_matrix,
     cases=_to_matrix_cases,
@@ -535,14 +567,29 @@ SLERP = Exercise(
 )
 
 
+PREDICT_SLIDE_INVERSE = prediction(
+    "predict_slide_inverse", 2.5, points=1, tolerance=0.01,
+    wrong={1.0: "That is what a true inverse gives. The slide divides q* by |q|, and q* q = |q|²: what is left?",
+           6.25: "q* q = |q|² = 6.25, but the slide divides by |q| once."},
+    hint="q* ⊗ q = (|q|², 0, 0, 0). Divide that by what the slide divides by.")
+
+PREDICT_SLIDE_MATRIX = prediction(
+    "predict_slide_matrix", "b", points=1, choices=["a", "b", "c", "d"],
+    wrong={"a": "That is what R does. Compare M's entry (1, 0) with R's: 2xy - 2wz against 2xy + 2wz.",
+           "c": "A 90° turn about z moves e_x; only the sign of the result is in question.",
+           "d": "-e_x would be a half turn; this is a quarter turn."},
+    hint="Write out M e_x, the first column of M, for w = z = 1/√2, x = y = 0.")
+
 EXERCISES = [
     QUAT_MUL,
     QUAT_CONJ,
+    PREDICT_SLIDE_INVERSE,
     QUAT_INV,
     AXIS_ANGLE_TO_QUAT,
     QUAT_TO_AXIS_ANGLE,
     QUAT_ROTATE,
     QUAT_TO_MATRIX,
+    PREDICT_SLIDE_MATRIX,
     MATRIX_TO_QUAT,
     QUAT_EXP,
     SLERP,
