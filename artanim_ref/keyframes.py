@@ -43,6 +43,7 @@ __all__ = [
     "hermite_to_bezier",
     "interpolate_keys",
     "key_segments",
+    "slerp_bezier",
     "slerp_keys",
     "squad",
     "squad_intermediates",
@@ -351,6 +352,43 @@ def slerp_keys(times, quats, t) -> np.ndarray:
         return np.broadcast_to(q[0], t.shape + (4,)).copy()
     k, s = key_segments(times, t)
     return slerp(q[k], q[k + 1], s)
+
+
+def slerp_bezier(control_quats, s) -> np.ndarray:
+    """Spherical Bezier curve: de Casteljau's algorithm with slerp in place of lerp (Shoemake 1985).
+
+    .. math::
+
+        b_i^{(r)} = \\mathrm{slerp}\\big(b_i^{(r-1)},\\, b_{i+1}^{(r-1)},\\, s\\big),
+        \\qquad b_i^{(0)} = b_i,
+
+    until one quaternion :math:`b_0^{(n)}(s)` is left: :func:`bezier` on the
+    sphere. The control quaternions are first brought to one hemisphere
+    (:func:`align_hemispheres`); the slerps inside the construction then follow
+    their arcs as given (``short_way=False``), for the reason given in
+    :func:`squad`. The curve starts at :math:`b_0`, ends at :math:`b_n`, and its
+    tangent at :math:`b_0` points along the arc towards :math:`b_1`.
+
+    Parameters
+    ----------
+    control_quats : array_like, shape (n + 1, 4)
+        Unit control quaternions ``b_0 ... b_n`` along the first axis.
+    s : array_like, shape S
+        Curve parameters in [0, 1].
+
+    Returns
+    -------
+    ndarray, shape S + (4,)
+    """
+    b = as_unit_quat(control_quats, "control_quats")
+    if b.ndim != 2 or b.shape[0] < 1:
+        raise ValueError(f"control_quats must be an (n + 1, 4) array of control quaternions; got shape {b.shape}")
+    b = align_hemispheres(b)
+    s = as_float_array(s, "s", ())
+    points = [np.broadcast_to(b[i], s.shape + (4,)) for i in range(b.shape[0])]
+    while len(points) > 1:
+        points = [slerp(a, c, s, short_way=False) for a, c in zip(points[:-1], points[1:], strict=True)]
+    return np.array(points[0], dtype=float)
 
 
 def squad(q0, q1, s0, s1, h) -> np.ndarray:

@@ -378,3 +378,55 @@ def test_squad_inner_slerps_follow_the_arc_as_given():
     h = np.linspace(0.05, 0.95, 7)
     expected = arc(arc(q0, q1, h), arc(s0, s1, h), 2 * h * (1 - h))
     np.testing.assert_allclose(ref.squad(q0, q1, s0, s1, h), expected, atol=1e-12)
+
+
+# --------------------------------------------------------------------------- spherical Bezier (slerp de Casteljau)
+
+
+@pytest.mark.parametrize("degree", [1, 2, 3, 5])
+def test_slerp_bezier_about_one_axis_is_the_bezier_of_the_angles(degree):
+    # rotations about one fixed axis compose by adding angles, so on that great circle slerp is lerp of the
+    # angle, and the spherical curve is the rotation by the scalar Bezier (Bernstein form) of the key angles
+    rng = np.random.default_rng(degree)
+    axis = rng.normal(size=3)
+    angles = np.cumsum(rng.uniform(-3.0, 3.0, size=degree + 1))   # neighbours less than 180° apart
+    s = np.linspace(0, 1, 13)
+    bernstein = sum(comb(degree, i) * s**i * (1 - s) ** (degree - i) * angles[i] for i in range(degree + 1))
+    got = ref.slerp_bezier(ref.axis_angle_to_quat(axis, angles), s)
+    assert _same_rotation(got, ref.axis_angle_to_quat(axis, bernstein))
+
+
+def test_slerp_bezier_of_two_points_is_scipy_slerp_and_signs_do_not_matter():
+    q = _random_quats(np.random.default_rng(9), 4)
+    s = np.linspace(0, 1, 9)
+    expected = _from_scipy(Slerp([0.0, 1.0], _to_scipy(q[:2]))(s))
+    assert _same_rotation(ref.slerp_bezier(q[:2], s), expected)
+    flipped = q * np.array([1.0, -1.0, 1.0, -1.0])[:, None]
+    assert _same_rotation(ref.slerp_bezier(flipped, s), ref.slerp_bezier(q, s))
+
+
+def test_slerp_bezier_ends_at_the_end_points_with_unit_norm_and_shape():
+    q = _random_quats(np.random.default_rng(10), 4)
+    q = ref.align_hemispheres(q)
+    assert np.allclose(ref.slerp_bezier(q, 0.0), q[0]) and np.allclose(ref.slerp_bezier(q, 1.0), q[-1])
+    s = np.random.default_rng(1).uniform(size=(3, 5))
+    out = ref.slerp_bezier(q, s)
+    assert out.shape == (3, 5, 4)
+    np.testing.assert_allclose(np.linalg.norm(out, axis=-1), 1.0, atol=1e-12)
+
+
+def test_slerp_bezier_starts_towards_the_second_control_point():
+    # the tangent at s = 0 lies along the arc from b0 to b1 (as for a Euclidean Bezier curve)
+    q = ref.align_hemispheres(_random_quats(np.random.default_rng(12), 4))
+    eps = 1e-6
+    start = ref.quat_log(ref.quat_mul(ref.quat_inv(q[0]), ref.slerp_bezier(q, eps)))
+    towards = ref.quat_log(ref.quat_mul(ref.quat_inv(q[0]), q[1]))
+    cos = start @ towards / (np.linalg.norm(start) * np.linalg.norm(towards))
+    assert cos > 1 - 1e-6
+
+
+def test_slerp_bezier_bad_input_raises():
+    with pytest.raises(ValueError):
+        ref.slerp_bezier(np.zeros((3, 4)), 0.5)
+    with pytest.raises(ValueError):
+        ref.slerp_bezier(ref.IDENTITY, 0.5)

@@ -65,6 +65,9 @@ def _hermite_no_tangents(p0, m0, p1, m1, s):
 HERMITE = Exercise(
     name="hermite",
     points=2,
+    hint=r"""Write $h(s) = a + bs + cs^2 + ds^3$ and impose the four end conditions. The solutions:
+
+$$h_{00} = 2s^3 - 3s^2 + 1,\quad h_{10} = s^3 - 2s^2 + s,\quad h_{01} = -2s^3 + 3s^2,\quad h_{11} = s^3 - s^2 .$$""",
     oracle=ref.hermite,
     cases=_hermite_cases,
     compare=allclose(atol=1e-9),
@@ -334,6 +337,74 @@ SLERP_KEYS = Exercise(
 )
 
 
+# --------------------------------------------------------------------------- slerp_bezier
+
+
+def _slerp_bezier_cases(rng):
+    s = np.linspace(0.0, 1.0, 9)
+    cubic = ref.align_hemispheres(np.array([ref.IDENTITY, _aa([1, 0, 0], 0.8), _aa([1, 1, 0], 1.4),
+                                            _aa([0, 1, 1], 1.0)]))
+    yield Case("cubic, 9 samples", (cubic, s))
+    yield Case("s = 0 and s = 1", (cubic, np.array([0.0, 1.0])))
+    yield Case("degree 1 (= slerp)", (cubic[:2], s))
+    yield Case("quadratic about one axis", (np.array([_aa([0, 0, 1], a) for a in (0.0, 1.0, 0.5)]), s))
+    flipped = cubic * np.array([1.0, -1.0, 1.0, -1.0])[:, None]
+    yield Case("control points stored with w < 0 (same rotations)", (flipped, s))
+    yield Case("control points 150° apart", (_stepped_keys(150, 0)[:4], s))
+    yield Case("control points 150° apart, two stored with w < 0",
+               (_stepped_keys(150, 0)[:4] * np.array([1.0, 1.0, -1.0, -1.0])[:, None], s))
+    yield Case("scalar s", (cubic, 0.3))
+    yield Case("s of shape (2, 3)", (cubic, np.array([[0.1, 0.2, 0.3], [0.6, 0.8, 0.9]])))
+    for k in range(3):
+        q = ref.align_hemispheres(np.array([ref.slerp(ref.IDENTITY, p, 0.6) for p in _unit(rng, 4)]))
+        yield Case(f"random cubic {k + 1}", (q, rng.uniform(0, 1, size=6)))
+
+
+def _de_casteljau(control_quats, s, blend):
+    b = np.asarray(control_quats, dtype=float)
+    s = np.asarray(s, dtype=float)
+    points = [np.broadcast_to(b[i], s.shape + (4,)) for i in range(b.shape[0])]
+    while len(points) > 1:
+        points = [blend(a, c, s) for a, c in zip(points[:-1], points[1:], strict=True)]
+    return points[0]
+
+
+def _slerp_bezier_not_aligned(control_quats, s):
+    return _de_casteljau(control_quats, s, lambda a, c, u: ref.slerp(a, c, u, short_way=False))
+
+
+def _slerp_bezier_nlerp(control_quats, s):
+    q = ref.bezier(ref.align_hemispheres(control_quats), s)
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def _slerp_bezier_reversed(control_quats, s):
+    return ref.slerp_bezier(control_quats, 1.0 - np.asarray(s, dtype=float))
+
+
+SLERP_BEZIER = Exercise(
+    name="slerp_bezier",
+    points=2,
+    oracle=ref.slerp_bezier,
+    cases=_slerp_bezier_cases,
+    compare=same_quaternion_rotation(atol=1e-8),
+    hint=r"""Your `bezier`, with two changes: bring the control quaternions to one hemisphere first
+(`ref.align_hemispheres`), then replace every lerp $(1-s)\,a + s\,c$ by `ref.slerp(a, c, s, short_way=False)`.
+`ref.slerp` broadcasts `s` against the quaternions' leading axes, so no trailing axis is needed.""",
+    misconceptions=(
+        Misconception("control points not brought to one hemisphere", "q and -q are the same rotation but not "
+                      "the same control point: a control point stored with w < 0 pulls the curve the long way "
+                      "round. Align the control quaternions (ref.align_hemispheres) before de Casteljau.",
+                      _slerp_bezier_not_aligned),
+        Misconception("Euclidean Bezier, normalized", "Bezier of the 4-vectors followed by normalization is "
+                      "a different curve (not at the spherical de Casteljau speed): use slerp at every level.",
+                      _slerp_bezier_nlerp),
+        Misconception("control points reversed", "b0 is the curve at s = 0: every level is slerp(b_i, b_(i+1), s).",
+                      _slerp_bezier_reversed),
+    ),
+)
+
+
 # --------------------------------------------------------------------------- squad
 
 
@@ -442,4 +513,4 @@ PREDICT_SQUAD_JUMP = prediction(
     hint="Follow the dot product of the two inner results, slerp(q0, q1, h) and slerp(s0, s1, h), along the "
          "segment: keys 150° apart are 75° apart on the sphere, and the intermediates lie beyond them.")
 
-EXERCISES = [HERMITE, BEZIER, INTERPOLATE_KEYS, SLERP_KEYS, SQUAD, PREDICT_SQUAD_JUMP]
+EXERCISES = [HERMITE, BEZIER, INTERPOLATE_KEYS, SLERP_KEYS, SLERP_BEZIER, SQUAD, PREDICT_SQUAD_JUMP]
