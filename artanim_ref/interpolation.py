@@ -59,6 +59,16 @@ def slerp(q0, q1, t, short_way: bool = True) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import artanim_ref as ref
+    >>> q1 = -ref.axis_angle_to_quat([0.0, 0.0, 1.0], np.pi / 3)       # 60° about z, stored with w < 0
+    >>> round(float(np.degrees(ref.quat_angle(ref.IDENTITY, ref.slerp(ref.IDENTITY, q1, 0.5)))), 9)
+    30.0
+    >>> round(float(np.degrees(ref.quat_angle(ref.IDENTITY, ref.slerp(ref.IDENTITY, q1, 0.5, short_way=False)))), 9)
+    150.0
     """
     q0 = as_unit_quat(q0, "q0")
     q1 = as_unit_quat(q1, "q1")

@@ -379,6 +379,18 @@ def slerp_bezier(control_quats, s) -> np.ndarray:
     Returns
     -------
     ndarray, shape S + (4,)
+
+    Examples
+    --------
+    About one axis the curve turns by the Bezier curve of the angles,
+    here :math:`\\tfrac14 \\cdot 0 + \\tfrac12 \\cdot 1 + \\tfrac14 \\cdot 2 = 1` rad at ``s = 0.5``:
+
+    >>> import numpy as np
+    >>> import artanim_ref as ref
+    >>> b = ref.axis_angle_to_quat([0.0, 0.0, 1.0], np.array([0.0, 1.0, 2.0]))
+    >>> q = ref.slerp_bezier(b, 0.5)
+    >>> round(float(2 * np.arctan2(q[3], q[0])), 12)
+    1.0
     """
     b = as_unit_quat(control_quats, "control_quats")
     if b.ndim != 2 or b.shape[0] < 1:
