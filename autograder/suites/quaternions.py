@@ -457,6 +457,11 @@ def _from_matrix_xyzw(R):
 
 MATRIX_TO_QUAT = Exercise(
     name="matrix_to_quat",
+    hint=r"""Shepperd's method. From $R$: $4w^2 = 1 + \mathrm{tr}R$, $4x^2 = 1 + 2R_{00} - \mathrm{tr}R$ (likewise
+$y, z$), $4wx = R_{21} - R_{12}$, $4wy = R_{02} - R_{20}$, $4wz = R_{10} - R_{01}$, $4xy = R_{01} + R_{10}$,
+$4xz = R_{02} + R_{20}$, $4yz = R_{12} + R_{21}$. Find the largest of $w^2, x^2, y^2, z^2$ (compare
+$\mathrm{tr}R, R_{00}, R_{11}, R_{22}$), take its square root, and divide the three products that contain it by
+it: no small number is ever divided by.""",
     points=3,
     oracle=ref.matrix_to_quat,
     cases=_from_matrix_cases,
@@ -580,17 +585,17 @@ PREDICT_SLIDE_MATRIX = prediction(
            "d": "-e_x would be a half turn; this is a quarter turn."},
     hint="Write out M e_x, the first column of M, for w = z = 1/√2, x = y = 0.")
 
-EXERCISES = [
+EXERCISES = [  # in notebook order
+    AXIS_ANGLE_TO_QUAT,
+    QUAT_TO_AXIS_ANGLE,
     QUAT_MUL,
     QUAT_CONJ,
     PREDICT_SLIDE_INVERSE,
     QUAT_INV,
-    AXIS_ANGLE_TO_QUAT,
-    QUAT_TO_AXIS_ANGLE,
     QUAT_ROTATE,
     QUAT_TO_MATRIX,
     PREDICT_SLIDE_MATRIX,
-    MATRIX_TO_QUAT,
     QUAT_EXP,
     SLERP,
+    MATRIX_TO_QUAT,
 ]
