@@ -13,7 +13,8 @@ Scalar and vector channels use cubic Hermite segments,
 
 with Catmull-Rom tangents (:func:`catmull_rom_tangents`), or Bezier curves
 (:func:`bezier`, de Casteljau). Orientation channels use piecewise slerp
-(:func:`slerp_keys`) or Shoemake's spherical cubic (:func:`squad_keys`).
+(:func:`slerp_keys`), spherical Bezier curves (:func:`slerp_bezier`) or
+Shoemake's spherical cubic (:func:`squad_keys`).
 
 Key times are strictly increasing; a time before the first key holds the
 first value and a time after the last key holds the last one (clamping).
