@@ -86,9 +86,12 @@ $$h_{00} = 2s^3 - 3s^2 + 1,\quad h_{10} = s^3 - 2s^2 + s,\quad h_{01} = -2s^3 + 
 
 def _bezier_cases(rng):
     s = np.linspace(0.0, 1.0, 7)
-    yield Case("cubic, 2D control points", (np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]]), s))
+    # the 2-D case with two values of s comes before the other point cases: a missing trailing axis on s
+    # broadcasts there without an error, so the feedback can name the mistake
     yield Case("cubic, one angle channel", (np.array([0.0, 1.0, 3.0, 2.0]), s))
-    yield Case("s = 0 and s = 1 only", (np.array([[1.0, 2.0], [0.0, 5.0], [-1.0, 3.0]]), np.array([0.0, 1.0])))
+    yield Case("s = 0 and s = 1 only, 2D points", (np.array([[1.0, 2.0], [0.0, 5.0], [-1.0, 3.0]]),
+                                                   np.array([0.0, 1.0])))
+    yield Case("cubic, 2D control points", (np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]]), s))
     yield Case("degree 1 (a line)", (np.array([[0.0, 1.0, 2.0], [2.0, -1.0, 0.0]]), s))
     yield Case("quadratic, one scalar s", (np.array([0.0, 2.0, 0.0]), 0.5))
     yield Case("degree 5, 3D", (rng.normal(size=(6, 3)), s))
