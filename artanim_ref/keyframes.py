@@ -13,14 +13,16 @@ Scalar and vector channels use cubic Hermite segments,
 
 with Catmull-Rom tangents (:func:`catmull_rom_tangents`), or Bezier curves
 (:func:`bezier`, de Casteljau). Orientation channels use piecewise slerp
-(:func:`slerp_keys`) or Shoemake's spherical cubic (:func:`squad_keys`).
+(:func:`slerp_keys`), spherical Bezier curves (:func:`slerp_bezier`) or
+Shoemake's spherical cubic (:func:`squad_keys`).
 
 Key times are strictly increasing; a time before the first key holds the
 first value and a time after the last key holds the last one (clamping).
 
 References
 ----------
-K. Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985.
+K. Shoemake, "Animating rotation with quaternion curves", SIGGRAPH 1985 (slerp, spherical Bezier curves).
+K. Shoemake, "Quaternion calculus and fast animation", SIGGRAPH 1987 course notes (squad).
 """
 
 from __future__ import annotations
@@ -42,6 +44,7 @@ __all__ = [
     "hermite_to_bezier",
     "interpolate_keys",
     "key_segments",
+    "slerp_bezier",
     "slerp_keys",
     "squad",
     "squad_intermediates",
@@ -352,6 +355,55 @@ def slerp_keys(times, quats, t) -> np.ndarray:
     return slerp(q[k], q[k + 1], s)
 
 
+def slerp_bezier(control_quats, s) -> np.ndarray:
+    """Spherical Bezier curve: de Casteljau's algorithm with slerp in place of lerp (Shoemake 1985).
+
+    .. math::
+
+        b_i^{(r)} = \\mathrm{slerp}\\big(b_i^{(r-1)},\\, b_{i+1}^{(r-1)},\\, s\\big),
+        \\qquad b_i^{(0)} = b_i,
+
+    until one quaternion :math:`b_0^{(n)}(s)` is left: :func:`bezier` on the
+    sphere. The control quaternions are first brought to one hemisphere
+    (:func:`align_hemispheres`); the slerps inside the construction then follow
+    their arcs as given (``short_way=False``), for the reason given in
+    :func:`squad`. The curve starts at :math:`b_0`, ends at :math:`b_n`, and its
+    tangent at :math:`b_0` points along the arc towards :math:`b_1`.
+
+    Parameters
+    ----------
+    control_quats : array_like, shape (n + 1, 4)
+        Unit control quaternions ``b_0 ... b_n`` along the first axis.
+    s : array_like, shape S
+        Curve parameters in [0, 1].
+
+    Returns
+    -------
+    ndarray, shape S + (4,)
+
+    Examples
+    --------
+    About one axis the curve turns by the Bezier curve of the angles,
+    here :math:`\\tfrac14 \\cdot 0 + \\tfrac12 \\cdot 1 + \\tfrac14 \\cdot 2 = 1` rad at ``s = 0.5``:
+
+    >>> import numpy as np
+    >>> import artanim_ref as ref
+    >>> b = ref.axis_angle_to_quat([0.0, 0.0, 1.0], np.array([0.0, 1.0, 2.0]))
+    >>> q = ref.slerp_bezier(b, 0.5)
+    >>> round(float(2 * np.arctan2(q[3], q[0])), 12)
+    1.0
+    """
+    b = as_unit_quat(control_quats, "control_quats")
+    if b.ndim != 2 or b.shape[0] < 1:
+        raise ValueError(f"control_quats must be an (n + 1, 4) array of control quaternions; got shape {b.shape}")
+    b = align_hemispheres(b)
+    s = as_float_array(s, "s", ())
+    points = [np.broadcast_to(b[i], s.shape + (4,)) for i in range(b.shape[0])]
+    while len(points) > 1:
+        points = [slerp(a, c, s, short_way=False) for a, c in zip(points[:-1], points[1:], strict=True)]
+    return np.array(points[0], dtype=float)
+
+
 def squad(q0, q1, s0, s1, h) -> np.ndarray:
     """Shoemake's spherical quadrangle interpolation of one segment.
 
@@ -363,8 +415,12 @@ def squad(q0, q1, s0, s1, h) -> np.ndarray:
 
     the spherical analogue of a cubic Bezier segment with inner control
     points ``s0`` and ``s1`` (:func:`squad_intermediates`). ``h = 0`` gives
-    ``q0`` and ``h = 1`` gives ``q1``. Inputs should lie on one hemisphere
-    (as :func:`squad_keys` arranges); each slerp takes the short arc.
+    ``q0`` and ``h = 1`` gives ``q1``. The three slerps follow the arcs *as
+    given* (``short_way=False``, Shoemake 1987): signs are chosen once, on the
+    keys, before the intermediates are computed (:func:`squad_keys`). A slerp
+    that picked the short way inside the construction would flip the outer
+    slerp's end point to its antipode when the inner results cross
+    hemispheres, a 180° jump in the middle of the segment.
 
     Parameters
     ----------
@@ -380,7 +436,8 @@ def squad(q0, q1, s0, s1, h) -> np.ndarray:
     ndarray, shape (..., 4)
     """
     h = as_float_array(h, "h", ())
-    return slerp(slerp(q0, q1, h), slerp(s0, s1, h), 2.0 * h * (1.0 - h))
+    return slerp(slerp(q0, q1, h, short_way=False), slerp(s0, s1, h, short_way=False), 2.0 * h * (1.0 - h),
+                 short_way=False)
 
 
 def squad_intermediates(times, quats) -> tuple[np.ndarray, np.ndarray]:
@@ -431,7 +488,7 @@ def squad_intermediates(times, quats) -> tuple[np.ndarray, np.ndarray]:
     return quat_mul(q, quat_exp(a_log)), quat_mul(q, quat_exp(b_log))
 
 
-def squad_keys(times, quats, t) -> np.ndarray:
+def squad_keys(times, quats, t, segment=None) -> np.ndarray:
     """Smooth spherical spline through key orientations (Shoemake's squad).
 
     Segment ``k`` is :func:`squad` ``(q_k, q_{k+1}, a_k, b_{k+1}, s)`` with the
@@ -447,6 +504,10 @@ def squad_keys(times, quats, t) -> np.ndarray:
         Unit key quaternions.
     t : array_like, shape (...)
         Query times.
+    segment : callable, optional
+        The one-segment function, called as ``segment(q0, q1, s0, s1, h)``
+        with arrays of shape ``(..., 4)`` and ``(...)``; default :func:`squad`
+        (a notebook passes the student's own squad here).
 
     Returns
     -------
@@ -458,7 +519,7 @@ def squad_keys(times, quats, t) -> np.ndarray:
         return np.broadcast_to(q[0], t.shape + (4,)).copy()
     a, b = squad_intermediates(times, q)
     k, s = key_segments(times, t)
-    return squad(q[k], q[k + 1], a[k], b[k + 1], s)
+    return np.asarray((squad if segment is None else segment)(q[k], q[k + 1], a[k], b[k + 1], s), dtype=float)
 
 
 def angular_velocity(times, quats) -> tuple[np.ndarray, np.ndarray]:

@@ -14,7 +14,7 @@ import numpy as np
 
 import artanim_ref as ref
 from autograder.compare import allclose, same_quaternion_rotation
-from autograder.exercise import Case, Exercise, Misconception
+from autograder.exercise import Case, Exercise, Misconception, prediction
 
 ASSIGNMENT = "04_keyframes"
 
@@ -65,6 +65,9 @@ def _hermite_no_tangents(p0, m0, p1, m1, s):
 HERMITE = Exercise(
     name="hermite",
     points=2,
+    hint=r"""Write $h(s) = a + bs + cs^2 + ds^3$ and impose the four end conditions. The solutions:
+
+$$h_{00} = 2s^3 - 3s^2 + 1,\quad h_{10} = s^3 - 2s^2 + s,\quad h_{01} = -2s^3 + 3s^2,\quad h_{11} = s^3 - s^2 .$$""",
     oracle=ref.hermite,
     cases=_hermite_cases,
     compare=allclose(atol=1e-9),
@@ -83,9 +86,12 @@ HERMITE = Exercise(
 
 def _bezier_cases(rng):
     s = np.linspace(0.0, 1.0, 7)
-    yield Case("cubic, 2D control points", (np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]]), s))
+    # the 2-D case with two values of s comes before the other point cases: a missing trailing axis on s
+    # broadcasts there without an error, so the feedback can name the mistake
     yield Case("cubic, one angle channel", (np.array([0.0, 1.0, 3.0, 2.0]), s))
-    yield Case("s = 0 and s = 1 only", (np.array([[1.0, 2.0], [0.0, 5.0], [-1.0, 3.0]]), np.array([0.0, 1.0])))
+    yield Case("s = 0 and s = 1 only, 2D points", (np.array([[1.0, 2.0], [0.0, 5.0], [-1.0, 3.0]]),
+                                                   np.array([0.0, 1.0])))
+    yield Case("cubic, 2D control points", (np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]]), s))
     yield Case("degree 1 (a line)", (np.array([[0.0, 1.0, 2.0], [2.0, -1.0, 0.0]]), s))
     yield Case("quadratic, one scalar s", (np.array([0.0, 2.0, 0.0]), 0.5))
     yield Case("degree 5, 3D", (rng.normal(size=(6, 3)), s))
@@ -105,6 +111,15 @@ def _bezier_reversed(control_points, s):
     return ref.bezier(control_points, 1.0 - np.asarray(s, dtype=float))
 
 
+def _bezier_no_trailing_axis(control_points, s):
+    b = np.asarray(control_points, dtype=float)
+    s = np.asarray(s, dtype=float)            # not reshaped to S + (1,) * len(D): broadcasts against D instead
+    points = [b[i] for i in range(b.shape[0])]
+    while len(points) > 1:
+        points = [(1 - s) * a + s * c for a, c in zip(points[:-1], points[1:], strict=True)]
+    return points[0]
+
+
 def _bezier_polyline(control_points, s):
     b = np.asarray(control_points, dtype=float)
     return ref.interpolate_keys(np.linspace(0.0, 1.0, b.shape[0]), b, s, "linear")
@@ -121,6 +136,11 @@ BEZIER = Exercise(
                       "de Casteljau's repeated lerps include the C(n, i) for you.", _bezier_no_binomials),
         Misconception("control points reversed", "b0 is the curve at s = 0: repeated lerps use "
                       "(1 - s)·b_i + s·b_(i+1).", _bezier_reversed),
+        Misconception("s without a trailing axis for the point dimensions", "For points of shape D, give s one "
+                      "trailing axis per point dimension, s.reshape(s.shape + (1,) * len(D)), so that (1 - s)·b_i "
+                      "pairs every s with a whole point. Without it numpy broadcasts s against the coordinates: "
+                      "'operands could not be broadcast together', or, when len(s) equals the point dimension, "
+                      "silently mixed coordinates.", _bezier_no_trailing_axis),
         Misconception("polyline through the control points", "A Bezier curve passes through b0 and bn only; "
                       "the inner control points pull the curve, it does not visit them.", _bezier_polyline),
     ),
@@ -320,7 +340,88 @@ SLERP_KEYS = Exercise(
 )
 
 
+# --------------------------------------------------------------------------- slerp_bezier
+
+
+def _slerp_bezier_cases(rng):
+    s = np.linspace(0.0, 1.0, 9)
+    cubic = ref.align_hemispheres(np.array([ref.IDENTITY, _aa([1, 0, 0], 0.8), _aa([1, 1, 0], 1.4),
+                                            _aa([0, 1, 1], 1.0)]))
+    yield Case("cubic, 9 samples", (cubic, s))
+    yield Case("s = 0 and s = 1", (cubic, np.array([0.0, 1.0])))
+    yield Case("degree 1 (= slerp)", (cubic[:2], s))
+    yield Case("quadratic about one axis", (np.array([_aa([0, 0, 1], a) for a in (0.0, 1.0, 0.5)]), s))
+    flipped = cubic * np.array([1.0, -1.0, 1.0, -1.0])[:, None]
+    yield Case("control points stored with w < 0 (same rotations)", (flipped, s))
+    yield Case("control points 150° apart", (_stepped_keys(150, 0)[:4], s))
+    yield Case("control points 150° apart, two stored with w < 0",
+               (_stepped_keys(150, 0)[:4] * np.array([1.0, 1.0, -1.0, -1.0])[:, None], s))
+    yield Case("scalar s", (cubic, 0.3))
+    yield Case("s of shape (2, 3)", (cubic, np.array([[0.1, 0.2, 0.3], [0.6, 0.8, 0.9]])))
+    for k in range(3):
+        q = ref.align_hemispheres(np.array([ref.slerp(ref.IDENTITY, p, 0.6) for p in _unit(rng, 4)]))
+        yield Case(f"random cubic {k + 1}", (q, rng.uniform(0, 1, size=6)))
+
+
+def _de_casteljau(control_quats, s, blend):
+    b = np.asarray(control_quats, dtype=float)
+    s = np.asarray(s, dtype=float)
+    points = [np.broadcast_to(b[i], s.shape + (4,)) for i in range(b.shape[0])]
+    while len(points) > 1:
+        points = [blend(a, c, s) for a, c in zip(points[:-1], points[1:], strict=True)]
+    return points[0]
+
+
+def _slerp_bezier_not_aligned(control_quats, s):
+    return _de_casteljau(control_quats, s, lambda a, c, u: ref.slerp(a, c, u, short_way=False))
+
+
+def _slerp_bezier_nlerp(control_quats, s):
+    q = ref.bezier(ref.align_hemispheres(control_quats), s)
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def _slerp_bezier_reversed(control_quats, s):
+    return ref.slerp_bezier(control_quats, 1.0 - np.asarray(s, dtype=float))
+
+
+SLERP_BEZIER = Exercise(
+    name="slerp_bezier",
+    points=2,
+    oracle=ref.slerp_bezier,
+    cases=_slerp_bezier_cases,
+    compare=same_quaternion_rotation(atol=1e-8),
+    hint=r"""Your `bezier`, with two changes: bring the control quaternions to one hemisphere first
+(`ref.align_hemispheres`), then replace every lerp $(1-s)\,a + s\,c$ by `ref.slerp(a, c, s, short_way=False)`.
+`ref.slerp` broadcasts `s` against the quaternions' leading axes, so no trailing axis is needed.""",
+    misconceptions=(
+        Misconception("control points not brought to one hemisphere", "q and -q are the same rotation but not "
+                      "the same control point: a control point stored with w < 0 pulls the curve the long way "
+                      "round. Align the control quaternions (ref.align_hemispheres) before de Casteljau.",
+                      _slerp_bezier_not_aligned),
+        Misconception("Euclidean Bezier, normalized", "Bezier of the 4-vectors followed by normalization is "
+                      "a different curve (not at the spherical de Casteljau speed): use slerp at every level.",
+                      _slerp_bezier_nlerp),
+        Misconception("control points reversed", "b0 is the curve at s = 0: every level is slerp(b_i, b_(i+1), s).",
+                      _slerp_bezier_reversed),
+    ),
+)
+
+
 # --------------------------------------------------------------------------- squad
+
+
+def _stepped_keys(step_degrees, seed) -> np.ndarray:
+    """Five keys on one hemisphere, each ``step_degrees`` from the previous one about a seeded random axis."""
+    axes = np.random.default_rng(seed).normal(size=(4, 3))
+    keys = [ref.IDENTITY]
+    for axis in axes:
+        keys.append(ref.quat_mul(_aa(axis, np.radians(step_degrees)), keys[-1]))
+    return ref.align_hemispheres(np.array(keys))
+
+
+# (step between keys, seed of the axes) where segment 1's inner slerps end on opposite hemispheres
+_FAR_KEYS = ((100, 5), (120, 4), (150, 0), (170, 0))
 
 
 def _squad_cases(rng):
@@ -334,6 +435,15 @@ def _squad_cases(rng):
     yield Case("control points on the arc (= slerp)", (keys[1], keys[2], ref.slerp(keys[1], keys[2], 1 / 3),
                                                         ref.slerp(keys[1], keys[2], 2 / 3), h))
     yield Case("identity everywhere", (ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, 0.3))
+    for step, seed in _FAR_KEYS:
+        keys = _stepped_keys(step, seed)
+        a, b = ref.squad_intermediates(np.arange(5.0), keys)
+        yield Case(f"keys {step}° apart, segment 1 (inner slerps on opposite hemispheres)",
+                   (keys[1], keys[2], a[1], b[2], np.linspace(0, 1, 21)))
+    keys = _stepped_keys(150, 0)
+    a, b = ref.squad_intermediates(np.arange(5.0), keys)
+    yield Case("batched: all four segments at once, keys 150° apart",
+               (keys[:-1], keys[1:], a[:-1], b[1:], np.array([0.2, 0.4, 0.6, 0.8])))
     for k in range(3):
         q = ref.align_hemispheres(np.array([ref.slerp(ref.IDENTITY, p, 0.5) for p in _unit(rng, 4)]))
         a, b = ref.squad_intermediates(np.arange(4.0), q)
@@ -349,13 +459,32 @@ def _squad_weight_no_2(q0, q1, s0, s1, h):
     return ref.slerp(ref.slerp(q0, q1, h), ref.slerp(s0, s1, h), h * (1 - h))
 
 
+def _squad_flipping_slerps(q0, q1, s0, s1, h):
+    h = np.asarray(h, dtype=float)
+    return ref.slerp(ref.slerp(q0, q1, h), ref.slerp(s0, s1, h), 2 * h * (1 - h))
+
+
+def _squad_pairing(q0, q1, s0, s1, h):
+    h = np.asarray(h, dtype=float)
+    return ref.slerp(ref.slerp(q0, s0, h, short_way=False), ref.slerp(q1, s1, h, short_way=False),
+                     2 * h * (1 - h), short_way=False)
+
+
 def _squad_swapped(q0, q1, s0, s1, h):
     return ref.squad(q0, q1, s1, s0, h)
 
 
+SQUAD_HINT = r"""The quadratic with $w(0) = w(1) = 0$ is $w = c\,h(1-h)$, and $w'(0) = c = 2$:
+
+$$\mathrm{squad}(q_0, q_1, s_0, s_1, h) = \mathrm{slerp}\big(\mathrm{slerp}(q_0, q_1, h),\;
+\mathrm{slerp}(s_0, s_1, h),\; 2h(1-h)\big),$$
+
+every slerp with `short_way=False` (Shoemake 1987)."""
+
 SQUAD = Exercise(
     name="squad",
     points=1,
+    hint=SQUAD_HINT,
     oracle=ref.squad,
     cases=_squad_cases,
     compare=same_quaternion_rotation(atol=1e-8),
@@ -366,8 +495,25 @@ SQUAD = Exercise(
                       "keys are wrong and the spline is not C1.", _squad_weight_no_2),
         Misconception("intermediates swapped", "s0 belongs to q0 and s1 to q1: the inner slerp is "
                       "slerp(s0, s1, h).", _squad_swapped),
+        Misconception("flipping slerp inside squad", "A slerp that takes the short way flips its end point "
+                      "to the antipode whenever the two inner results land on opposite hemispheres: the "
+                      "curve jumps by 180° in mid-segment. Inside squad every slerp follows its arc as given "
+                      "(ref.slerp(..., short_way=False)); only the keys are brought to one hemisphere, before "
+                      "the intermediates are computed.", _squad_flipping_slerps),
+        Misconception("wrong pairing (slerp(q0, s0, h), slerp(q1, s1, h))", "The inner slerps pair the ends "
+                      "with each other and the intermediates with each other: slerp(q0, q1, h) and "
+                      "slerp(s0, s1, h); your pairing ends at s0, not at q1.", _squad_pairing),
     ),
 )
 
 
-EXERCISES = [HERMITE, BEZIER, INTERPOLATE_KEYS, SLERP_KEYS, SQUAD]
+PREDICT_SQUAD_JUMP = prediction(
+    "predict_squad_jump", "b", points=1, choices=["a", "b", "c"],
+    wrong={"a": "Each inner slerp is smooth on its own, but a short-way slerp changes the sign of its end point "
+                "when the dot product changes sign. What happens to the outer slerp at that moment?",
+           "c": "At the keys the outer weight 2h(1 - h) is 0, so neighbouring segments meet exactly at the key. "
+                "Look inside the segment, where the two inner results can cross hemispheres."},
+    hint="Follow the dot product of the two inner results, slerp(q0, q1, h) and slerp(s0, s1, h), along the "
+         "segment: keys 150° apart are 75° apart on the sphere, and the intermediates lie beyond them.")
+
+EXERCISES = [HERMITE, BEZIER, INTERPOLATE_KEYS, SLERP_KEYS, SLERP_BEZIER, SQUAD, PREDICT_SQUAD_JUMP]
