@@ -356,3 +356,51 @@ def matrix_to_euler(R, seq, extrinsic=False) -> np.ndarray:
     """
     parse_sequence(seq)
     return quat_to_euler(matrix_to_quat(R), seq, extrinsic)
+
+
+def other_euler_angles(angles, seq) -> np.ndarray:
+    """The second Euler triple of the same rotation.
+
+    Away from gimbal lock every rotation has exactly two Euler triples (up to
+    multiples of 2π) in each sequence. Turning the first and third angles by π
+    and reflecting the middle one gives the other:
+
+    .. math::
+
+        (a_0, a_1, a_2) \\mapsto
+        \\begin{cases}
+        (a_0 + \\pi,\\; \\pi - a_1,\\; a_2 + \\pi) & \\text{Tait-Bryan} \\\\
+        (a_0 + \\pi,\\; -a_1,\\; a_2 + \\pi) & \\text{proper Euler}
+        \\end{cases}
+
+    The rule is symmetric in the first and third angles, so it holds for
+    intrinsic and extrinsic angles alike. Interpolating the angles gives
+    different paths from the two triples: per-angle interpolation depends on
+    which representative a key is stored as.
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+        Euler angles in radians.
+    seq : str
+        One of :data:`EULER_SEQUENCES`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The other triple, every angle wrapped into ``(-π, π]``, with
+        ``euler_to_matrix(other_euler_angles(a, seq), seq) == euler_to_matrix(a, seq)``.
+
+    Examples
+    --------
+    >>> a = np.radians([-126.2, 65.6, -126.2])
+    >>> np.round(np.degrees(other_euler_angles(a, "xyz")), 1)
+    array([ 53.8, 114.4,  53.8])
+    >>> np.allclose(euler_to_matrix(other_euler_angles(a, "xyz"), "xyz"), euler_to_matrix(a, "xyz"))
+    True
+    """
+    i, _, k = parse_sequence(seq)
+    angles = as_float_array(angles, "angles", (3,))
+    middle = -angles[..., 1] if i == k else np.pi - angles[..., 1]
+    other = np.stack([angles[..., 0] + np.pi, middle, angles[..., 2] + np.pi], axis=-1)
+    return np.pi - np.remainder(np.pi - other, 2 * np.pi)

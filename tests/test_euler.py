@@ -379,3 +379,25 @@ def test_invalid_sequence(fn, x, seq, message):
 def test_invalid_arrays(fn, x, message):
     with pytest.raises(ValueError, match=message):
         fn(x, "xyz")
+
+
+@conventions
+def test_other_euler_angles_is_the_same_rotation_and_a_different_triple(seq, extrinsic):
+    from artanim_ref.euler import other_euler_angles
+
+    angles = random_angles(50, 7)
+    other = other_euler_angles(angles, seq)
+    scipy_name = scipy_seq(seq, extrinsic)
+    same = Rotation.from_euler(scipy_name, angles) * Rotation.from_euler(scipy_name, other).inv()
+    np.testing.assert_allclose(same.magnitude(), 0.0, atol=1e-12)
+    assert np.all(np.abs(other) <= np.pi) and np.all(np.abs(other - angles).max(axis=-1) > 1.0)
+
+
+def test_other_euler_angles_of_the_tumbling_end_pose():
+    from artanim_ref.euler import other_euler_angles
+
+    # 150° about (1, 1, 1): the xyz triple (-126.2°, 65.6°, -126.2°) and its partner, derived by hand
+    angles = np.radians([-126.2, 65.6, -126.2])
+    np.testing.assert_allclose(np.degrees(other_euler_angles(angles, "xyz")), [53.8, 114.4, 53.8], atol=1e-9)
+    np.testing.assert_allclose(np.degrees(other_euler_angles(np.radians([10.0, 40.0, -30.0]), "zxz")),
+                               [-170.0, -40.0, 150.0], atol=1e-9)

@@ -96,3 +96,16 @@ def test_static_figures_build():
     speed_axes = fig.axes[-1]
     slerp_speed = speed_axes.lines[1].get_ydata()
     np.testing.assert_allclose(slerp_speed, 150.0, rtol=1e-6)
+
+
+def test_lock_halos_surround_the_aligned_pivots_not_the_rings():
+    fig = plt.figure()
+    view = GimbalView(fig.add_subplot(projection="3d"), "xyz", angles=np.radians([10.0, 90.0, 25.0]))
+    assert view.locked
+    outer_pivot = Rotation.from_euler("x", np.radians(10.0)).apply([1.0, 0.0, 0.0])   # world x, turned by θ
+    for n in (0, 2):
+        halo = np.array(view.halos[n].get_data_3d()).T
+        assert len(halo) >= 2
+        off_axis = halo - np.outer(halo @ outer_pivot, outer_pivot)
+        np.testing.assert_allclose(off_axis, 0.0, atol=1e-12)
+    plt.close(fig)

@@ -18,7 +18,7 @@ ring inside it. An extrinsic sequence is drawn as the intrinsic reversed one
 
 Rings and pivot rods are coloured by their axis letter (x red, y green,
 z blue). At gimbal lock the inner pivot axis lies along the outer one: both
-rings are drawn thick with a gold halo, and the world direction that no slider
+pivot rods are drawn with a gold halo, and the world direction that no slider
 can turn the body about (:func:`artanim_ref.euler_rates.unreachable_axis`) is
 drawn as a dashed black line.
 
@@ -118,7 +118,8 @@ class GimbalView:
     Attributes
     ----------
     rings, halos, rods : list of Line3D
-        One per ring (outer, middle, inner); the halos are visible at lock.
+        One per ring (outer, middle, inner); the halos (around the outer and inner
+        pivot rods) are visible at lock.
     lost_axis : Line3D
         The unreachable world direction, visible at lock.
     body : artanim_ref.viz.orientation.OrientedBody
@@ -164,11 +165,11 @@ class GimbalView:
         for n in range(3):
             pts = _circle(frames[n], planes[n], RING_RADII[n])
             self.rings[n].set_data_3d(*pts.T)
-            halo_on = self.locked and n != 1
-            self.halos[n].set_data_3d(*(pts.T if halo_on else np.empty((3, 0))))
-            self.rings[n].set_linewidth(6 if halo_on else 4)
             tip = rod_lengths[n] * parents[n][:, axes[n]]
-            self.rods[n].set_data_3d([-tip[0], tip[0]], [-tip[1], tip[1]], [-tip[2], tip[2]])
+            pivot = np.stack([-tip, tip])
+            self.rods[n].set_data_3d(*pivot.T)
+            halo_on = self.locked and n != 1
+            self.halos[n].set_data_3d(*(pivot.T if halo_on else np.empty((3, 0))))
         if self.locked:
             lost = 1.65 * unreachable_axis(angles, self.seq, self.extrinsic)
             self.lost_axis.set_data_3d([-lost[0], lost[0]], [-lost[1], lost[1]], [-lost[2], lost[2]])
