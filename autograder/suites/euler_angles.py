@@ -16,6 +16,7 @@ import numpy as np
 from artanim_ref.euler import EULER_SEQUENCES, euler_to_matrix, matrix_to_euler
 from artanim_ref.euler_rates import euler_rate_jacobian, gimbal_lock_angles, is_gimbal_locked
 from artanim_ref.quaternion import quat_to_matrix
+from artanim_ref.rotations import rot_axis
 from autograder.compare import allclose, same_rotation_via
 from autograder.exercise import Case, Exercise, Misconception
 
@@ -209,6 +210,18 @@ def _jac_columns_reversed(angles, seq, extrinsic=False):
     return euler_rate_jacobian(angles, seq, extrinsic)[..., ::-1]
 
 
+def _jac_products_reversed(angles, seq, extrinsic=False):
+    """The two-factor column with its factors swapped: R_j(a1) R_i(a0) e_k (intrinsic), R_j(a1) R_k(a2) e_i."""
+    a = np.asarray(angles, dtype=float)
+    J = np.array(euler_rate_jacobian(a, seq, extrinsic))
+    i, j, k = seq
+    if extrinsic:
+        J[..., :, 0] = (rot_axis(j, a[..., 1]) @ rot_axis(k, a[..., 2]))[..., :, "xyz".index(i)]
+    else:
+        J[..., :, 2] = (rot_axis(j, a[..., 1]) @ rot_axis(i, a[..., 0]))[..., :, "xyz".index(k)]
+    return J
+
+
 def _jac_swapped(angles, seq, extrinsic=False):
     return euler_rate_jacobian(angles, seq, not extrinsic)
 
@@ -238,6 +251,12 @@ EULER_RATE_JACOBIAN = Exercise(
             "intrinsic vs extrinsic swapped",
             "For intrinsic ijk the first axis e_i is fixed in the world; for extrinsic ijk the last axis e_k is.",
             _jac_swapped,
+        ),
+        Misconception(
+            "column products in the wrong order (R_j R_i e_k)",
+            "The third axis of intrinsic ijk has been moved by the first turn and then the second, as seen from "
+            "the world: R_i(a0) @ R_j(a1) @ e_k, the outer turn on the left (extrinsic: R_k(a2) @ R_j(a1) @ e_i).",
+            _jac_products_reversed,
         ),
         Misconception(
             "columns in the wrong order (reversed)",
@@ -327,6 +346,11 @@ def _locked_positive_only(angles, seq, tol=1e-6):
     return np.asarray(np.abs(np.remainder(a - _lock(seq) + np.pi, 2 * np.pi) - np.pi) <= tol)
 
 
+def _locked_tait_bryan_test(angles, seq, tol=1e-6):
+    middle = np.asarray(angles, dtype=float)[..., 1]
+    return np.asarray(np.arcsin(np.minimum(np.abs(np.cos(middle)), 1.0)) <= tol)
+
+
 def _locked_families_swapped(angles, seq, tol=1e-6):
     return is_gimbal_locked(angles, "xyx" if seq[0] != seq[2] else "xyz", tol)
 
@@ -347,6 +371,12 @@ IS_GIMBAL_LOCKED = Exercise(
             "angles compared without wrapping",
             "Angles are periodic: π/2 + 2π is the same lock as π/2; compare angles modulo 2π.",
             _locked_no_wrap,
+        ),
+        Misconception(
+            "Tait-Bryan test for a proper Euler sequence",
+            "A proper Euler sequence (first axis repeated, e.g. zxz) locks when its middle angle is 0 or π "
+            "(sin a1 = 0), not at ±π/2: test the family of seq first.",
+            _locked_tait_bryan_test,
         ),
         Misconception(
             "Tait-Bryan and proper Euler swapped",

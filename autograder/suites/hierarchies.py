@@ -34,8 +34,12 @@ ORDER_HINT = ("You multiplied in the wrong order: a child's world transform is p
               "(W_j = W_parent @ L_j), not local @ parent.")
 PARENT_HINT = ("Each joint must carry its parent's transform: W_j = W_parent @ L_j, composed all the way "
                "from the root, not just its own local transform.")
-RT_HINT = ("Translate, then rotate: a joint's local transform is T(offset) @ R(angles). With R @ T the "
-           "joint's own rotation swings its offset from the parent.")
+RT_HINT = ("A joint's local transform is T(offset) @ R(angles): read left to right, the frame moves to the "
+           "offset, then turns (on points: rotated first, then translated). With R @ T the joint's own rotation "
+           "swings its offset from the parent.")
+RT_NAME = "R·T instead of T·R"
+PREVIOUS_HINT = ("Chain each joint to its parent, W_j = W[parents[j]] @ L_j, not to the joint listed before it "
+                 "(W[j - 1]): in a tree the previous joint is often a sibling or a cousin.")
 
 
 # --------------------------------------------------------------------------- generic wrong kinematics
@@ -50,7 +54,8 @@ def _rigid(R, t):
 
 
 def _chain_world(parents, local, mode):
-    """World transforms composed with a mistake: ``"local@parent"``, ``"no parent"`` or ``"parent local"``.
+    """World transforms composed with a mistake: ``"local@parent"``, ``"no parent"``, ``"parent local"``
+    or ``"previous"`` (chained to joint ``j - 1``).
 
     Any other ``mode`` composes correctly (the mistake is then in ``local``).
     """
@@ -64,6 +69,8 @@ def _chain_world(parents, local, mode):
             world[..., j, :, :] = L @ world[..., p, :, :]
         elif mode == "parent local":
             world[..., j, :, :] = local[..., p, :, :] @ L
+        elif mode == "previous":
+            world[..., j, :, :] = world[..., j - 1, :, :] @ L
         else:
             world[..., j, :, :] = world[..., p, :, :] @ L
     return world
@@ -102,22 +109,6 @@ def _planar_cases(rng):
         yield Case(f"random {k + 1} ({n} links)", (rng.uniform(0.1, 1.0, size=n), rng.uniform(-np.pi, np.pi, size=n)))
 
 
-def _planar_wrong(lengths, angles, mode):
-    lengths = np.asarray(lengths, dtype=float)
-    angles = np.asarray(angles, dtype=float)
-    n = lengths.size
-    theta = np.concatenate([angles, np.zeros(angles.shape[:-1] + (1,))], axis=-1)   # the tip has no DOF
-    offsets = np.zeros((n + 1, 3))
-    offsets[1:, 0] = lengths
-    R = rot_axis("z", theta)
-    if mode == "R@T":
-        local = _rigid(R, np.einsum("...jik,jk->...ji", R, offsets))   # R @ T(o) = (R, R o)
-    else:
-        local = _rigid(R, np.broadcast_to(offsets, R.shape[:-1]))
-    world = _chain_world(list(range(-1, n)), local, mode)
-    return world[..., :3, 3][..., :2]
-
-
 def _planar_absolute(lengths, angles):
     """Each link points at its own angle: the parents' rotations are forgotten."""
     lengths = np.asarray(lengths, dtype=float)
@@ -136,8 +127,6 @@ PLANAR_FK = Exercise(
     misconceptions=(
         Misconception("forgot the parent's rotation", "Joint angles are relative: link i points at "
                       "θ_0 + ... + θ_i, because every joint carries its parent's rotation.", _planar_absolute),
-        Misconception("local @ parent", ORDER_HINT, lambda l, a: _planar_wrong(l, a, "local@parent")),
-        Misconception("rotate before translate", RT_HINT, lambda l, a: _planar_wrong(l, a, "R@T")),
         Misconception("degrees for radians", DEGREES_HINT, lambda l, a: planar_fk(l, np.radians(a))),
     ),
 )
@@ -218,6 +207,8 @@ WORLD_TRANSFORMS = Exercise(
         Misconception("parent's local instead of its world transform", "Multiply by the parent's *world* "
                       "transform (already composed up to the root), not by its local one.",
                       lambda p, L: _chain_world(p, L, "parent local")),
+        Misconception("previous joint instead of the parent (W[j-1])", PREVIOUS_HINT,
+                      lambda p, L: _chain_world(p, L, "previous")),
     ),
 )
 
@@ -288,6 +279,13 @@ def _leg_no_hip_rotation(hip, angles, offsets, sensor):
     return _apply([f[0]] + f[2:], sensor)
 
 
+def _leg_hip_reversed(hip, angles, offsets, sensor):
+    f = _leg_factors(hip, angles, offsets)
+    a = np.asarray(angles, dtype=float)[..., [2, 1, 0]]
+    f[1] = _rigid(joint_rotation("zyx", a), np.zeros(a.shape[:-1] + (3,)))
+    return _apply(f, sensor)
+
+
 def _leg_zyx(hip, angles, offsets, sensor):
     return _apply(_leg_factors(hip, angles, offsets, ("zyx", "zyx", "x", "zx")), sensor)
 
@@ -302,9 +300,12 @@ LEG_SENSOR_POSITION = Exercise(
         Misconception("reversed product order", "Compose from the hip down to the foot: "
                       "v_w = T(h) R_h T_t R_t T_c R_c T_f R_f v_s, and the factor nearest v_s acts first.",
                       _leg_reversed),
-        Misconception("rotate before translate", RT_HINT, _leg_r_then_t),
+        Misconception(RT_NAME, RT_HINT, _leg_r_then_t),
         Misconception("forgot the hip's rotation", "The hip's R(θh, φh, σh) turns the whole leg: "
                       "it sits between T(x_h, y_h, z_h) and the thigh's TR.", _leg_no_hip_rotation),
+        Misconception("hip's rotation in reversed order (Rz Ry Rx)", "The hip's R(θh, φh, σh) is "
+                      "Rx(θh) @ Ry(φh) @ Rz(σh), in the order of its axis letters, like every other joint; "
+                      "Rz(σh) @ Ry(φh) @ Rx(θh) is the extrinsic reading.", _leg_hip_reversed),
         Misconception("axes in reversed order", "R(θ, φ, σ) is Rx(θ) @ Ry(φ) @ Rz(σ) (and the foot's "
                       "Rx(θf) @ Rz(φf)), in the order of the axis letters.", _leg_zyx),
         Misconception("degrees for radians", DEGREES_HINT,
