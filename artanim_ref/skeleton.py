@@ -594,6 +594,55 @@ def bone_length_violation(positions, parents, offsets) -> np.ndarray:
     return out
 
 
+def signed_bend(skeleton: Skeleton, angles, joints, axis=(1.0, 0.0, 0.0)) -> np.ndarray:
+    """Signed angle from bone ``a -> b`` to bone ``b -> c`` about a world axis.
+
+    For ``joints = (a, b, c)`` with positions :math:`\\mathbf{p}_a, \\mathbf{p}_b, \\mathbf{p}_c`,
+    :math:`\\mathbf{u} = \\mathbf{p}_b - \\mathbf{p}_a`, :math:`\\mathbf{v} = \\mathbf{p}_c - \\mathbf{p}_b`:
+
+    .. math::
+
+        \\beta = \\operatorname{atan2}(\\mathbf{n}\\cdot(\\mathbf{u}\\times\\mathbf{v}),\\;
+                                    \\mathbf{u}\\cdot\\mathbf{v})
+
+    with :math:`\\mathbf{n}` the unit ``axis``. The joints are named along the
+    body, not along the tree, so the angle means the same after :func:`reroot`
+    (e.g. ``("thigh", "calf", "foot")`` is the knee's bend whichever end is the root).
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    angles : array_like, shape (..., n_dofs)
+        Radians.
+    joints : sequence of 3 int or str
+        Three joints along a path of the body.
+    axis : array_like, shape (3,)
+        World axis the sign is measured about (need not be unit length).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Radians in ``(-π, π]``; 0 when the bones are in line.
+
+    Examples
+    --------
+    >>> from artanim_ref.skeletons import planar_arm
+    >>> arm = planar_arm([1.0, 1.0, 1.0])
+    >>> round(float(np.degrees(signed_bend(arm, np.radians([10.0, 30.0, 0.0]), (0, 1, 2), axis=(0, 0, 1)))), 9)
+    30.0
+    """
+    if len(joints) != 3:
+        raise ValueError(f"joints must name 3 joints along the body, got {len(joints)}")
+    n = as_vec3(axis, "axis")
+    norm = np.linalg.norm(n)
+    if norm == 0:
+        raise ValueError("axis must be a non-zero vector")
+    a, b, c = (skeleton.index(j) for j in joints)
+    P = joint_positions(skeleton, angles)
+    u, v = P[..., b, :] - P[..., a, :], P[..., c, :] - P[..., b, :]
+    return np.arctan2(np.cross(u, v) @ (n / norm), np.sum(u * v, axis=-1))
+
+
 def reroot(skeleton: Skeleton, new_root: int | str) -> Skeleton:
     """The same bones hung from another joint: a new root for a new set of control knobs.
 

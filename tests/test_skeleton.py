@@ -319,3 +319,36 @@ def test_humanoid_shape():
     assert P[:, 1].min() > -1e-9 and 1.5 < P[:, 1].max() < 1.9       # stands on y = 0, y up
     assert P[h.index("l_hand"), 0] > 0 > P[h.index("r_hand"), 0]  # +x is the left
     assert P[h.index("l_toe"), 2] > P[h.index("l_ankle"), 2]       # faces +z
+
+
+def test_signed_bend_of_a_planar_arm_is_the_relative_angle():
+    from artanim_ref.skeleton import signed_bend
+    from artanim_ref.skeletons import planar_arm
+
+    arm = planar_arm([1.0, 0.5, 0.25])
+    angles = np.radians([[10.0, 30.0, -50.0], [0.0, -170.0, 0.0], [90.0, 0.0, 0.0]])
+    bends = signed_bend(arm, angles, (0, 1, 2), axis=(0, 0, 2))
+    np.testing.assert_allclose(np.degrees(bends), [30.0, -170.0, 0.0], atol=1e-9)
+    with pytest.raises(ValueError, match="3 joints"):
+        signed_bend(arm, angles, (0, 1))
+    with pytest.raises(ValueError, match="non-zero"):
+        signed_bend(arm, angles, (0, 1, 2), axis=(0, 0, 0))
+
+
+def test_rerooted_knee_bends_the_other_way_for_the_same_angle():
+    from artanim_ref.skeleton import reroot, signed_bend
+    from artanim_ref.skeletons import leg
+
+    # rooted at the hip, Rx(120°) turns the shin (along -y) to (0, 0.5, -0.87): +120° about x
+    rooted = leg()
+    planted = reroot(rooted, "foot")
+    knee = ("thigh", "calf", "foot")
+
+    def pose(skel, degrees):
+        a = np.zeros(skel.n_dofs)
+        a[skel.dof_slices[skel.index("calf")].start] = np.radians(degrees)
+        return a
+
+    assert np.degrees(signed_bend(rooted, pose(rooted, 120), knee)) == pytest.approx(120.0)
+    assert np.degrees(signed_bend(planted, pose(planted, 120), knee)) == pytest.approx(-120.0)
+    assert np.degrees(signed_bend(planted, pose(planted, -120), knee)) == pytest.approx(120.0)
