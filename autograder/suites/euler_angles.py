@@ -18,7 +18,8 @@ from artanim_ref.euler_rates import euler_rate_jacobian, gimbal_lock_angles, is_
 from artanim_ref.quaternion import quat_to_matrix
 from artanim_ref.rotations import rot_axis
 from autograder.compare import allclose, same_rotation_via
-from autograder.exercise import Case, Exercise, Misconception
+from autograder.exercise import Case, Exercise, Misconception, prediction
+from autograder.formatting import angle
 
 ASSIGNMENT = "02_euler_angles"
 
@@ -164,6 +165,16 @@ MATRIX_TO_EULER = Exercise(
     oracle=matrix_to_euler,
     cases=_m2e_cases,
     compare=same_rotation_via(_as_rotation, atol=1e-6),
+    hint=(r"Intrinsic Tait-Bryan $ijk$, parity $\epsilon = +1$ for `xyz`, `yzx`, `zxy` and $-1$ otherwise: "
+          r"$a_1 = \operatorname{atan2}(\epsilon R_{ik}, \sqrt{R_{ii}^2 + R_{ij}^2})$, "
+          r"$a_0 = \operatorname{atan2}(-\epsilon R_{jk}, R_{kk})$, "
+          r"$a_2 = \operatorname{atan2}(-\epsilon R_{ij}, R_{ii})$; "
+          r"at lock ($\cos a_1 \approx 0$) set $a_2 = 0$, $a_0 = \operatorname{atan2}(\epsilon R_{kj}, R_{jj})$. "
+          r"Proper Euler $iji$ with $k$ the third axis and $\epsilon$ the parity of $(i, j, k)$: "
+          r"$a_1 = \operatorname{atan2}(\sqrt{R_{ij}^2 + R_{ik}^2}, R_{ii})$, "
+          r"$a_0 = \operatorname{atan2}(R_{ji}, -\epsilon R_{ki})$, "
+          r"$a_2 = \operatorname{atan2}(R_{ij}, \epsilon R_{ik})$, same rule at lock. Extrinsic $ijk$ is the intrinsic "
+          r"reversed sequence with the angles reversed."),
     misconceptions=(
         Misconception(
             "intrinsic vs extrinsic swapped",
@@ -240,6 +251,9 @@ EULER_RATE_JACOBIAN = Exercise(
     oracle=euler_rate_jacobian,
     cases=_jac_cases,
     compare=allclose(atol=1e-9),
+    hint=(r"Intrinsic $ijk$: $J = [\,e_i,\; R_i(a_0)e_j,\; R_i(a_0)R_j(a_1)e_k\,]$. Extrinsic $ijk$ (the last axis "
+          r"fixed): $J = [\,R_k(a_2)R_j(a_1)e_i,\; R_k(a_2)e_j,\; e_k\,]$. Column $n$ of a rotation matrix $M$ is "
+          r"$M e_n$: `M[..., :, n]`."),
     misconceptions=(
         Misconception(
             "body frame instead of world frame",
@@ -302,6 +316,11 @@ GIMBAL_LOCK_ANGLES = Exercise(
     oracle=gimbal_lock_angles,
     cases=_lock_cases,
     compare=allclose(atol=1e-12),
+    hint=(r"$\det J = e_i \cdot \big(R_i e_j \times R_i R_j(a_1) e_k\big)$, and $R_i$ leaves $e_i$ alone and "
+          r"preserves dot and cross products, so $\det J = e_i \cdot \big(e_j \times R_j(a_1) e_k\big)$: "
+          r"only $a_1$ matters. Tait-Bryan ($k \ne i$): $R_j(a_1)e_k = \cos a_1\, e_k \pm \sin a_1\, e_i$, "
+          r"so $\det J = \pm\cos a_1$, zero at $\pm\pi/2$. Proper Euler ($k = i$): $\det J = \pm\sin a_1$, "
+          r"zero at $0$ and $\pi$."),
     misconceptions=(
         Misconception(
             "Tait-Bryan and proper Euler swapped",
@@ -361,6 +380,8 @@ IS_GIMBAL_LOCKED = Exercise(
     oracle=is_gimbal_locked,
     cases=_locked_cases,
     compare=allclose(atol=0.0, rtol=0.0),
+    hint=(r"The distance from $a_1$ to the nearest lock angle, modulo $2\pi$, is $\arcsin|\cos a_1|$ "
+          r"(Tait-Bryan) or $\arcsin|\sin a_1|$ (proper Euler): no wrapping by hand needed."),
     misconceptions=(
         Misconception(
             "only one of the two lock angles",
@@ -387,4 +408,19 @@ IS_GIMBAL_LOCKED = Exercise(
 )
 
 
-EXERCISES = [EULER_TO_MATRIX, MATRIX_TO_EULER, EULER_RATE_JACOBIAN, GIMBAL_LOCK_ANGLES, IS_GIMBAL_LOCKED]
+PREDICT_LOST_AXIS = prediction(
+    "predict_lost_axis", "c", choices=["a", "b", "c", "d"],
+    wrong={
+        "a": "World x is the slides' answer for their fixed-axes XYZ (our extrinsic xyz). In intrinsic xyz the "
+             "first turn, θ, is about world x itself, so that direction is always reachable.",
+        "b": "φ turns about the middle axis, world y here (θ = 0 has not moved it): that direction is reachable.",
+        "d": f"At φ = {angle(np.pi / 2)} two of the three turning axes coincide, so J has rank 2 and one "
+             "direction is lost.",
+    },
+    hint=f"Write the three columns of J at (0, {angle(np.pi / 2)}, 0): the axis θ turns about, then φ's, then "
+         "σ's. Which direction is perpendicular to all three?",
+)
+
+
+EXERCISES = [EULER_TO_MATRIX, EULER_RATE_JACOBIAN, PREDICT_LOST_AXIS, GIMBAL_LOCK_ANGLES, IS_GIMBAL_LOCKED,
+             MATRIX_TO_EULER]
