@@ -123,3 +123,27 @@ def test_2d_widget():
     w.sliders[0].value = 45
     np.testing.assert_allclose(np.array(w.view.sensor_dot.get_data()).ravel(),
                                joint_positions(arm, w.angles)[-1, :2])
+
+
+def test_blend_comparison_angles_keep_bone_lengths_and_positions_do_not():
+    from artanim_ref.skeleton import bone_length_violation
+    from artanim_ref.viz.skeleton import plot_blend_comparison
+
+    arm = skeletons.planar_arm([0.5, 0.4, 0.3])
+    fig = plot_blend_comparison(arm, [0.0, 0.0, 0.0], [np.pi, 0.0, 0.0], bone_length_violation, n=21)
+    positions, angles = (np.asarray(line.get_ydata()) for line in fig.axes[0].get_lines()[:2])
+    # turning the straight arm by 180°: the position blend passes through the base, every bone length 0 at s = ½
+    assert positions[10] == pytest.approx(0.5)
+    np.testing.assert_allclose(angles, 0.0, atol=1e-12)
+
+
+def test_joint_reach_of_a_knee_is_an_arc_in_its_bending_plane():
+    from artanim_ref.skeleton import joint_rotation
+    from artanim_ref.viz.skeleton import plot_joint_reach
+
+    fig = plot_joint_reach(joint_rotation, [("knee", "x"), ("wrist", "xz")], n=50)
+    knee_tips = np.asarray(fig.axes[0].collections[0]._offsets3d).T
+    np.testing.assert_allclose(knee_tips[:, 0], 0.0, atol=1e-12)                  # x-axis hinge: stays in x = 0
+    np.testing.assert_allclose(np.linalg.norm(knee_tips, axis=1), 1.0, atol=1e-12)
+    wrist_tips = np.asarray(fig.axes[1].collections[0]._offsets3d).T
+    assert np.ptp(wrist_tips[:, 0]) > 0.5                                           # the second DOF leaves the plane

@@ -9,8 +9,9 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from artanim_ref.skeleton import Skeleton, forward_kinematics
-from artanim_ref.viz.axes3d import FrameArtist, make_axes3d, set_equal_aspect
+from artanim_ref.skeleton import Skeleton, forward_kinematics, joint_positions
+from artanim_ref.transforms import make_transform
+from artanim_ref.viz.axes3d import FrameArtist, draw_frame, make_axes3d, set_equal_aspect
 
 BONE_COLOR = "0.25"
 JOINT_COLOR = "tab:blue"
@@ -258,3 +259,89 @@ def plot_sensor_sweep(skeleton: Skeleton, angles, dof: int, values, sensor, root
     if title:
         ax.set_title(title)
     return view
+
+
+def plot_blend_comparison(skeleton: Skeleton, pose0, pose1, violation, n: int = 41, figsize=(10, 3.8)):
+    """Blend two poses by their joint positions and by their angles; plot the bone-length error of each.
+
+    Left: the largest ``|violation(positions, parents, offsets)|`` along the
+    blend parameter ``s``. Right: both poses and the two half-way poses, in the
+    ``xy`` plane.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    pose0, pose1 : array_like, shape (n_dofs,)
+        Radians.
+    violation : callable
+        ``violation(positions (..., J, 3), parents, offsets) -> (..., J)``, e.g.
+        :func:`artanim_ref.skeleton.bone_length_violation` or a student's.
+    n : int
+        Samples of ``s`` in ``[0, 1]`` (odd, so that ``s = 1/2`` is one of them).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    pose0, pose1 = np.asarray(pose0, dtype=float), np.asarray(pose1, dtype=float)
+    s = np.linspace(0, 1, n)[:, None]
+    P0, P1 = joint_positions(skeleton, pose0), joint_positions(skeleton, pose1)
+    blended = {"blend positions": (1 - s)[..., None] * P0 + s[..., None] * P1,
+               "blend angles": joint_positions(skeleton, (1 - s) * pose0 + s * pose1)}
+    fig, (a0, a1) = plt.subplots(1, 2, figsize=figsize)
+    for (label, P), style in zip(blended.items(), ("-", "--"), strict=True):
+        error = np.abs(violation(P, skeleton.parents, skeleton.offsets)).max(axis=-1)
+        a0.plot(s[:, 0], error, style, label=label)
+    a0.set_xlabel("blend parameter s")
+    a0.set_ylabel("largest |bone length error| (m)")
+    a0.set_title("bone-length error while blending")
+    a0.legend()
+    half = n // 2
+    for P, colour, label in [(P0, "0.6", "pose 0"), (P1, "0.3", "pose 1"),
+                             (blended["blend positions"][half], "tab:red", "s = ½, positions blended"),
+                             (blended["blend angles"][half], "tab:blue", "s = ½, angles blended")]:
+        a1.plot(*P[:, :2].T, "o-", color=colour, lw=2, label=label)
+    a1.legend(fontsize=8, loc="lower left")
+    a1.set_aspect("equal")
+    a1.grid(alpha=0.3)
+    a1.set_title("half-way between two poses")
+    fig.tight_layout()
+    return fig
+
+
+def plot_joint_reach(rotation, joints, bone=(0.0, -1.0, 0.0), n: int = 400, limit: float = np.pi / 2, seed: int = 0,
+                     figsize=(12, 4.2)):
+    """Where a bone's tip can go for joints with 1, 2 or 3 DOFs: one 3D panel per joint.
+
+    Each panel scatters the tip of ``bone`` turned by ``rotation(dofs, a)`` for
+    ``n`` random angle vectors ``a`` in ``[-limit, limit]`` (coloured by the
+    first angle), and draws the frames of six of them, which show the twist.
+
+    Parameters
+    ----------
+    rotation : callable
+        ``rotation(dofs, angles (n, len(dofs))) -> (n, 3, 3)``, e.g.
+        :func:`artanim_ref.skeleton.joint_rotation` or a student's.
+    joints : sequence of (title, dofs)
+    bone : array_like, shape (3,)
+        The bone in the joint's frame at rest.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    rng = np.random.default_rng(seed)
+    bone = np.asarray(bone, dtype=float)
+    fig = plt.figure(figsize=figsize)
+    for k, (title, dofs) in enumerate(joints):
+        ax = make_axes3d(fig, (1, len(joints), k + 1), title=title, ticks=False)
+        a = rng.uniform(-limit, limit, size=(n, len(dofs)))
+        R = np.asarray(rotation(dofs, a))
+        tips = R @ bone
+        ax.scatter(*tips.T, s=3, c=a[:, 0], cmap="viridis")
+        for Rk in R[:6]:
+            draw_frame(ax, make_transform(Rk, Rk @ bone), length=0.3, linewidth=1.2)
+        ax.plot(*np.stack([np.zeros(3), bone]).T, color="0.3", lw=3)
+        set_equal_aspect(ax, center=0.4 * bone, radius=1.1)
+    fig.tight_layout()
+    return fig

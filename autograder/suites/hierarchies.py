@@ -23,7 +23,7 @@ from artanim_ref.skeleton import (
 )
 from artanim_ref.skeletons import LEG_OFFSETS, LEG_SENSOR, humanoid, leg, leg_sensor_position, planar_fk
 from autograder.compare import allclose, each
-from autograder.exercise import Case, Exercise, Misconception
+from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import DEGREES_HINT
 
 ASSIGNMENT = "01_hierarchies"
@@ -124,6 +124,9 @@ PLANAR_FK = Exercise(
     oracle=planar_fk,
     cases=_planar_cases,
     compare=allclose(atol=1e-9),
+    hint=(r"Each joint carries its parent's rotation, so link $i$ points at the sum of the angles so far: "
+          r"$\mathbf{p}_0 = \mathbf{0}$, $\mathbf{p}_{i+1} = \mathbf{p}_i + l_i(\cos\Theta_i, \sin\Theta_i)$ with "
+          r"$\Theta_i = \theta_0 + \dots + \theta_i$ (`np.cumsum` along the last axis)."),
     misconceptions=(
         Misconception("forgot the parent's rotation", "Joint angles are relative: link i points at "
                       "θ_0 + ... + θ_i, because every joint carries its parent's rotation.", _planar_absolute),
@@ -408,6 +411,9 @@ COUNT_DOFS = Exercise(
     oracle=count_dofs,
     cases=_count_cases,
     compare=each(_exact, _exact, _exact),
+    hint=(r"With $J$ joints and $|d_j|$ letters in `dofs[j]`: `hierarchy` $= \sum_j |d_j|$ (+3 if the root "
+          r"translates); `explicit` $= 6J$; `constraints` $= 3(J-1) + \sum_j (3 - |d_j|)$ (+3 if the root is "
+          r"pinned). Check: `hierarchy == explicit - constraints`."),
     misconceptions=(
         Misconception("bones as points", "A free bone is a rigid body: 3 numbers for its position and 3 for "
                       "its orientation, so 6 per bone.", _count_positions_only),
@@ -419,4 +425,18 @@ COUNT_DOFS = Exercise(
 )
 
 
-EXERCISES = [PLANAR_FK, JOINT_ROTATION, WORLD_TRANSFORMS, LEG_SENSOR_POSITION, BONE_LENGTH_VIOLATION, COUNT_DOFS]
+PREDICT_LEG_CONSTRAINTS = prediction(
+    "predict_leg_constraints", 12, tolerance=0,
+    wrong={
+        9: "Pinning each of the 3 child bones to its parent gives 9 equations; a joint with k < 3 DOFs also "
+           "forbids 3 - k rotations (the knee 2, the ankle 1).",
+        24: "24 is what the explicit form stores (6 numbers per bone); the constraints are what it stores "
+            "beyond the leg's DOFs.",
+        15: "The hip is free to move here: its translation is 3 DOFs, not 3 constraints.",
+    },
+    hint="Count the numbers the explicit form stores (6 per bone), then subtract the leg's DOFs.",
+)
+
+
+EXERCISES = [PREDICT_LEG_CONSTRAINTS, COUNT_DOFS, BONE_LENGTH_VIOLATION, PLANAR_FK, JOINT_ROTATION, WORLD_TRANSFORMS,
+             LEG_SENSOR_POSITION]
