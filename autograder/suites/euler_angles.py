@@ -384,6 +384,12 @@ IS_GIMBAL_LOCKED = Exercise(
           r"(Tait-Bryan) or $\arcsin|\sin a_1|$ (proper Euler): no wrapping by hand needed."),
     misconceptions=(
         Misconception(
+            "Tait-Bryan test for a proper Euler sequence",
+            "A proper Euler sequence (first axis repeated, e.g. zxz) locks when its middle angle is 0 or π "
+            "(sin a1 = 0), not at ±π/2: test the family of seq first.",
+            _locked_tait_bryan_test,
+        ),
+        Misconception(
             "only one of the two lock angles",
             "Each sequence locks at two middle angles (±π/2, or 0 and π): check both.",
             _locked_positive_only,
@@ -392,12 +398,6 @@ IS_GIMBAL_LOCKED = Exercise(
             "angles compared without wrapping",
             "Angles are periodic: π/2 + 2π is the same lock as π/2; compare angles modulo 2π.",
             _locked_no_wrap,
-        ),
-        Misconception(
-            "Tait-Bryan test for a proper Euler sequence",
-            "A proper Euler sequence (first axis repeated, e.g. zxz) locks when its middle angle is 0 or π "
-            "(sin a1 = 0), not at ±π/2: test the family of seq first.",
-            _locked_tait_bryan_test,
         ),
         Misconception(
             "Tait-Bryan and proper Euler swapped",
