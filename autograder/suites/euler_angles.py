@@ -408,8 +408,8 @@ IS_GIMBAL_LOCKED = Exercise(
 )
 
 
-PREDICT_LOST_AXIS = prediction(
-    "predict_lost_axis", "c", choices=["a", "b", "c", "d"],
+PREDICT_LOST_DIRECTION = prediction(
+    "predict_lost_direction", "c", choices=["a", "b", "c", "d"],
     wrong={
         "a": "World x is the slides' answer for their fixed-axes XYZ (our extrinsic xyz). In intrinsic xyz the "
              "first turn, θ, is about world x itself, so that direction is always reachable.",
@@ -422,5 +422,5 @@ PREDICT_LOST_AXIS = prediction(
 )
 
 
-EXERCISES = [EULER_TO_MATRIX, EULER_RATE_JACOBIAN, PREDICT_LOST_AXIS, GIMBAL_LOCK_ANGLES, IS_GIMBAL_LOCKED,
+EXERCISES = [EULER_TO_MATRIX, EULER_RATE_JACOBIAN, PREDICT_LOST_DIRECTION, GIMBAL_LOCK_ANGLES, IS_GIMBAL_LOCKED,
              MATRIX_TO_EULER]
