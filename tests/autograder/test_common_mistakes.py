@@ -19,10 +19,6 @@ REPO = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((REPO / "solutions").glob("*.ipynb"))
 
 NOT_YET_CONVERTED = {
-    "01_hierarchies": "table not yet converted",
-    "02_euler_angles": "table not yet converted",
-    "03_quaternions": "table not yet converted",
-    "04_keyframes": "table not yet converted",
     "05_joint_constraints": "table not yet converted",
     "06_procedural": "table not yet converted",
     "07_closed_chains_ik": "table not yet converted",
@@ -102,6 +98,9 @@ def test_the_parser_reads_a_table_as_the_convention_writes_it():
     assert [row[0] for row in table_rows(text)] == ["swing and twist in the wrong order (t ⊗ s)",
                                                      "degrees for radians", "third"]
     assert table_rows("no | table here\nat all") == []
+    # a name with a bar is written with \\| in a table, as Markdown renders it
+    escaped = "## Common mistakes\n\n| mistake | symptom |\n| --- | --- |\n| divided by \\|q\\| | too long |\n"
+    assert [row[0] for row in table_rows(escaped)] == ["divided by |q|"]
 
 
 def _write(path, *markdown):
@@ -114,8 +113,7 @@ def _write(path, *markdown):
 def test_a_converted_table_passes_and_each_kind_of_break_is_reported(tmp_path):
     table = ("## Common mistakes\n\n| mistake | symptom |\n| --- | --- |\n"
              "| reversed product order | right pieces, wrong orientation |\n| {} | identity reads as 180° |\n")
-    # a name with a bar is written with \| in a table, as Markdown renders it
-    good = _write(tmp_path / "good.ipynb", "# Quaternions", table.format(r"the slide's inverse (divided by \|q\|)"))
+    good = _write(tmp_path / "good.ipynb", "# Quaternions", table.format("transposed matrix (the slide's row-vector form)"))
     assert problems(good, "03_quaternions") == []
     wrong = _write(tmp_path / "wrong.ipynb", table.format("`xyzw` order"))
     assert "['`xyzw` order']" in problems(wrong, "03_quaternions")[0]
