@@ -21,5 +21,6 @@ dependencies:
   - scipy>=1.14
   - ruff>=0.4
   - playwright>=1.40
+  - bvhtoolbox>=0.1.3
   - pip:
       - -e .

@@ -170,3 +170,9 @@ __all__ = [
 
 # The topic modules of notebooks 04-07 list their public names in their own __all__.
 __all__ += [*_kf.__all__, *_jl.__all__, *_proc.__all__, *_ik.__all__]
+
+# Notebook 08: motion capture (BVH) and 3D inverse kinematics.
+from artanim_ref import bvh as _bvh  # noqa: E402
+from artanim_ref.bvh import *  # noqa: E402,F403  (names in bvh.__all__)
+
+__all__ += [*_bvh.__all__]
