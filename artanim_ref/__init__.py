@@ -173,6 +173,8 @@ __all__ += [*_kf.__all__, *_jl.__all__, *_proc.__all__, *_ik.__all__]
 
 # Notebook 08: motion capture (BVH) and 3D inverse kinematics.
 from artanim_ref import bvh as _bvh  # noqa: E402
+from artanim_ref import ik3d as _ik3d  # noqa: E402
 from artanim_ref.bvh import *  # noqa: E402,F403  (names in bvh.__all__)
+from artanim_ref.ik3d import *  # noqa: E402,F403  (names in ik3d.__all__)
 
-__all__ += [*_bvh.__all__]
+__all__ += [*_bvh.__all__, *_ik3d.__all__]

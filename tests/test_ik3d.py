@@ -1,0 +1,244 @@
+"""3D IK: Jacobians against finite differences of FK, solvers judged by FK, limits by notebook 05's angles."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import artanim_ref as ref
+from artanim_ref import ik3d
+
+RNG = np.random.default_rng(11)
+BONES = np.array([[0.0, 0.3, 0.0], [0.0, 0.25, 0.0], [0.0, 0.2, 0.0], [0.0, 0.1, 0.0]])
+CLIP = Path(__file__).resolve().parents[1] / "data" / "mocapbank_kneel.bvh"
+
+
+def random_quats(shape):
+    return Rotation.random(int(np.prod(shape)), random_state=RNG).as_quat(scalar_first=True).reshape(shape + (4,))
+
+
+def end(q, bones=BONES, base=None):
+    return ik3d.ball_chain_fk(q, bones, base)[0][..., -1, :]
+
+
+# --------------------------------------------------------------------------- FK and Jacobians
+
+
+def test_ball_chain_fk_matches_scipy_composition():
+    q = random_quats((4,))
+    P, world = ik3d.ball_chain_fk(q, BONES, base=[1.0, 2.0, 3.0])
+    R = Rotation.from_quat(q, scalar_first=True)
+    acc, p = Rotation.identity(), np.array([1.0, 2.0, 3.0])
+    for i in range(4):
+        acc = acc * R[i]                      # scipy: a * b applies b first, as Q_{i-1} ⊗ q_i
+        p = p + acc.apply(BONES[i])
+        np.testing.assert_allclose(P[i + 1], p, atol=1e-14)
+        np.testing.assert_allclose(ref.quat_to_matrix(world[i]), acc.as_matrix(), atol=1e-14)
+
+
+def test_positional_jacobian_columns_against_finite_differences_of_a_rotation():
+    axes = Rotation.random(5, random_state=RNG).apply([1.0, 0.0, 0.0])
+    pivots = RNG.normal(size=(5, 3))
+    p = RNG.normal(size=3)
+    J = ik3d.positional_jacobian(axes, pivots, p)
+    h = 1e-6
+    for k in range(5):
+        turn = lambda a, k=k: Rotation.from_rotvec(a * axes[k]).apply(p - pivots[k]) + pivots[k]  # noqa: E731
+        np.testing.assert_allclose(J[:, k], (turn(h) - turn(-h)) / (2 * h), atol=1e-8)
+
+
+def test_planar_case_is_notebook_07s_jacobian():
+    lengths, angles = np.array([0.5, 0.4, 0.3]), np.array([0.3, -0.8, 1.1])
+    P = np.pad(ref.planar_fk(lengths, angles), ((0, 0), (0, 1)))
+    J = ik3d.positional_jacobian(np.tile([0.0, 0.0, 1.0], (3, 1)), P[:-1], P[-1])
+    np.testing.assert_allclose(J[:2], ref.planar_jacobian(lengths, angles), atol=1e-14)
+    np.testing.assert_allclose(J[2], 0.0)
+
+
+def test_ball_chain_jacobian_against_finite_differences_of_fk():
+    q = random_quats((4,))
+    J = ik3d.ball_chain_jacobian(q, BONES)
+    _, world = ik3d.ball_chain_fk(q, BONES)
+    h = 1e-6
+    for col in range(12):
+        i, k = divmod(col, 3)
+        def moved(s, i=i, k=k):
+            w = np.zeros(3)
+            w[k] = s
+            qq = q.copy()
+            qq[i] = ik3d._turn_joint(q, world, i, w)
+            return end(qq)
+        np.testing.assert_allclose(J[:, col], (moved(h) - moved(-h)) / (2 * h), atol=1e-8)
+
+
+def test_jacobian_rejects_mismatched_dofs():
+    with pytest.raises(ValueError, match="DOFs"):
+        ik3d.positional_jacobian(np.zeros((2, 3)), np.zeros((3, 3)), np.zeros(3))
+
+
+# --------------------------------------------------------------------------- solvers
+
+
+@pytest.mark.parametrize("solver", [ik3d.dls_ik_3d, ik3d.ccd_ik_3d])
+def test_solvers_reach_reachable_targets(solver):
+    for _ in range(5):
+        goal = end(random_quats((4,)))
+        q = solver(np.tile([1.0, 0, 0, 0], (4, 1)), BONES, goal, iterations=300)
+        assert np.linalg.norm(end(q) - goal) < 1e-5
+
+
+@pytest.mark.parametrize("solver", [ik3d.dls_ik_3d, ik3d.ccd_ik_3d])
+def test_unreachable_target_settles_stretched_towards_it(solver):
+    goal = np.array([2.0, 1.0, -1.0])
+    q = solver(random_quats((4,)), BONES, goal, iterations=400)
+    P, _ = ik3d.ball_chain_fk(q, BONES)
+    direction = goal / np.linalg.norm(goal)
+    np.testing.assert_allclose(np.linalg.norm(P[-1]), np.linalg.norm(BONES, axis=1).sum(), rtol=1e-4)
+    np.testing.assert_allclose(P[-1] / np.linalg.norm(P[-1]), direction, atol=1e-3)
+    more = solver(q, BONES, goal, iterations=5)                 # settled: more iterations hardly move it
+    assert np.abs(end(more) - P[-1]).max() < 1e-4
+
+
+def test_plain_dls_steps_alternate_near_a_stretched_chain_and_the_solver_does_not():
+    """Full damped steps out of reach jump between two poses; dls_ik_3d's halving settles."""
+    q = ik3d.dls_ik_3d(Rotation.random(4, random_state=3).as_quat(scalar_first=True), BONES, [2.0, 1, -1],
+                       iterations=300)
+    a = ik3d.dls_step(q, BONES, [2.0, 1, -1])
+    b = ik3d.dls_step(a, BONES, [2.0, 1, -1])
+    assert np.linalg.norm(end(b) - end(q)) < 1e-3 * np.linalg.norm(end(a) - end(q)) or \
+        np.linalg.norm(end(a) - end(q)) < 1e-6
+    settled = ik3d.dls_ik_3d(q, BONES, [2.0, 1, -1], iterations=20)
+    assert np.linalg.norm(end(settled) - end(q)) < 1e-4
+
+
+@pytest.mark.parametrize("solver", [ik3d.dls_ik_3d, ik3d.ccd_ik_3d])
+def test_limits_hold_inside_the_loop(solver):
+    max_swing, twist = np.radians(35.0), np.radians([-20.0, 20.0])
+    goal = np.array([0.5, 0.1, 0.2])
+    q = solver(np.tile([1.0, 0, 0, 0], (4, 1)), BONES, goal, iterations=200, max_swing=max_swing, twist_range=twist)
+    swing = ref.swing_angle(q, BONES)
+    tw = ref.twist_angle(q, BONES)
+    assert np.all(swing <= max_swing + 1e-9)
+    assert np.all((tw >= twist[0] - 1e-9) & (tw <= twist[1] + 1e-9))
+    free = solver(np.tile([1.0, 0, 0, 0], (4, 1)), BONES, goal, iterations=200)
+    assert np.any(ref.swing_angle(free, BONES) > max_swing + 0.05)   # the limits did something
+
+
+def test_dls_step_without_limits_is_the_damped_least_squares_formula():
+    q = random_quats((4,))
+    goal = end(q) + np.array([1.0, -2.0, 1.5]) * 1e-5
+    J = ik3d.ball_chain_jacobian(q, BONES)
+    e = goal - end(q)
+    dw = J.T @ np.linalg.solve(J @ J.T + 0.1**2 * np.eye(3), e)
+    new = ik3d.dls_step(q, BONES, goal, damping=0.1)
+    np.testing.assert_allclose(end(new) - end(q), J @ dw, atol=1e-8)   # first order
+
+
+def test_dls_step_batches():
+    q = random_quats((3, 4))
+    goals = RNG.normal(size=(3, 3)) * 0.4
+    batch = ik3d.dls_step(q, BONES, goals)
+    for k in range(3):
+        np.testing.assert_allclose(batch[k], ik3d.dls_step(q[k], BONES, goals[k]), atol=1e-14)
+
+
+# --------------------------------------------------------------------------- rotation_between
+
+
+def test_rotation_between_including_opposite_and_equal_directions():
+    for u, v in [(RNG.normal(size=3), RNG.normal(size=3)), ([1, 0, 0], [-2, 0, 0]), ([0, 1, 0], [0, 3, 0]),
+                 ([0, 0, 1], [0, 0, -1])]:
+        q = ik3d.rotation_between(u, v)
+        got = ref.quat_rotate(q, np.asarray(u, float) / np.linalg.norm(u))
+        np.testing.assert_allclose(got, np.asarray(v, float) / np.linalg.norm(v), atol=1e-12)
+    with pytest.raises(ValueError, match="non-zero"):
+        ik3d.rotation_between([0, 0, 0], [1, 0, 0])
+
+
+# --------------------------------------------------------------------------- two-bone IK
+
+
+def test_two_bone_ik_reaches_keeps_lengths_and_follows_the_pole():
+    for _ in range(20):
+        r, m, t = RNG.normal(size=(3, 3))
+        l1, l2 = np.linalg.norm(m - r), np.linalg.norm(t - m)
+        goal = r + RNG.uniform(abs(l1 - l2) + 1e-3, l1 + l2 - 1e-3) * Rotation.random(random_state=RNG).apply([1, 0, 0])
+        pole = RNG.normal(size=3) * 3
+        m2, t2 = ik3d.two_bone_ik(r, m, t, goal, pole)
+        np.testing.assert_allclose(t2, goal, atol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(m2 - r), l1, rtol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(t2 - m2), l2, rtol=1e-12)
+        normal = np.cross(goal - r, pole - r)
+        assert abs(np.dot(m2 - r, normal)) < 1e-9 * np.linalg.norm(normal)          # in the pole's plane
+        u = (goal - r) / np.linalg.norm(goal - r)
+        side = lambda x, u=u, r=r: (x - r) - np.dot(x - r, u) * u  # noqa: E731
+        assert np.dot(side(m2), side(pole)) > 0                                      # on the pole's side
+
+
+def test_two_bone_ik_out_of_reach_and_too_close():
+    r, m, t = np.zeros(3), np.array([1.0, 0, 0]), np.array([1.0, 0.5, 0])
+    m2, t2 = ik3d.two_bone_ik(r, m, t, [0, 10.0, 0], [1, 0, 0])
+    np.testing.assert_allclose(t2, [0, 1.5, 0], atol=1e-12)
+    np.testing.assert_allclose(m2, [0, 1.0, 0], atol=1e-12)
+    m2, t2 = ik3d.two_bone_ik(r, m, t, [0, 0.1, 0], [1, 0, 0])
+    np.testing.assert_allclose(t2, [0, 0.5, 0], atol=1e-12)                 # folded: d = l1 - l2
+    np.testing.assert_allclose(m2, [0, 1.0, 0], atol=1e-12)
+
+
+def test_two_bone_ik_pole_on_the_line_keeps_the_current_side():
+    r, m, t = np.zeros(3), np.array([0.5, 0.5, 0]), np.array([1.0, 0, 0])
+    m2, _ = ik3d.two_bone_ik(r, m, t, [1.2, 0, 0], [3.0, 0, 0])
+    assert m2[1] > 0 and abs(m2[2]) < 1e-12
+
+
+def test_apply_two_bone_ik_on_the_clip_keeps_bones_rigid_and_is_a_hierarchy():
+    clip = ref.read_bvh(CLIP)
+    sk = clip.skeleton
+    W = clip.world_transforms()
+    hip = W[:, sk.index("Hips")]
+    goal = (hip @ [14.0, 2.0, 0.0, 1.0])[:, :3]
+    pole = W[:, sk.index("LeftElbow"), :3, 3] + 10 * (hip[:, :3, :3] @ [1.0, 0, -1.0])
+    new = ik3d.apply_two_bone_ik(sk, W, "LeftShoulder", "LeftElbow", "LeftWrist", goal, pole)
+    P = new[..., :3, 3]
+    assert np.abs(P[:, sk.index("LeftWrist")] - goal).max() < 1e-9
+    local_new = np.linalg.inv(new[:, sk.parents[1:]]) @ new[:, 1:]
+    local_old = np.linalg.inv(W[:, sk.parents[1:]]) @ W[:, 1:]
+    np.testing.assert_allclose(local_new[..., :3, 3], local_old[..., :3, 3], atol=1e-9)   # offsets unchanged
+    changed = np.abs(local_new[..., :3, :3] - local_old[..., :3, :3]).max(axis=(0, 2, 3)) > 1e-9
+    names = [sk.names[j + 1] for j in np.flatnonzero(changed)]
+    assert names == ["LeftShoulder", "LeftElbow", "LeftWrist"]
+    np.testing.assert_allclose(new[:, sk.index("LeftWrist"), :3, :3], W[:, sk.index("LeftWrist"), :3, :3],
+                               atol=1e-9)                                         # hand keeps its orientation
+
+
+# --------------------------------------------------------------------------- the floor
+
+
+def test_floor_constraint_is_an_inequality_and_a_projection():
+    pts = np.array([[0.0, -0.5, 2.0], [1.0, 3.0, 0.0], [0.0, 0.0, 0.0]])
+    np.testing.assert_allclose(ik3d.floor_constraint(pts), [[0, 0, 2], [1, 3, 0], [0, 0, 0]])
+    n = np.array([0.0, 2.0, 2.0])                          # tilted, not unit
+    out = ik3d.floor_constraint(RNG.normal(size=(50, 3)), n, 0.3)
+    nh = n / np.linalg.norm(n)
+    assert np.all(out @ nh >= 0.3 - 1e-12)
+    with pytest.raises(ValueError, match="non-zero"):
+        ik3d.floor_constraint(pts, [0, 0, 0])
+
+
+def test_plant_targets_hold_the_first_contact_position():
+    P = np.arange(24, dtype=float).reshape(8, 3)
+    c = np.array([0, 1, 1, 1, 0, 0, 1, 1], dtype=bool)
+    T = ik3d.plant_targets(P, c)
+    np.testing.assert_array_equal(T[[1, 2, 3]], np.tile(P[1], (3, 1)))
+    np.testing.assert_array_equal(T[[6, 7]], np.tile(P[6], (2, 1)))
+    np.testing.assert_array_equal(T[[0, 4, 5]], P[[0, 4, 5]])
+
+
+def test_foot_contacts_low_and_slow():
+    t = np.arange(30) / 30
+    P = np.stack([np.where(t < 0.5, 0.0, 100 * (t - 0.5)), np.where(t < 0.5, 1.0, 10.0), 0 * t], axis=-1)
+    c = ik3d.foot_contacts(P, 1 / 30)
+    assert c[:14].all() and not c[16:].any()
