@@ -1,0 +1,347 @@
+"""Suite of notebook 08 (real motion capture and inverse kinematics in 3D).
+
+Rotations from BVH channels are compared as matrices; the Jacobian column by
+column; one damped-least-squares step as quaternions up to sign (``q`` and
+``-q`` are one rotation); two-bone IK by the two new joint positions; the floor
+by the corrected points. Named edge cases first (the notebook's example, gimbal
+lock, position channels mixed in, a straight chain, targets out of reach, a
+pole on the line, points on a tilted floor), then seeded random cases. Each
+misconception is a wrong variant that fails on some public case.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import artanim_ref as ref
+from artanim_ref import ik3d
+from autograder.compare import allclose, each, same_quaternion_rotation
+from autograder.exercise import Case, Exercise, Misconception
+
+ASSIGNMENT = "08_motion_capture_ik"
+
+ZXY = ["Zrotation", "Xrotation", "Yrotation"]
+ROOT6 = ["Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation"]
+ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
+BONES = np.array([[0.0, 0.3, 0.0], [0.0, 0.25, 0.0], [0.0, 0.2, 0.0]])
+
+
+def _random_quats(rng, n):
+    q = rng.normal(size=(n, 4))
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def _rot(axis, deg):
+    return ref.rot_axis(axis, np.radians(deg))
+
+
+# --------------------------------------------------------------------------- channel_rotation
+
+
+def _channel_cases(rng):
+    yield Case("the clip's ZXY order, (30°, -50°, 70°)", (ZXY, np.array([30.0, -50.0, 70.0])))
+    yield Case("one channel: Zrotation 90°", (["Zrotation"], np.array([90.0])))
+    yield Case("XYZ order, (10°, 20°, 30°)", (["Xrotation", "Yrotation", "Zrotation"], np.array([10.0, 20.0, 30.0])))
+    yield Case("root with position channels first", (ROOT6, np.array([12.0, 93.5, -4.0, 15.0, -25.0, 40.0])))
+    yield Case("position channels between rotations", (["Yrotation", "Xposition", "Xrotation"],
+                                                        np.array([60.0, 5.0, 30.0])))
+    yield Case("gimbal lock of ZXY: X = 90°", (ZXY, np.array([40.0, 90.0, -25.0])))
+    yield Case("all zero", (ZXY, np.zeros(3)))
+    yield Case("a batch of 4 frames", (["Yrotation", "Zrotation", "Xrotation"], rng.uniform(-180, 180, size=(4, 3))))
+    for k in range(4):
+        order = ORDERS[int(rng.integers(len(ORDERS)))]
+        yield Case(f"random {k + 1} ({order})", ([f"{a}rotation" for a in order], rng.uniform(-180, 180, size=3)))
+
+
+def _channel_variant(channels, degrees, mistake):
+    values = np.asarray(degrees, dtype=float)
+    picks = [(c[0].lower(), i) for i, c in enumerate(channels) if c.endswith("rotation")]
+    if mistake == "always x, y, z":
+        picks = sorted(picks)
+    R = np.broadcast_to(np.eye(3), values.shape[:-1] + (3, 3)).copy()
+    for axis, i in picks:
+        a = values[..., i] if mistake == "degrees used as radians" else np.radians(values[..., i])
+        Ri = ref.rot_axis(axis, a)
+        R = Ri @ R if mistake == "order reversed" else R @ Ri
+    return R
+
+
+def _ch(mistake):
+    return lambda channels, degrees: _channel_variant(channels, degrees, mistake)
+
+
+CHANNEL_ROTATION = Exercise(
+    name="channel_rotation",
+    points=2,
+    oracle=ref.channel_rotation,
+    cases=_channel_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("order reversed", "Multiply in the order the channels are listed, R = R_c1 @ R_c2 @ R_c3: "
+                      "the first listed turn is the outermost factor (intrinsic, moving axes). The reversed "
+                      "product is the extrinsic reading.", _ch("order reversed")),
+        Misconception("always x, y, z", "Files differ in their channel order: 'Zrotation Xrotation Yrotation' "
+                      "is Rz @ Rx @ Ry, not Rx @ Ry @ Rz. Read the order from the channel list.",
+                      _ch("always x, y, z")),
+        Misconception("degrees used as radians", "BVH stores degrees; convert with np.radians before "
+                      "building the matrices.", _ch("degrees used as radians")),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- positional_jacobian
+
+
+def _jacobian_cases(rng):
+    yield Case("turn about z at the origin, point on +x", (np.array([[0.0, 0.0, 1.0]]), np.zeros((1, 3)),
+                                                          np.array([1.0, 0.0, 0.0])))
+    yield Case("three world axes at one pivot", (np.eye(3), np.tile([0.5, 0.0, 0.0], (3, 1)),
+                                                 np.array([0.5, 1.0, 0.0])))
+    yield Case("pivot away from the origin", (np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+                                              np.array([[0.0, 2.0, 0.0], [1.0, 1.0, 1.0]]), np.array([1.0, 2.0, 3.0])))
+    yield Case("point on the axis: zero column", (np.array([[0.0, 1.0, 0.0]]), np.array([[0.0, 0.0, 0.0]]),
+                                                 np.array([0.0, 2.0, 0.0])))
+    yield Case("planar chain (axes all z)", (np.tile([0.0, 0.0, 1.0], (3, 1)),
+                                             np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.8, 0.4, 0.0]]),
+                                             np.array([1.0, 0.6, 0.0])))
+    for k in range(4):
+        m = int(rng.integers(2, 7))
+        axes = rng.normal(size=(m, 3))
+        axes /= np.linalg.norm(axes, axis=-1, keepdims=True)
+        yield Case(f"random {k + 1} ({m} DOFs)", (axes, rng.normal(size=(m, 3)), rng.normal(size=3)))
+
+
+def _jacobian_variant(axes, pivots, end, mistake):
+    w, p, e = (np.asarray(x, dtype=float) for x in (axes, pivots, end))
+    if mistake == "cross product reversed":
+        cols = np.cross(e - p, w)
+    elif mistake == "lever from the base":
+        cols = np.cross(w, e - p[..., :1, :])
+    else:   # "lever from the origin"
+        cols = np.cross(w, e)
+    return np.swapaxes(cols, -1, -2)
+
+
+def _jac(mistake):
+    return lambda axes, pivots, end: _jacobian_variant(axes, pivots, end, mistake)
+
+
+POSITIONAL_JACOBIAN = Exercise(
+    name="positional_jacobian",
+    points=2,
+    oracle=ref.positional_jacobian,
+    cases=_jacobian_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("cross product reversed", "The point moves along ω × (p − p_k) (right-hand rule about ω); "
+                      "(p − p_k) × ω points the opposite way.", _jac("cross product reversed")),
+        Misconception("lever from the base", "Each DOF turns about its own pivot: the lever of column k is "
+                      "p − p_k, not p − p_0.", _jac("lever from the base")),
+        Misconception("lever from the origin", "The axis passes through the joint, not through the world "
+                      "origin: use p − p_k, not p.", _jac("lever from the origin")),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- dls_step
+
+
+def _dls_cases(rng):
+    rest = np.tile([1.0, 0.0, 0.0, 0.0], (3, 1))
+    bent = ref.axis_angle_to_quat([[1, 0, 0], [0, 0, 1], [1, 0, 1]], [0.4, -0.6, 0.5])
+    yield Case("bent chain, nearby target, no limits", (bent, BONES, np.array([0.1, 0.6, 0.2])))
+    yield Case("straight chain (singular J), damping 0.1", (rest, BONES, np.array([0.2, 0.6, 0.1])))
+    yield Case("target far away: the error is clamped", (bent, BONES, np.array([3.0, -1.0, 2.0])))
+    yield Case("cone limit 20° bites", (bent, BONES, np.array([0.5, 0.2, 0.3])), {"max_swing": np.radians(20.0)})
+    yield Case("cone 30° and twist ±10°", (bent, BONES, np.array([-0.3, 0.4, 0.3])),
+               {"max_swing": np.radians(30.0), "twist_range": np.radians([-10.0, 10.0])})
+    yield Case("strong damping 0.5", (bent, BONES, np.array([0.1, 0.6, 0.2])), {"damping": 0.5})
+    for k in range(4):
+        q = _random_quats(rng, 3)
+        target = rng.normal(size=3) * 0.5
+        kw = {"max_swing": float(rng.uniform(0.3, 1.2))} if k % 2 else {}
+        yield Case(f"random {k + 1}", (q, BONES, target), kw)
+
+
+def _dls_variant(quats, bones, target, damping=0.1, max_swing=None, twist_range=None, mistake=""):
+    q = ref.quat_normalize(np.asarray(quats, dtype=float))
+    bones = np.asarray(bones, dtype=float)
+    P, world = ref.ball_chain_fk(q, bones)
+    e = np.asarray(target, dtype=float) - P[-1]
+    if mistake != "error not clamped":
+        e = e * min(1.0, ik3d.MAX_STEP_3D * np.linalg.norm(bones, axis=-1).sum() / max(np.linalg.norm(e), 1e-300))
+    J = ref.ball_chain_jacobian(q, bones)
+    dw = (J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(3), e)).reshape(-1, 3)
+    out = []
+    for i in range(len(bones)):
+        half = dw[i] if mistake == "full angle in the exponential" else 0.5 * dw[i]
+        r = ref.quat_exp(half)
+        if mistake == "turn in the joint's own frame":
+            out.append(ref.quat_mul(q[i], r))
+        else:
+            parent = world[i - 1] if i else np.array([1.0, 0, 0, 0])
+            out.append(ref.quat_mul(ref.quat_conj(parent), ref.quat_mul(r, world[i])))
+    out = ref.quat_normalize(np.array(out))
+    if mistake != "limits ignored" and (max_swing is not None or twist_range is not None):
+        swing = np.pi if max_swing is None else max_swing
+        twist = (-np.pi, np.pi) if twist_range is None else twist_range
+        out = ref.clamp_joint(out, bones, swing, twist)
+    return out
+
+
+def _dls(mistake):
+    return lambda *args, **kw: _dls_variant(*args, **kw, mistake=mistake)
+
+
+DLS_STEP = Exercise(
+    name="dls_step",
+    points=3,
+    oracle=ref.dls_step,
+    cases=_dls_cases,
+    compare=same_quaternion_rotation(atol=1e-8),
+    misconceptions=(
+        Misconception("limits ignored", "Apply the joint limits inside the step: after turning every joint, "
+                      "clamp it with ref.clamp_joint(q, bones, max_swing, twist_range) (cone about the bone).",
+                      _dls("limits ignored")),
+        Misconception("turn in the joint's own frame", "Δω_i is a rotation vector in world axes: the new local "
+                      "rotation is Q_{i-1}* ⊗ exp(Δω_i / 2) ⊗ Q_i, not q_i ⊗ exp(Δω_i / 2).",
+                      _dls("turn in the joint's own frame")),
+        Misconception("full angle in the exponential", "ref.quat_exp(v) turns by 2|v|: a turn by the rotation "
+                      "vector Δω is quat_exp(Δω / 2).", _dls("full angle in the exponential")),
+        Misconception("error not clamped", "Shorten the error to at most MAX_STEP_3D (20 %) of the chain's "
+                      "length before solving: far targets otherwise give huge, wrong steps.",
+                      _dls("error not clamped")),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- two_bone_ik
+
+
+def _two_bone_cases(rng):
+    yield Case("arm along x, target at √2, pole above: right angle", (np.zeros(3), np.array([1.0, 0, 0]),
+                                                                    np.array([2.0, 0, 0]), np.array([np.sqrt(2), 0, 0]),
+                                                                    np.array([0.0, 5.0, 0.0])))
+    yield Case("leg: hip, knee, ankle; pole in front", (np.array([0.0, 90.0, 0.0]), np.array([0.0, 48.0, 3.0]),
+                                                       np.array([0.0, 8.0, 0.0]), np.array([5.0, 15.0, 10.0]),
+                                                       np.array([0.0, 50.0, 40.0])))
+    yield Case("target out of reach: stretched", (np.zeros(3), np.array([1.0, 0, 0]), np.array([1.0, 0.5, 0]),
+                                                  np.array([0.0, 10.0, 0.0]), np.array([1.0, 0.0, 0.0])))
+    yield Case("target too close: folded", (np.zeros(3), np.array([1.0, 0, 0]), np.array([1.0, 0.5, 0]),
+                                            np.array([0.0, 0.1, 0.0]), np.array([1.0, 0.0, 0.0])))
+    yield Case("unequal bones, pole behind", (np.zeros(3), np.array([0.0, -0.6, 0.0]), np.array([0.0, -0.6, 0.3]),
+                                              np.array([0.2, -0.5, 0.2]), np.array([0.0, 0.0, -1.0])))
+    yield Case("batch of 3 targets", (np.zeros(3), np.array([1.0, 0, 0]), np.array([2.0, 0, 0]),
+                                      np.array([[1.0, 1.0, 0.0], [0.0, 1.5, 0.5], [-1.2, 0.0, 0.3]]),
+                                      np.array([0.0, 0.0, 3.0])))
+    for k in range(4):
+        r, m, t = rng.normal(size=(3, 3))
+        l1, l2 = np.linalg.norm(m - r), np.linalg.norm(t - m)
+        d = rng.uniform(abs(l1 - l2) + 0.05, l1 + l2 - 0.05) if k < 3 else l1 + l2 + 1.0
+        u = rng.normal(size=3)
+        yield Case(f"random {k + 1}", (r, m, t, r + d * u / np.linalg.norm(u), rng.normal(size=3) * 3))
+
+
+def _two_bone_variant(root, mid, tip, target, pole, mistake):
+    r, m, t, g, p = (np.asarray(x, dtype=float) for x in (root, mid, tip, target, pole))
+    l1, l2 = np.linalg.norm(m - r), np.linalg.norm(t - m)
+    v = g - r
+    dist = np.linalg.norm(v, axis=-1, keepdims=True)
+    u = v / dist
+    d = dist if mistake == "no clipping" else np.clip(dist, abs(l1 - l2), l1 + l2)
+    s = p - r
+    w = s if mistake == "pole not projected" else s - np.sum(s * u, axis=-1, keepdims=True) * u
+    w = w / np.linalg.norm(w, axis=-1, keepdims=True)
+    if mistake == "angle at the wrong joint":
+        c = (l2 * l2 + d * d - l1 * l1) / (2 * l2 * d)
+    else:
+        c = (l1 * l1 + d * d - l2 * l2) / (2 * l1 * d)
+    c = np.clip(c, -1.0, 1.0)
+    sn = np.sqrt(1 - c * c)
+    if mistake == "away from the pole":
+        sn = -sn
+    return r + l1 * (c * u + sn * w), r + d * u
+
+
+def _tb(mistake):
+    return lambda *args: _two_bone_variant(*args, mistake=mistake)
+
+
+TWO_BONE_IK = Exercise(
+    name="two_bone_ik",
+    points=3,
+    oracle=ref.two_bone_ik,
+    cases=_two_bone_cases,
+    compare=each(allclose(atol=1e-9), allclose(atol=1e-9)),
+    misconceptions=(
+        Misconception("angle at the wrong joint", "α is the angle at the root between the target direction and "
+                      "the upper bone: cos α = (l1² + d² − l2²) / (2 l1 d), the side opposite α being l2.",
+                      _tb("angle at the wrong joint")),
+        Misconception("pole not projected", "Only the part of (pole − root) perpendicular to the target direction "
+                      "says where the elbow goes: subtract its component along û before normalizing.",
+                      _tb("pole not projected")),
+        Misconception("away from the pole", "The middle joint goes to the pole's side: + sin α ŵ with ŵ pointing "
+                      "towards the pole.", _tb("away from the pole")),
+        Misconception("no clipping", "Clip d to [|l1 − l2|, l1 + l2] first: out of reach, the limb stretches "
+                      "towards the target and the tip stops at r + d û; putting it on the target anyway "
+                      "stretches the lower bone.", _tb("no clipping")),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- floor_constraint
+
+
+def _floor_cases(rng):
+    yield Case("one point below, one above (floor y = 0)", (np.array([[0.0, -0.5, 2.0], [1.0, 3.0, 0.0]]),))
+    yield Case("points exactly on the floor stay", (np.array([[1.0, 0.0, 1.0], [-2.0, 0.0, 5.0]]),))
+    yield Case("floor at height 2 with a normal of length 3", (np.array([[0.0, 1.0, 0.0], [0.0, 2.5, 1.0]]),
+                                                               np.array([0.0, 3.0, 0.0]), 2.0))
+    yield Case("tilted floor", (np.array([[0.0, 0.0, 0.0], [1.0, -1.0, 0.5], [0.0, 2.0, 0.0]]),
+                                np.array([1.0, 1.0, 0.0]), 0.5))
+    yield Case("z-up floor", (np.array([[0.3, 0.2, -0.1], [0.0, 0.0, 0.4]]), np.array([0.0, 0.0, 1.0]), 0.0))
+    for k in range(4):
+        n = rng.normal(size=3)
+        yield Case(f"random {k + 1}", (rng.normal(size=(6, 3)), n, float(rng.normal())))
+
+
+def _floor_variant(points, normal=(0.0, 1.0, 0.0), height=0.0, mistake=""):
+    x = np.asarray(points, dtype=float)
+    n = np.asarray(normal, dtype=float)
+    nh = n / np.linalg.norm(n)
+    if mistake == "every point onto the floor":
+        return x + (height - x @ nh)[..., None] * nh
+    if mistake == "normal not normalized":
+        return x + np.maximum(0.0, height - x @ n)[..., None] * n
+    if mistake == "only the y coordinate":
+        out = x.copy()
+        out[..., 1] = np.maximum(out[..., 1], height)
+        return out
+    return x - np.maximum(0.0, height - x @ nh)[..., None] * nh   # "pushed the wrong way"
+
+
+def _fl(mistake):
+    return lambda *args: _floor_variant(*args, mistake=mistake)
+
+
+FLOOR_CONSTRAINT = Exercise(
+    name="floor_constraint",
+    points=2,
+    oracle=ref.floor_constraint,
+    cases=_floor_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("every point onto the floor", "The floor is an inequality, n̂·x ≥ h: points above it stay "
+                      "where they are; only those below move.", _fl("every point onto the floor")),
+        Misconception("normal not normalized", "Normalize the normal first: the depth below the floor is "
+                      "h − n̂·x with |n̂| = 1, and the point moves by that depth along n̂.",
+                      _fl("normal not normalized")),
+        Misconception("only the y coordinate", "The floor's normal need not be y: move along n̂, not by "
+                      "clipping the y coordinate.", _fl("only the y coordinate")),
+        Misconception("pushed the wrong way", "A point below the floor moves up, along +n̂, by the depth "
+                      "max(0, h − n̂·x).", _fl("pushed the wrong way")),
+    ),
+)
+
+
+EXERCISES = [CHANNEL_ROTATION, POSITIONAL_JACOBIAN, DLS_STEP, TWO_BONE_IK, FLOOR_CONSTRAINT]
