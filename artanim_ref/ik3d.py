@@ -42,7 +42,9 @@ __all__ = [
     "ball_chain_jacobian",
     "ccd_ik_3d",
     "dls_ik_3d",
+    "dls_solve",
     "dls_step",
+    "euler_dof_axes",
     "floor_constraint",
     "foot_contacts",
     "plant_targets",
@@ -121,6 +123,70 @@ def positional_jacobian(axes, pivots, end) -> np.ndarray:
         raise ValueError(f"axes has {axes.shape[-2]} DOFs but pivots has {pivots.shape[-2]}")
     cols = np.cross(axes, end[..., None, :] - pivots)
     return np.swapaxes(cols, -1, -2)
+
+
+def dls_solve(J, e, damping: float) -> np.ndarray:
+    """The damped least-squares step :math:`J^\\top (J J^\\top + \\lambda^2 I)^{-1} \\mathbf{e}`.
+
+    It minimises :math:`|J\\Delta - \\mathbf e|^2 + \\lambda^2 |\\Delta|^2`.
+
+    Parameters
+    ----------
+    J : array_like, shape (..., k, m)
+    e : array_like, shape (..., k)
+    damping : float
+        :math:`\\lambda \\ge 0`.
+
+    Returns
+    -------
+    ndarray, shape (..., m)
+
+    Examples
+    --------
+    >>> dls_solve([[1.0, 0.0], [0.0, 0.0]], [1.0, 1.0], 0.0 + 1e-9)   # the missing direction gets nothing
+    array([1., 0.])
+    """
+    J = np.asarray(J, dtype=float)
+    e = np.asarray(e, dtype=float)
+    lam = float(as_float_array(damping, "damping", ()))
+    if lam < 0:
+        raise ValueError(f"damping must be >= 0, got {lam}")
+    A = J @ np.swapaxes(J, -1, -2) + lam * lam * np.eye(J.shape[-2])
+    try:
+        y = np.linalg.solve(A, e[..., None])
+    except np.linalg.LinAlgError:
+        raise ValueError("J J^T is singular (a straight chain or a locked joint): use damping > 0") from None
+    return (np.swapaxes(J, -1, -2) @ y)[..., 0]
+
+
+def euler_dof_axes(angles, seq: str) -> np.ndarray:
+    """World axes of the three turns of intrinsic Euler angles, one per row, shape ``(..., 3, 3)``.
+
+    For :math:`R = R_{a_1}(\\theta_1) R_{a_2}(\\theta_2) R_{a_3}(\\theta_3)`, changing
+    :math:`\\theta_k` turns about :math:`R_{a_1}\\cdots R_{a_{k-1}}\\,\\hat{\\mathbf e}_{a_k}`
+    (the axis after the earlier turns). These are the columns an Euler-angle
+    joint contributes to a Jacobian (:func:`positional_jacobian`). At gimbal
+    lock two of them coincide, and no change of the angles turns about the
+    third direction.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A = euler_dof_axes([0.3, np.pi / 2, -0.2], "zxy")      # X = 90°: the 1st and 3rd axes coincide
+    >>> bool(np.allclose(A[0], A[2]))
+    True
+    """
+    from artanim_ref.rotations import rot_axis
+
+    angles = as_float_array(angles, "angles", (3,))
+    if not isinstance(seq, str) or len(seq) != 3 or any(c not in "xyz" for c in seq):
+        raise ValueError(f"seq must be three axis letters such as 'zxy', got {seq!r}")
+    R = np.broadcast_to(np.eye(3), angles.shape[:-1] + (3, 3))
+    rows = []
+    for k, axis in enumerate(seq):
+        rows.append(R[..., :, "xyz".index(axis)])
+        R = R @ rot_axis(axis, angles[..., k])
+    return np.stack(rows, axis=-2)
 
 
 # --------------------------------------------------------------------------- ball-joint chains
@@ -284,12 +350,7 @@ def dls_step(quats, bones, target, damping: float = 0.1, max_swing=None, twist_r
     max_step = MAX_STEP_3D * float(np.linalg.norm(bones, axis=-1).sum())
     e = e * np.minimum(1.0, max_step / np.maximum(np.linalg.norm(e, axis=-1, keepdims=True), 1e-300))
     J = ball_chain_jacobian(quats, bones, base)
-    A = J @ np.swapaxes(J, -1, -2) + lam * lam * np.eye(3)
-    try:
-        y = np.linalg.solve(A, e[..., None])
-    except np.linalg.LinAlgError:
-        raise ValueError("J J^T is singular (a straight chain): use damping > 0") from None
-    dw = scale * (np.swapaxes(J, -1, -2) @ y)[..., 0].reshape(e.shape[:-1] + (bones.shape[0], 3))
+    dw = scale * dls_solve(J, e, lam).reshape(e.shape[:-1] + (bones.shape[0], 3))
     out = np.stack([_turn_joint(quats, world, i, dw[..., i, :]) for i in range(bones.shape[0])], axis=-2)
     return _clamp(out, bones, limits)
 
@@ -327,6 +388,7 @@ def dls_ik_3d(quats, bones, target, damping: float = 0.1, iterations: int = 200,
     True
     """
     quats, bones, target, base, iterations, tol = _solver_inputs(quats, bones, target, base, iterations, tol)
+    quats = _clamp(quats, bones, _limits(bones, max_swing, twist_range))   # a start outside the limits is not kept
 
     def miss(q):
         return np.linalg.norm(target - ball_chain_fk(q, bones, base)[0][..., -1, :], axis=-1)
@@ -413,6 +475,7 @@ def ccd_ik_3d(quats, bones, target, iterations: int = 100, tol: float = 1e-6, ma
     """
     quats, bones, target, base, iterations, tol = _solver_inputs(quats, bones, target, base, iterations, tol)
     limits = _limits(bones, max_swing, twist_range)
+    quats = _clamp(quats, bones, limits)
     n = bones.shape[0]
     for _ in range(iterations):
         if np.all(np.linalg.norm(target - ball_chain_fk(quats, bones, base)[0][..., -1, :], axis=-1) <= tol):
@@ -522,7 +585,8 @@ def _rotate_about(world, joints, R, pivot):
     world[:, joints] = W
 
 
-def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end_orientation: bool = True):
+def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end_orientation: bool = True,
+                      solver=None):
     """Pose a limb of a skeleton with :func:`two_bone_ik`, keeping every bone rigid.
 
     The subtree of ``upper`` turns about it by the shortest rotation taking the
@@ -541,6 +605,8 @@ def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end
         ``upper`` and ``end``'s parent is ``lower``.
     target, pole : array_like, shape (F, 3)
     keep_end_orientation : bool
+    solver : callable, optional
+        ``solver(root, mid, tip, target, pole) -> (mid, tip)``; :func:`two_bone_ik` by default.
 
     Returns
     -------
@@ -561,7 +627,8 @@ def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end
     pole = np.broadcast_to(_vec(pole, "pole"), (F, 3))
     P = world[..., :3, 3]
     end_rotation = world[:, c, :3, :3].copy()
-    new_mid, new_tip = two_bone_ik(P[:, a], P[:, b], P[:, c], target, pole)
+    new_mid, new_tip = (solver or two_bone_ik)(P[:, a], P[:, b], P[:, c], target, pole)
+    new_mid, new_tip = np.asarray(new_mid, dtype=float), np.asarray(new_tip, dtype=float)
     R1 = quat_to_matrix(rotation_between(P[:, b] - P[:, a], new_mid - P[:, a]))
     _rotate_about(world, _subtree(skeleton.parents, a), R1, P[:, a].copy())
     P = world[..., :3, 3]

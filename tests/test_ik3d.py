@@ -242,3 +242,43 @@ def test_foot_contacts_low_and_slow():
     P = np.stack([np.where(t < 0.5, 0.0, 100 * (t - 0.5)), np.where(t < 0.5, 1.0, 10.0), 0 * t], axis=-1)
     c = ik3d.foot_contacts(P, 1 / 30)
     assert c[:14].all() and not c[16:].any()
+
+
+# --------------------------------------------------------------------------- Euler axes and the damped solve
+
+
+@pytest.mark.parametrize("seq", ["zxy", "xyz", "zyz"])
+def test_euler_dof_axes_are_the_angular_velocity_of_each_angle(seq):
+    a = RNG.uniform(-2, 2, size=3)
+    A = ik3d.euler_dof_axes(a, seq)
+    h = 1e-6
+    for k in range(3):
+        dk = np.zeros(3)
+        dk[k] = h
+        dR = (ref.euler_to_matrix(a + dk, seq) - ref.euler_to_matrix(a - dk, seq)) / (2 * h)
+        W = dR @ ref.euler_to_matrix(a, seq).T                 # skew matrix of the world angular velocity
+        np.testing.assert_allclose([W[2, 1], W[0, 2], W[1, 0]], A[k], atol=1e-8)
+
+
+def test_euler_axes_are_singular_exactly_at_gimbal_lock():
+    sv = np.linalg.svd(ik3d.euler_dof_axes([[0.3, np.pi / 2, 1.0], [0.3, 0.4, 1.0]], "zxy"), compute_uv=False)
+    assert sv[0, -1] < 1e-12 and sv[1, -1] > 0.5
+
+
+def test_dls_solve_is_the_regularised_least_squares_minimiser():
+    J = RNG.normal(size=(3, 7))
+    e = RNG.normal(size=3)
+    lam = 0.3
+    stacked = np.vstack([J, lam * np.eye(7)])
+    best = np.linalg.lstsq(stacked, np.concatenate([e, np.zeros(7)]), rcond=None)[0]
+    np.testing.assert_allclose(ik3d.dls_solve(J, e, lam), best, atol=1e-12)
+    with pytest.raises(ValueError, match="damping"):
+        ik3d.dls_solve(J, e, -1.0)
+
+
+@pytest.mark.parametrize("solver", [ik3d.dls_ik_3d, ik3d.ccd_ik_3d])
+def test_a_start_outside_the_limits_is_brought_inside_even_when_no_step_helps(solver):
+    q = ref.axis_angle_to_quat([1.0, 0.0, 0.0], np.full(4, 0.6))        # 34° swings
+    goal = end(q)                                                       # already on the target
+    out = solver(q, BONES, goal, iterations=10, max_swing=np.radians(10.0))
+    assert np.all(ref.swing_angle(out, BONES) <= np.radians(10.0) + 1e-9)

@@ -156,7 +156,7 @@ class ChainIKWidget(FigureWidget):
     """
 
     def __init__(self, bones=((0, 0.3, 0), (0, 0.25, 0), (0, 0.2, 0), (0, 0.15, 0)), target=(0.35, 0.5, 0.2),
-                 max_swing_deg: float = 35.0, solver: Callable | None = None, iterations: int = 25,
+                 max_swing_deg: float = 35.0, solver: Callable | None = None, iterations: int = 12,
                  figsize=(4.8, 4.4)):
         self.bones = np.asarray(bones, dtype=float)
         self.solver = solver or ref.dls_ik_3d

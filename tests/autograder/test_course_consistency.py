@@ -12,7 +12,8 @@ from autograder.suites import all_suites
 REPO = Path(__file__).resolve().parents[2]
 SOLUTIONS = sorted((REPO / "solutions").glob("*.ipynb"))
 COURSE_NAMES = {"01_hierarchies", "02_euler_angles", "03_quaternions", "04_keyframes",
-                "05_joint_constraints", "06_procedural", "07_closed_chains_ik"}
+                "05_joint_constraints", "06_procedural", "07_closed_chains_ik",
+                "08_motion_capture_ik"}
 
 
 def _cells_by_grade_id(nb) -> dict:
