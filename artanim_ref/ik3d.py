@@ -34,7 +34,7 @@ import numpy as np
 
 from artanim_ref._validate import as_float_array, as_quat
 from artanim_ref.joint_limits import clamp_joint
-from artanim_ref.quaternion import quat_conj, quat_exp, quat_mul, quat_normalize, quat_rotate
+from artanim_ref.quaternion import matrix_to_quat, quat_conj, quat_exp, quat_mul, quat_normalize, quat_to_matrix
 
 __all__ = [
     "apply_two_bone_ik",
@@ -237,18 +237,24 @@ def ball_chain_fk(quats, bones, base=None) -> tuple[np.ndarray, np.ndarray]:
            [0., 2., 0.]])
     """
     quats, bones, base = _chain(quats, bones, base)
+    P, R = _chain_matrices(quats, bones, base)
+    return P, matrix_to_quat(R)
+
+
+def _chain_matrices(quats, bones, base):
+    """Joint positions ``(..., n + 1, 3)`` and world rotation matrices ``(..., n, 3, 3)`` of a checked chain."""
     n = bones.shape[0]
     lead = np.broadcast_shapes(quats.shape[:-2], base.shape[:-1])
-    quats = np.broadcast_to(quats, lead + (n, 4))
-    world = np.empty(lead + (n, 4))
+    local = np.broadcast_to(quat_to_matrix(quats), lead + (n, 3, 3))
+    R = np.empty(lead + (n, 3, 3))
     P = np.empty(lead + (n + 1, 3))
     P[..., 0, :] = base
-    Q = np.broadcast_to(_IDENTITY, lead + (4,))
+    Rw = np.broadcast_to(np.eye(3), lead + (3, 3))
     for i in range(n):
-        Q = quat_mul(Q, quats[..., i, :])
-        world[..., i, :] = Q
-        P[..., i + 1, :] = P[..., i, :] + quat_rotate(Q, bones[i])
-    return P, world
+        Rw = Rw @ local[..., i, :, :]
+        R[..., i, :, :] = Rw
+        P[..., i + 1, :] = P[..., i, :] + Rw @ bones[i]
+    return P, R
 
 
 def ball_chain_jacobian(quats, bones, base=None) -> np.ndarray:
@@ -257,7 +263,7 @@ def ball_chain_jacobian(quats, bones, base=None) -> np.ndarray:
     Columns ``3i, 3i+1, 3i+2`` are turns of joint ``i`` about world x, y, z:
     :math:`\\hat{\\mathbf e}_k \\times (\\mathbf{p}_n - \\mathbf{p}_i)` (:func:`positional_jacobian`).
     """
-    P, _ = ball_chain_fk(quats, bones, base)
+    P, _ = _chain_matrices(*_chain(quats, bones, base))
     n = P.shape[-2] - 1
     axes = np.broadcast_to(np.tile(np.eye(3), (n, 1)), P.shape[:-2] + (3 * n, 3))
     pivots = np.repeat(P[..., :-1, :], 3, axis=-2)
@@ -391,7 +397,7 @@ def dls_ik_3d(quats, bones, target, damping: float = 0.1, iterations: int = 200,
     quats = _clamp(quats, bones, _limits(bones, max_swing, twist_range))   # a start outside the limits is not kept
 
     def miss(q):
-        return np.linalg.norm(target - ball_chain_fk(q, bones, base)[0][..., -1, :], axis=-1)
+        return np.linalg.norm(target - _chain_matrices(quat_normalize(q), bones, base)[0][..., -1, :], axis=-1)
 
     now = miss(quats)
     for _ in range(iterations):
@@ -613,8 +619,6 @@ def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end
     ndarray, shape (F, J, 4, 4)
         The new world transforms.
     """
-    from artanim_ref.quaternion import quat_to_matrix
-
     a, b, c = skeleton.index(upper), skeleton.index(lower), skeleton.index(end)
     if skeleton.parents[b] != a or skeleton.parents[c] != b:
         raise ValueError(f"{skeleton.names[a]} -> {skeleton.names[b]} -> {skeleton.names[c]} is not a chain "

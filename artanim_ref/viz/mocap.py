@@ -58,7 +58,7 @@ class MocapPlayer(FigureWidget):
     """
 
     def __init__(self, skeleton: Skeleton, positions, frame_time: float, ghost=None, markers=None, floor=None,
-                 title: str = "", figsize=(5.0, 4.6), frame: int = 0, elev: float = 12, azim: float = -60):
+                 title: str = "", figsize=(4.4, 4.0), frame: int = 0, elev: float = 12, azim: float = -60):
         import ipywidgets as widgets
 
         self.skeleton = skeleton
@@ -156,8 +156,8 @@ class ChainIKWidget(FigureWidget):
     """
 
     def __init__(self, bones=((0, 0.3, 0), (0, 0.25, 0), (0, 0.2, 0), (0, 0.15, 0)), target=(0.35, 0.5, 0.2),
-                 max_swing_deg: float = 35.0, solver: Callable | None = None, iterations: int = 12,
-                 figsize=(4.8, 4.4)):
+                 max_swing_deg: float = 35.0, solver: Callable | None = None, iterations: int = 6,
+                 figsize=(4.4, 4.0)):
         self.bones = np.asarray(bones, dtype=float)
         self.solver = solver or ref.dls_ik_3d
         self.iterations = int(iterations)
