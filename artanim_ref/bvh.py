@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from artanim_ref.skeleton import Skeleton, _levels, local_rotations
+from artanim_ref.skeleton import Skeleton, _levels, forward_kinematics, local_rotations
 
 __all__ = ["Motion", "read_bvh", "write_bvh", "channel_rotation"]
 
@@ -218,10 +218,13 @@ class Motion:
             ``compose(parents, local) -> world``; :func:`artanim_ref.world_transforms`
             by default (a student's own from notebook 01 can be passed).
         """
-        local = self.local_transforms()
         if compose is None:
-            return _compose_clip(self.skeleton, local)
-        return np.asarray(compose(list(self.skeleton.parents), local), dtype=float)
+            positioned = {j for j, _, _ in self._columns(POSITION_CHANNELS)}
+            if positioned <= {0} and self.n_frames:    # the usual file: positions on the root only
+                root = self.translations()[:, 0] - self.skeleton.offsets[0] if positioned else None
+                return forward_kinematics(self.skeleton, self.angles(), root)
+            return _compose_clip(self.skeleton, self.local_transforms())
+        return np.asarray(compose(list(self.skeleton.parents), self.local_transforms()), dtype=float)
 
     def joint_positions(self) -> np.ndarray:
         """World position of every joint on every frame, shape ``(frames, J, 3)``, in the file's units."""
