@@ -14,11 +14,21 @@ import numpy as np
 
 import artanim_ref as ref
 from artanim_ref.skeleton import Skeleton
-from artanim_ref.viz.axes3d import make_axes3d, set_equal_aspect
+from artanim_ref.viz.axes3d import FRAME_COLORS, draw_frame, make_axes3d, set_equal_aspect
 from artanim_ref.viz.skeleton import bone_polyline
 from artanim_ref.viz.widgets import FigureWidget, degree_slider, widget_figure
 
 MARKER_COLORS = ("tab:red", "tab:green", "tab:purple", "tab:brown")
+
+
+def _axis_arrows(ax, origin, length):
+    """World x, y, z drawn as short coloured segments with labels (the 3D box is hidden: it is slow to draw)."""
+    T = np.eye(4)
+    T[:3, 3] = origin
+    draw_frame(ax, T, length=length)
+    for k, name in enumerate("xyz"):
+        tip = np.asarray(origin, dtype=float) + 1.15 * length * np.eye(3)[k]
+        ax.text(*tip, name, color=FRAME_COLORS[k], fontsize=8)
 
 
 def _floor_grid(ax, height: float, lo, hi, up: int = 1, n: int = 7):
@@ -80,6 +90,10 @@ class MocapPlayer(FigureWidget):
         if floor is not None:
             _floor_grid(ax, float(floor), lo, hi)
         set_equal_aspect(ax, pts, margin=0.05)
+        ax.set_axis_off()
+        ax.set_box_aspect((1, 1, 1), zoom=1.5)
+        self.fig.subplots_adjust(0, 0, 1, 0.93)
+        _axis_arrows(ax, [lo[0], float(floor) if floor is not None else lo[1], lo[2]], 0.15 * float(np.ptp(pts[:, 1])))
         self._ghost = None
         if self.ghost is not None:
             (self._ghost,) = ax.plot([], [], [], color="0.55", lw=1.2, ls="--", label="before")
@@ -151,7 +165,7 @@ class ChainIKWidget(FigureWidget):
         ``solver(quats, bones, target, max_swing=..., iterations=...)``; the
         reference DLS by default.
     iterations : int
-        Iterations per slider move.
+        Iterations per slider move (eight times as many for the first solve, from the rest pose).
     figsize : tuple
     """
 
@@ -169,7 +183,11 @@ class ChainIKWidget(FigureWidget):
         self.fig = widget_figure(figsize)
         ax = make_axes3d(self.fig, 111, elev=18, azim=-55)
         self.ax = ax
-        set_equal_aspect(ax, center=[0, 0.5 * reach, 0], radius=reach)
+        set_equal_aspect(ax, center=[0, 0.5 * reach, 0], radius=0.8 * reach)
+        ax.set_axis_off()
+        ax.set_box_aspect((1, 1, 1), zoom=1.5)
+        self.fig.subplots_adjust(0, 0, 1, 0.9)
+        _axis_arrows(ax, [0.0, 0.0, 0.0], 0.25 * reach)
         ax.plot([0], [0], [0], "ks", ms=6)
         (self._free,) = ax.plot([], [], [], color="0.55", lw=1.5, ls="--", marker="o", ms=3, label="no limits")
         (self._chain,) = ax.plot([], [], [], color="tab:blue", lw=3, marker="o", ms=4, label="cone limits")
@@ -197,8 +215,10 @@ class ChainIKWidget(FigureWidget):
     def update(self) -> None:
         t = self.target
         cone = np.radians(self.sliders["cone"].value)
-        self.limited = self.solver(self.limited, self.bones, t, max_swing=cone, iterations=self.iterations)
-        self.free = self.solver(self.free, self.bones, t, iterations=self.iterations)
+        n = self.iterations if hasattr(self, "_solved_once") else 8 * self.iterations   # the first solve starts at rest
+        self._solved_once = True
+        self.limited = self.solver(self.limited, self.bones, t, max_swing=cone, iterations=n)
+        self.free = self.solver(self.free, self.bones, t, iterations=n)
         P = ref.ball_chain_fk(self.limited, self.bones)[0]
         F = ref.ball_chain_fk(self.free, self.bones)[0]
         self._chain.set_data_3d(*P.T)
