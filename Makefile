@@ -11,22 +11,38 @@ ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root)
 .PHONY: lab test test-fast lint release bench clean help
 
 help:
-	@echo "make lab     start JupyterLab on the course (creates .venv on first use)"
-	@echo "make test    run the whole test suite (unit, property, notebooks, autograder, browser)"
+	@echo "make lab     start JupyterLab on the course (creates .venv with the runtime only on first use)"
+	@echo "make test    run the whole test suite (adds the test and lint tools to .venv on first use)"
 	@echo "make lint    run ruff"
 	@echo "make release rebuild notebooks/ from solutions/"
 	@echo "make bench   run the speed benchmarks"
 
-# The virtual environment is rebuilt when missing, broken (e.g. moved) or
-# older than pyproject.toml.
-$(STAMP): pyproject.toml
-	@if ! $(BIN)/python -c "import sys" >/dev/null 2>&1; then \
-		rm -rf $(VENV) && $(PYTHON) -m venv $(VENV); fi
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
-	@touch $(STAMP)
+# Two levels of install, each with its own stamp:
+#   $(LAB_STAMP)   the course and its runtime (`pip install -e .`), for `make lab` and `make release`;
+#   $(STAMP)       the runtime plus the test and lint tools (`pip install -e '.[dev]'`), for the rest.
+# A level is (re)installed when its stamp is missing or older than pyproject.toml, and the whole
+# virtual environment is rebuilt when it is missing or broken (e.g. moved). The test level contains
+# the lab level, so `make lab` after `make test` installs nothing, and `make test` after `make lab`
+# adds only the test and lint tools.
+LAB_STAMP := $(VENV)/.installed-lab
 
-lab: $(STAMP)
+# Shell commands that create .venv, or rebuild it when broken (e.g. moved).
+VENV_READY := $(BIN)/python -c "import sys" >/dev/null 2>&1 || \
+	{ rm -rf $(VENV) && $(PYTHON) -m venv $(VENV) && $(BIN)/python -m pip install --quiet --upgrade pip; }
+
+$(LAB_STAMP): pyproject.toml
+	@if [ $(STAMP) -nt pyproject.toml ] && $(BIN)/python -c "import sys" >/dev/null 2>&1; then \
+		echo "$(VENV) already holds the course (installed by make test)"; \
+	else \
+		$(VENV_READY) && echo "pip install -e ." && $(BIN)/python -m pip install --quiet -e .; fi
+	@touch $(LAB_STAMP)
+
+$(STAMP): pyproject.toml
+	@$(VENV_READY)
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	@touch $(STAMP) $(LAB_STAMP)
+
+lab: $(LAB_STAMP)
 	$(BIN)/jupyter lab --ServerApp.root_dir=. --ServerApp.port=$(PORT) $(ROOT_FLAG) \
 		--ServerApp.default_url=/lab/tree/notebooks
 
@@ -39,7 +55,7 @@ test-fast: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check artanim_ref autograder tests benchmarks
 
-release: $(STAMP)
+release: $(LAB_STAMP)
 	$(BIN)/python -m autograder release
 
 bench: $(STAMP)

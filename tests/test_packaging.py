@@ -15,11 +15,12 @@ def _split(requirement: str) -> tuple[str, str]:
 
 
 def pyproject_requirements() -> dict[str, str]:
+    """Every package pyproject.toml names, runtime and extras (``artanim[...]`` gathers extras, no package)."""
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     reqs = list(project["dependencies"])
     for extra in project["optional-dependencies"].values():
         reqs += extra
-    return dict(_split(r) for r in reqs)
+    return dict(r for r in map(_split, reqs) if r[0] != project["name"])
 
 
 def conda_requirements() -> tuple[dict[str, str], list[str]]:
@@ -67,3 +68,9 @@ def test_python_bound_matches_requires_python():
     conda, _ = conda_requirements()
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     assert conda["python"] == project["requires-python"]
+
+
+def test_dev_extra_only_gathers_the_other_extras():
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    own = [r for r in project["optional-dependencies"]["dev"] if _split(r)[0] != project["name"]]
+    assert not own, f"move {own} from the dev extra to test (or lint): dev only gathers the other extras"
