@@ -1,10 +1,13 @@
-# Conda / Binder environment for artanim. Kept consistent with pyproject.toml
-# by tests/test_packaging.py: every dependency there is listed here.
+# Conda environment for developing artanim: the course, its tests and the linter
+# (`conda env create -f environment.yml`). Students and Binder use binder/environment.yml,
+# the runtime only. tests/test_packaging.py keeps both equal to pyproject.toml: every
+# dependency there is listed here with the same bound.
 name: artanim
 channels:
   - conda-forge
 dependencies:
-  - python>=3.10
+  # An exact minor version: repo2docker reads only `python=X.Y` (not `>=`) as a pin.
+  - python=3.11
   - pip
   # runtime
   - numpy>=1.24
@@ -14,12 +17,13 @@ dependencies:
   - jupyterlab>=4.0
   - nbformat>=5.9
   - nbclient>=0.8
-  # development and tests
+  # test
   - pytest>=7.4
   - nbval>=0.11
   - hypothesis>=6.80
   - scipy>=1.14
-  - ruff>=0.4
   - playwright>=1.40
+  # lint
+  - ruff>=0.4
   - pip:
       - -e .
