@@ -23,7 +23,10 @@ dependencies:
   - hypothesis>=6.80
   - scipy>=1.14
   - playwright>=1.40
+  - pytransform3d>=3.6
   # lint
   - ruff>=0.4
   - pip:
+      # test; conda-forge calls this package "quaternion", PyPI "numpy-quaternion"
+      - numpy-quaternion>=2024.0
       - -e .

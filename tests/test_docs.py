@@ -24,6 +24,17 @@ def test_conventions_page_examples_run():
     assert result.failed == 0, f"{result.failed} example(s) in docs/conventions.md failed (see output above)"
 
 
+def test_conventions_table_is_checked_against_the_real_libraries():
+    page = (ROOT / "docs" / "conventions.md").read_text()
+    table = page.split("## Other software's conventions", 1)[1].split("\n```", 1)[0]
+    for software in ("scipy", "pytransform3d", "numpy-quaternion", "Blender", "Unity", "ROS / Eigen"):
+        assert f"\n| {software}" in table or f"\n| **{software}" in table, f"the table lacks a row for {software}"
+    real_imports = ("from scipy.spatial.transform import Rotation", "import pytransform3d.rotations",
+                    ">>> import quaternion")
+    for real in real_imports:
+        assert real in page, f"the conventions page no longer runs {real!r}"
+
+
 @pytest.mark.parametrize("name", ["artanim_ref", *MATH_MODULES])
 def test_docstring_examples_run(name):
     result = doctest.testmod(importlib.import_module(name), optionflags=FLAGS)

@@ -40,8 +40,10 @@ def conda_requirements(path: Path) -> tuple[dict[str, str], list[str]]:
     conda, pip, in_pip = {}, [], False
     for raw in path.read_text().split("\ndependencies:", 1)[1].splitlines():
         line = raw.split("#", 1)[0].rstrip()
+        if not line.strip():
+            continue
         if not line.strip().startswith("- "):
-            in_pip = in_pip and bool(line.strip())
+            in_pip = False
             continue
         item = line.strip()[2:].strip()
         if item == "pip:":
