@@ -206,6 +206,16 @@ def euler_to_quat(angles, seq, extrinsic=False) -> np.ndarray:
     ndarray, shape (..., 4)
         Unit quaternions, scalar first. The sign is whatever the product
         gives (``q`` and ``-q`` are the same rotation).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import quat_to_matrix
+    >>> a = np.array([0.3, -0.5, 1.2])
+    >>> np.allclose(quat_to_matrix(euler_to_quat(a, "xyz")), euler_to_matrix(a, "xyz"))
+    True
+    >>> np.round(euler_to_quat([0.0, 0.0, np.pi], "xyz"), 12) + 0.0   # 180° about z
+    array([0., 0., 0., 1.])
     """
     axes, a = _intrinsic_order(angles, seq, extrinsic)
     basis = np.eye(3)
@@ -276,6 +286,15 @@ def quat_to_euler(q, seq, extrinsic=False) -> np.ndarray:
     References
     ----------
     E. Bernardes and S. Viollet, PLoS ONE 17(11): e0276302, 2022.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([0.3, -0.5, 1.2])
+    >>> np.allclose(quat_to_euler(euler_to_quat(a, "zyx"), "zyx"), a)   # away from gimbal lock
+    True
+    >>> np.allclose(quat_to_euler(-euler_to_quat(a, "zyx"), "zyx"), a)  # -q: the same angles
+    True
     """
     i, j, k = parse_sequence(seq)
     q = as_quat(q)

@@ -139,6 +139,12 @@ def gimbal_lock_angles(seq) -> np.ndarray:
     ------
     ValueError
         If ``seq`` is not one of the 12 sequences.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.degrees(gimbal_lock_angles("xyz")), np.degrees(gimbal_lock_angles("zxz"))
+    (array([-90.,  90.]), array([  0., 180.]))
     """
     i, _, k = parse_sequence(seq)
     if i == k:
@@ -163,6 +169,14 @@ def distance_to_gimbal_lock(angles, seq) -> np.ndarray:
     Returns
     -------
     ndarray, shape (...)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(np.degrees(distance_to_gimbal_lock(np.radians([10.0, 60.0, 5.0]), "xyz")), 9)
+    np.float64(30.0)
+    >>> np.round(np.degrees(distance_to_gimbal_lock(np.radians([10.0, 30.0, 5.0]), "zxz")), 9)
+    np.float64(30.0)
     """
     i, _, k = parse_sequence(seq)
     middle = as_float_array(angles, "angles", (3,))[..., 1]

@@ -50,6 +50,18 @@ def slerp(q0, q1, t) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat, quat_angle
+    >>> q0, q1 = axis_angle_to_quat([0, 0, 1], 0.0), axis_angle_to_quat([0, 0, 1], 1.2)
+    >>> np.allclose(slerp(q0, q1, 0.25), axis_angle_to_quat([0, 0, 1], 0.3))   # constant speed
+    True
+    >>> np.allclose(slerp(q0, -q1, 0.25), slerp(q0, q1, 0.25))   # short arc whatever the sign
+    True
+    >>> slerp(q0, q1, np.linspace(0, 1, 5)).shape
+    (5, 4)
     """
     q0 = as_unit_quat(q0, "q0")
     q1 = _shortest(q0, as_unit_quat(q1, "q1"))
@@ -78,6 +90,16 @@ def nlerp(q0, q1, t) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat
+    >>> q0, q1 = axis_angle_to_quat([0, 0, 1], 0.0), axis_angle_to_quat([0, 0, 1], 1.2)
+    >>> np.allclose(nlerp(q0, q1, 0.5), slerp(q0, q1, 0.5))   # the halfway points agree
+    True
+    >>> np.allclose(nlerp(q0, q1, 0.25), slerp(q0, q1, 0.25))  # elsewhere nlerp is not constant speed
+    False
     """
     q0 = as_unit_quat(q0, "q0")
     q1 = _shortest(q0, as_unit_quat(q1, "q1"))
@@ -109,6 +131,14 @@ def euler_lerp(q0, q1, t, seq: str = "xyz", extrinsic: bool = False) -> np.ndarr
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat
+    >>> q0, q1 = axis_angle_to_quat([1, 0, 0], 0.2), axis_angle_to_quat([1, 0, 0], 1.0)
+    >>> np.allclose(euler_lerp(q0, q1, 0.5), axis_angle_to_quat([1, 0, 0], 0.6))  # one axis: like slerp
+    True
     """
     e0 = quat_to_euler(q0, seq, extrinsic)
     e1 = quat_to_euler(q1, seq, extrinsic)

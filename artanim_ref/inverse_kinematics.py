@@ -96,6 +96,11 @@ def reach_annulus(lengths) -> tuple[float, float]:
     Returns
     -------
     (float, float)
+
+    Examples
+    --------
+    >>> reach_annulus([1.0, 0.5]), reach_annulus([1.0, 3.0])   # (|l1 - l2|, l1 + l2) for two links
+    ((0.5, 1.5), (2.0, 4.0))
     """
     lengths = _lengths(lengths)
     total = float(lengths.sum())
@@ -116,6 +121,12 @@ def is_reachable(lengths, target, tol: float = 1e-12) -> np.ndarray:
     Returns
     -------
     ndarray of bool, shape (...)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> is_reachable([1.0, 0.5], [[1.0, 0.0], [0.2, 0.0], [0.0, 1.5], [2.0, 0.0]])
+    array([ True, False,  True, False])
     """
     r_min, r_max = reach_annulus(lengths)
     d = np.linalg.norm(_point(target, "target"), axis=-1)
@@ -205,6 +216,14 @@ def planar_jacobian(lengths, angles) -> np.ndarray:
     -------
     ndarray, shape (..., 2, n)
         Column ``i`` belongs to joint ``i`` (base first).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> J = planar_jacobian([1.0, 1.0], [0.0, np.pi / 2])    # arm along x, forearm along y
+    >>> np.round(J, 12) + 0.0                                # column i: z × (tip - joint i)
+    array([[-1., -1.],
+           [ 1.,  0.]])
     """
     lengths = _lengths(lengths)
     angles = _chain_angles(lengths, angles)
@@ -265,6 +284,15 @@ def ccd_ik(lengths, angles, target, iterations: int = 100, tol: float = 1e-6) ->
     -------
     ndarray, shape (..., n)
         Final angles, each wrapped to :math:`(-\\pi, \\pi]`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.skeletons import planar_fk
+    >>> lengths, target = [1.0, 1.0, 0.5], np.array([1.2, 0.8])
+    >>> angles = ccd_ik(lengths, [0.1, 0.1, 0.1], target, iterations=500, tol=1e-9)
+    >>> bool(np.linalg.norm(planar_fk(lengths, angles)[-1] - target) < 1e-6)   # the tip reaches the target
+    True
     """
     lengths, angles, target, iterations, tol = _iterative_inputs(lengths, angles, target, iterations, tol)
     n = lengths.size
@@ -320,6 +348,15 @@ def dls_ik(lengths, angles, target, damping: float = 0.05, iterations: int = 100
     -------
     ndarray, shape (..., n)
         Final angles, each wrapped to :math:`(-\\pi, \\pi]`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.skeletons import planar_fk
+    >>> lengths, target = [1.0, 1.0, 0.5], np.array([1.2, 0.8])
+    >>> angles = dls_ik(lengths, [0.1, 0.1, 0.1], target, iterations=500, tol=1e-9)
+    >>> bool(np.linalg.norm(planar_fk(lengths, angles)[-1] - target) < 1e-6)   # the tip reaches the target
+    True
     """
     lengths, angles, target, iterations, tol = _iterative_inputs(lengths, angles, target, iterations, tol)
     lam = float(as_float_array(damping, "damping", ()))
@@ -361,6 +398,12 @@ def closure_error(lengths, angles, anchor) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 2)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(closure_error([1.0, 1.0], [0.0, 0.0], [2.0, 0.5]), 12) + 0.0   # the tip is at (2, 0)
+    array([0. , 0.5])
     """
     lengths = _lengths(lengths)
     return _tip_error(lengths, _chain_angles(lengths, angles), _point(anchor, "anchor"))
@@ -387,6 +430,16 @@ def close_chain(lengths, angles, anchor, elbow: str = "up") -> np.ndarray:
     ndarray, shape (..., n)
         The angles with the last two replaced (stretched towards the anchor if
         it is out of the two links' reach).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> lengths, anchor = [1.0, 1.0, 1.0], [1.5, 1.0]
+    >>> angles = close_chain(lengths, [0.3, 0.0, 0.0], anchor)
+    >>> float(angles[0])                                    # the first joint is kept
+    0.3
+    >>> np.allclose(closure_error(lengths, angles, anchor), 0.0)
+    True
     """
     lengths = _lengths(lengths)
     if lengths.size < 2:
@@ -428,6 +481,12 @@ def wheel_pin(center, radius, phase) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 2)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(wheel_pin([1.0, 2.0], 0.5, np.pi / 2), 12)   # a quarter turn: straight above the centre
+    array([1. , 2.5])
     """
     center = _point(center, "center")
     radius = _length(radius, "radius")
@@ -466,6 +525,15 @@ def arm_angle_on_wheel(pivot, center, radius, phase) -> np.ndarray:
     ------
     ValueError
         If the pin passes through the pivot (the direction is undefined).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> pivot, center = [-2.0, 0.0], [0.0, 0.0]
+    >>> np.round(np.degrees(arm_angle_on_wheel(pivot, center, 1.0, [0.0, np.pi])), 9)   # pin at (1, 0), then (-1, 0)
+    array([0., 0.])
+    >>> np.round(np.degrees(arm_angle_on_wheel(pivot, center, 2.0, np.pi / 2)), 9)       # pin at (0, 2): 45°
+    np.float64(45.0)
     """
     pivot = _point(pivot, "pivot")
     v = wheel_pin(center, radius, phase) - pivot

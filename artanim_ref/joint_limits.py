@@ -91,6 +91,14 @@ def swing_angle(q, axis) -> np.ndarray:
     -------
     ndarray, shape (...)
         Angles in ``[0, π]`` radians; the same for ``q`` and ``-q``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat, quat_mul
+    >>> q = quat_mul(axis_angle_to_quat([0, 0, 1], 0.5), axis_angle_to_quat([1, 0, 0], 1.2))   # twist, then swing
+    >>> np.round(swing_angle(q, [1, 0, 0]), 12)          # the bone x tilts by the swing only
+    np.float64(0.5)
     """
     q, axis = _inputs(q, axis)
     swing, _ = swing_twist(q, axis)
@@ -116,6 +124,16 @@ def twist_angle(q, axis) -> np.ndarray:
     -------
     ndarray, shape (...)
         Angles in ``(-π, π]`` radians.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat, quat_mul
+    >>> q = quat_mul(axis_angle_to_quat([0, 0, 1], 0.5), axis_angle_to_quat([1, 0, 0], -1.2))
+    >>> np.round(twist_angle(q, [1, 0, 0]), 12)
+    np.float64(-1.2)
+    >>> np.round(twist_angle(-q, [1, 0, 0]), 12)         # the same for -q
+    np.float64(-1.2)
     """
     q, axis = _inputs(q, axis)
     _, twist = swing_twist(q, axis)
@@ -138,6 +156,14 @@ def cone_limit_violation(q, axis, max_swing) -> np.ndarray:
     -------
     ndarray, shape (...)
         Radians; 0 inside the cone.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat
+    >>> q = axis_angle_to_quat([0, 1, 0], np.radians([30.0, 70.0]))   # swings of 30° and 70°
+    >>> np.round(np.degrees(cone_limit_violation(q, [1, 0, 0], np.radians(45.0))), 9)
+    array([ 0., 25.])
     """
     max_swing = _max_swing(max_swing)
     return np.maximum(swing_angle(q, axis) - max_swing, 0.0)
@@ -171,6 +197,17 @@ def clamp_cone(q, axis, max_swing) -> np.ndarray:
     -------
     ndarray, shape (..., 4)
         Unit quaternions with ``swing_angle <= max_swing`` and the same twist angle.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat
+    >>> q = axis_angle_to_quat([0, 1, 0], np.radians(70.0))
+    >>> np.allclose(clamp_cone(q, [1, 0, 0], np.radians(45.0)), axis_angle_to_quat([0, 1, 0], np.radians(45.0)))
+    True
+    >>> inside = axis_angle_to_quat([0, 1, 0], np.radians(30.0))
+    >>> np.allclose(clamp_cone(inside, [1, 0, 0], np.radians(45.0)), inside)   # inside the cone: unchanged
+    True
     """
     q, axis = _inputs(q, axis)
     max_swing = _max_swing(max_swing)
@@ -200,6 +237,16 @@ def clamp_twist(q, axis, lo, hi) -> np.ndarray:
     -------
     ndarray, shape (..., 4)
         Unit quaternions with ``lo <= twist_angle <= hi`` and the same swing.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat, quat_mul
+    >>> swing = axis_angle_to_quat([0, 0, 1], 0.4)
+    >>> q = quat_mul(swing, axis_angle_to_quat([1, 0, 0], 2.0))
+    >>> clamped = clamp_twist(q, [1, 0, 0], -1.0, 1.0)
+    >>> np.round(twist_angle(clamped, [1, 0, 0]), 12), np.round(swing_angle(clamped, [1, 0, 0]), 12)
+    (np.float64(1.0), np.float64(0.4))
     """
     q, axis = _inputs(q, axis)
     lo, hi = _twist_bounds(lo, hi)
@@ -231,6 +278,15 @@ def clamp_joint(q, axis, max_swing, twist_range) -> np.ndarray:
     -------
     ndarray, shape (..., 4)
         Unit quaternions within both limits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat, quat_mul
+    >>> q = quat_mul(axis_angle_to_quat([0, 0, 1], 1.0), axis_angle_to_quat([1, 0, 0], -2.0))
+    >>> c = clamp_joint(q, [1, 0, 0], 0.5, (-1.5, 1.5))
+    >>> np.round(swing_angle(c, [1, 0, 0]), 12), np.round(twist_angle(c, [1, 0, 0]), 12)
+    (np.float64(0.5), np.float64(-1.5))
     """
     bounds = as_float_array(twist_range, "twist_range", (2,))
     return clamp_twist(clamp_cone(q, axis, max_swing), axis, bounds[..., 0], bounds[..., 1])
@@ -254,6 +310,12 @@ def clamp_euler(angles, lo, hi) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> clamp_euler([0.5, -2.0, 3.0], [-1.0, -1.0, -1.0], [1.0, 1.0, 1.0])
+    array([ 0.5, -1. ,  1. ])
     """
     angles = as_float_array(angles, "angles", (3,))
     lo = as_float_array(lo, "lo", (3,))

@@ -75,6 +75,14 @@ def hermite_basis(s) -> np.ndarray:
     -------
     ndarray, shape (..., 4)
         ``(h00, h10, h01, h11)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> hermite_basis(0.0), hermite_basis(1.0)           # only h00 at s = 0, only h01 at s = 1
+    (array([1., 0., 0., 0.]), array([0., 0., 1., 0.]))
+    >>> hermite_basis(0.5)                               # (1/2, 1/8, 1/2, -1/8)
+    array([ 0.5  ,  0.125,  0.5  , -0.125])
     """
     s = as_float_array(s, "s", ())
     s2, s3 = s * s, s * s * s
@@ -102,6 +110,15 @@ def hermite(p0, m0, p1, m1, s) -> np.ndarray:
     Returns
     -------
     ndarray, broadcast shape of the arguments
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = np.linspace(0, 1, 5)
+    >>> np.allclose(hermite(0.0, 1.0, 1.0, 1.0, s), s)   # unit tangents between 0 and 1: the line p = s
+    True
+    >>> hermite(2.0, 0.0, 5.0, 0.0, [0.0, 1.0])          # it starts and ends on the keys
+    array([2., 5.])
     """
     p0, m0, p1, m1 = (as_float_array(a, n, ()) for a, n in ((p0, "p0"), (m0, "m0"), (p1, "p1"), (m1, "m1")))
     s = as_float_array(s, "s", ())
@@ -123,6 +140,15 @@ def hermite_to_bezier(p0, m0, p1, m1) -> np.ndarray:
     -------
     ndarray, shape (4, ...)
         Control points, first axis, ready for :func:`bezier`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> hermite_to_bezier(0.0, 3.0, 1.0, 3.0)            # b1 = p0 + m0/3, b2 = p1 - m1/3
+    array([0., 1., 0., 1.])
+    >>> s = np.linspace(0, 1, 7)
+    >>> np.allclose(bezier(hermite_to_bezier(0.0, 2.0, 1.0, -1.0), s), hermite(0.0, 2.0, 1.0, -1.0, s))
+    True
     """
     p0, m0, p1, m1 = np.broadcast_arrays(
         *(as_float_array(a, n, ()) for a, n in ((p0, "p0"), (m0, "m0"), (p1, "p1"), (m1, "m1"))))
@@ -147,6 +173,14 @@ def bezier(control_points, s) -> np.ndarray:
     Returns
     -------
     ndarray, shape S + D
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> bezier([0.0, 1.0, 0.0], 0.5)                     # quadratic: (0 + 2·1 + 0) / 4
+    array(0.5)
+    >>> bezier([[0.0, 0.0], [1.0, 2.0]], 0.25)           # degree 1 is the straight line
+    array([0.25, 0.5 ])
     """
     b = as_float_array(control_points, "control_points", ())
     if b.ndim == 0 or b.shape[0] < 1:
@@ -201,6 +235,13 @@ def key_segments(times, t) -> tuple[np.ndarray, np.ndarray]:
         Segment index in ``0 .. K-2``.
     s : ndarray, shape (...)
         Local parameter in [0, 1].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> k, s = key_segments([0.0, 1.0, 3.0], [0.5, 2.0, 3.0, 9.0])
+    >>> k, s                                             # the last key and later times: segment 1, s = 1
+    (array([0, 1, 1, 1]), array([0.5, 0.5, 1. , 1. ]))
     """
     times = _key_times(times, 2)
     t = np.clip(as_float_array(t, "t", ()), times[0], times[-1])
@@ -230,6 +271,12 @@ def catmull_rom_tangents(times, values) -> np.ndarray:
     Returns
     -------
     ndarray, shape (K, *D)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> catmull_rom_tangents([0.0, 1.0, 3.0], [0.0, 2.0, 6.0])   # collinear keys: the line's slope, 2
+    array([2., 2., 2.])
     """
     times = _key_times(times, 2)
     p = _key_values(values, times.size)
@@ -267,6 +314,17 @@ def interpolate_keys(times, values, t, method: str = "linear") -> np.ndarray:
     Returns
     -------
     ndarray, shape S + D
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> times, values = [0.0, 1.0, 3.0], [0.0, 10.0, 0.0]
+    >>> interpolate_keys(times, values, [0.5, 2.0])
+    array([5., 5.])
+    >>> interpolate_keys(times, values, [0.5, 2.0], "step")
+    array([ 0., 10.])
+    >>> interpolate_keys(times, values, times, "catmull_rom")   # every method passes through the keys
+    array([ 0., 10.,  0.])
     """
     if method not in INTERPOLATION_METHODS:
         raise ValueError(f"method must be one of {INTERPOLATION_METHODS}; got {method!r}")
@@ -305,6 +363,16 @@ def align_hemispheres(quats) -> np.ndarray:
     Returns
     -------
     ndarray, shape (K, 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> keys = np.array([[1.0, 0, 0, 0], [-0.8, 0.6, 0, 0], [0.6, -0.8, 0, 0]])
+    >>> aligned = align_hemispheres(keys)
+    >>> np.sum(aligned[1:] * aligned[:-1], axis=-1)     # each key on the previous one's hemisphere
+    array([0.8 , 0.96])
+    >>> np.array_equal(aligned, keys * [[1], [-1], [1]])   # only the second key flips
+    True
     """
     q = as_unit_quat(quats, "quats")
     if q.ndim != 2:
@@ -343,6 +411,14 @@ def slerp_keys(times, quats, t) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat
+    >>> keys = axis_angle_to_quat([0, 0, 1], [0.0, 1.0, 3.0])
+    >>> np.allclose(slerp_keys([0.0, 1.0, 2.0], keys, 1.5), axis_angle_to_quat([0, 0, 1], 2.0))
+    True
     """
     times, q = _key_quats(times, quats)
     t = as_float_array(t, "t", ())
@@ -378,6 +454,17 @@ def squad(q0, q1, s0, s1, h) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat
+    >>> from artanim_ref.interpolation import slerp
+    >>> q0, q1 = axis_angle_to_quat([0, 0, 1], 0.0), axis_angle_to_quat([1, 0, 0], 1.0)
+    >>> np.allclose(squad(q0, q1, q0, q1, [0.0, 1.0]), [q0, q1])   # h = 0 and h = 1 give the keys
+    True
+    >>> np.allclose(squad(q0, q1, q0, q1, 0.3), slerp(q0, q1, 0.3))   # intermediates = keys: slerp
+    True
     """
     h = as_float_array(h, "h", ())
     return slerp(slerp(q0, q1, h), slerp(s0, s1, h), 2.0 * h * (1.0 - h))
@@ -413,6 +500,15 @@ def squad_intermediates(times, quats) -> tuple[np.ndarray, np.ndarray]:
     a, b : ndarray, shape (K, 4)
         Outgoing (``a``) and incoming (``b``) intermediates; ``a[-1]`` and
         ``b[0]`` are unused and equal the keys.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat
+    >>> keys = axis_angle_to_quat([0, 0, 1], [0.0, 0.5, 1.0])   # constant speed
+    >>> a, b = squad_intermediates([0.0, 1.0, 2.0], keys)
+    >>> np.allclose(a, keys), np.allclose(b, keys)      # no bend to make: the intermediates are the keys
+    (True, True)
     """
     times, q = _key_quats(times, quats, 2)
     qi = quat_inv(q)
@@ -451,6 +547,18 @@ def squad_keys(times, quats, t) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat, quat_normalize
+    >>> keys = quat_normalize([[1.0, 0, 0, 0], [0.9, 0.3, 0, 0], [0.8, 0.3, 0.4, 0], [0.7, 0, 0.5, 0.3]])
+    >>> times = [0.0, 1.0, 2.5, 3.0]
+    >>> np.allclose(squad_keys(times, keys, times), keys)   # it passes through every key
+    True
+    >>> line = axis_angle_to_quat([0, 0, 1], [0.0, 0.4, 0.8])
+    >>> np.allclose(squad_keys([0.0, 1.0, 2.0], line, 0.5), axis_angle_to_quat([0, 0, 1], 0.2))   # one axis, even speed
+    True
     """
     times, q = _key_quats(times, quats)
     t = as_float_array(t, "t", ())
@@ -481,6 +589,17 @@ def angular_velocity(times, quats) -> tuple[np.ndarray, np.ndarray]:
         Midpoints of the sample intervals.
     omega : ndarray, shape (N - 1, 3)
         Angular velocity (radians per unit time) on each interval.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat
+    >>> t = np.linspace(0.0, 1.0, 5)
+    >>> t_mid, omega = angular_velocity(t, axis_angle_to_quat([0, 1, 0], 2.0 * t))
+    >>> t_mid
+    array([0.125, 0.375, 0.625, 0.875])
+    >>> np.allclose(omega, [0.0, 2.0, 0.0])              # 2 rad per unit time about y
+    True
     """
     times = _key_times(times, 2)
     q = _key_values(quats, times.size, "quats", (4,))

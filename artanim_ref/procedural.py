@@ -104,6 +104,11 @@ def clock_seconds(hours=0.0, minutes=0.0, seconds=0.0) -> np.ndarray:
     -------
     ndarray, shape (...)
         Seconds since 12:00:00.
+
+    Examples
+    --------
+    >>> clock_seconds(hours=1, minutes=30, seconds=15)   # 3600 + 1800 + 15
+    np.float64(5415.0)
     """
     h = as_float_array(hours, "hours", ())
     m = as_float_array(minutes, "minutes", ())
@@ -206,6 +211,12 @@ def bug_leg_phase(phase) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 6)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> bug_leg_phase(0.0)                               # tripod (0, 4, 2) starts its stance, (3, 1, 5) its swing
+    array([0. , 0.5, 0. , 0.5, 0. , 0.5])
     """
     phi = as_float_array(phase, "phase", ())
     return np.mod(phi[..., None] + _TRIPOD_OFFSET, TAU) / TAU
@@ -223,6 +234,14 @@ def bug_stance(phase) -> np.ndarray:
     -------
     ndarray of bool, shape (..., 6)
         True for the legs in stance: one whole tripod at every phase.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> bug_stance(0.0)
+    array([ True, False,  True, False,  True, False])
+    >>> bool(np.all(bug_stance(np.pi) == ~bug_stance(0.0)))   # half a cycle later the tripods swap
+    True
     """
     return bug_leg_phase(phase) < 0.5
 
@@ -272,6 +291,15 @@ def bug_leg_angles(phase, amplitude: float = 0.35, knee: float = 0.6, lift: floa
     ------
     ValueError
         If ``phase`` or a parameter is not finite.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angles = bug_leg_angles(np.linspace(0, 2 * np.pi, 9))
+    >>> angles.shape                                     # (θ1, θ2) of each leg
+    (9, 6, 2)
+    >>> np.allclose(angles[0], angles[-1])               # one cycle is 2π
+    True
     """
     for name, value in (("amplitude", amplitude), ("knee", knee), ("lift", lift)):
         as_float_array(value, name, ())
@@ -396,6 +424,15 @@ def bug_pose(phase, position=(0.0, 0.0, 0.0), angles=None, lengths=BUG_LEG_LENGT
         The body's origin in the world.
     legs : ndarray, shape (..., 6, 3, 3)
         ``legs[..., i, k]`` is leg ``i``'s hip (k = 0), knee (1) and foot (2).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> body, legs = bug_pose(0.0, position=[1.0, 2.0, 0.0])
+    >>> body, legs.shape
+    (array([1., 2., 0.]), (6, 3, 3))
+    >>> np.allclose(np.linalg.norm(legs[:, 1] - legs[:, 0], axis=-1), 0.4)   # hip to knee is L1
+    True
     """
     phi = as_float_array(phase, "phase", ())
     position = as_vec3(position, "position")

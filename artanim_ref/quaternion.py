@@ -88,19 +88,43 @@ def quat_mul(p, q) -> np.ndarray:
 
 
 def quat_conj(q) -> np.ndarray:
-    """Conjugate :math:`q^* = (w, -\\mathbf{v})`, shape ``(..., 4)``."""
+    """Conjugate :math:`q^* = (w, -\\mathbf{v})`, shape ``(..., 4)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = np.array([1.0, 2.0, 3.0, 4.0])
+    >>> quat_conj(q)
+    array([ 1., -2., -3., -4.])
+    >>> quat_mul(q, quat_conj(q))                      # q q* = |q|² = 30
+    array([30.,  0.,  0.,  0.])
+    """
     q = as_quat(q, nonzero=False)
     return q * np.array([1.0, -1.0, -1.0, -1.0])
 
 
 def quat_norm(q) -> np.ndarray:
-    """Norm :math:`|q| = \\sqrt{w^2 + \\mathbf{v}\\cdot\\mathbf{v}}`, shape ``(...)``."""
+    """Norm :math:`|q| = \\sqrt{w^2 + \\mathbf{v}\\cdot\\mathbf{v}}`, shape ``(...)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> quat_norm([1.0, 2.0, 2.0, 4.0])                # sqrt(1 + 4 + 4 + 16)
+    np.float64(5.0)
+    """
     q = as_quat(q, nonzero=False)
     return np.sqrt(_dot(q, q))
 
 
 def quat_normalize(q) -> np.ndarray:
-    """Unit quaternion :math:`q / |q|`, shape ``(..., 4)``; zero is rejected."""
+    """Unit quaternion :math:`q / |q|`, shape ``(..., 4)``; zero is rejected.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> quat_normalize([0.0, 3.0, 0.0, 4.0])
+    array([0. , 0.6, 0. , 0.8])
+    """
     q = as_quat(q)
     return q / np.sqrt(_dot(q, q))[..., None]
 
@@ -119,6 +143,15 @@ def quat_inv(q) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = np.array([1.0, 1.0, 1.0, 1.0])             # |q|² = 4
+    >>> quat_inv(q)
+    array([ 0.25, -0.25, -0.25, -0.25])
+    >>> quat_mul(quat_inv(q), q)
+    array([1., 0., 0., 0.])
     """
     q = as_quat(q)
     return quat_conj(q) / _dot(q, q)[..., None]
@@ -137,6 +170,14 @@ def quat_canonical(q) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> quat_canonical([-0.6, 0.0, 0.8, 0.0]) + 0.0    # w < 0: flipped
+    array([ 0.6,  0. , -0.8,  0. ])
+    >>> quat_canonical([0.0, -1.0, 0.0, 0.0]) + 0.0    # w = 0: first non-zero made positive
+    array([0., 1., 0., 0.])
     """
     q = as_quat(q, nonzero=False)
     nonzero = q != 0
@@ -160,6 +201,13 @@ def axis_angle_to_quat(axis, angle) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = axis_angle_to_quat([0, 0, 2], np.pi)       # 180° about z; the axis is normalized
+    >>> np.round(q, 12) + 0.0                          # (cos 90°, sin 90° · z)
+    array([0., 0., 0., 1.])
     """
     axis = as_axis(axis)
     half = 0.5 * as_float_array(angle, "angle", ())
@@ -183,6 +231,15 @@ def quat_to_axis_angle(q) -> tuple[np.ndarray, np.ndarray]:
     angle : ndarray, shape (...)
         Angles in ``[0, π]``, computed as :math:`2\\,\\mathrm{atan2}(|\\mathbf{v}|, |w|)`,
         accurate for tiny angles and near 180°.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> axis, angle = quat_to_axis_angle([np.cos(0.3), 0.0, np.sin(0.3), 0.0])
+    >>> axis, np.round(angle, 12)                      # 0.6 rad about y
+    (array([0., 1., 0.]), np.float64(0.6))
+    >>> quat_to_axis_angle([1.0, 0.0, 0.0, 0.0])[1]   # the identity turns by 0
+    np.float64(0.0)
     """
     q = quat_canonical(quat_normalize(q))
     v = q[..., 1:]
@@ -216,6 +273,15 @@ def quat_rotate(q, v) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = axis_angle_to_quat([1, 0, 0], np.pi / 2)  # 90° about x
+    >>> np.round(quat_rotate(q, [0, 1, 0]), 12) + 0.0  # y turns into z
+    array([0., 0., 1.])
+    >>> np.allclose(quat_rotate(2 * q, [0, 1, 0]), quat_rotate(q, [0, 1, 0]))   # |q| does not matter
+    True
     """
     q = as_quat(q)
     v = as_vec3(v)
@@ -257,6 +323,15 @@ def quat_to_matrix(q) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = axis_angle_to_quat([0, 0, 1], np.pi / 2)
+    >>> np.round(quat_to_matrix(q), 12) + 0.0          # columns are the images of x, y, z
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
     """
     q = as_float_array(q, "q", (4,))
     w, x, y, z = np.ascontiguousarray(np.moveaxis(q, -1, 0))  # contiguous components: faster
@@ -299,6 +374,16 @@ def matrix_to_quat(R) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> R = np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])   # 180° about x
+    >>> np.round(matrix_to_quat(R), 12) + 0.0
+    array([0., 1., 0., 0.])
+    >>> q = quat_normalize([-0.5, 0.1, 0.7, -0.2])
+    >>> np.allclose(matrix_to_quat(quat_to_matrix(q)), -q)    # the w >= 0 one of ±q
+    True
     """
     R = as_rotation_matrix(R)
     r00, r01, r02 = R[..., 0, 0], R[..., 0, 1], R[..., 0, 2]
@@ -341,6 +426,15 @@ def quat_exp(v) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = quat_exp([0.0, 0.0, np.pi / 4])            # (cos |v|, sin |v| v/|v|)
+    >>> np.allclose(q, axis_angle_to_quat([0, 0, 1], np.pi / 2))
+    True
+    >>> quat_exp([0.0, 0.0, 0.0])
+    array([1., 0., 0., 0.])
     """
     v = as_vec3(v)
     theta = np.linalg.norm(v, axis=-1)
@@ -364,6 +458,15 @@ def quat_log(q) -> np.ndarray:
     -------
     ndarray, shape (..., 3)
         The vector part of the logarithm (its scalar part is 0).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = axis_angle_to_quat([0, 1, 0], 1.0)
+    >>> np.round(quat_log(q), 12) + 0.0                # half the rotation vector
+    array([0. , 0.5, 0. ])
+    >>> np.allclose(quat_exp(quat_log(q)), q)
+    True
     """
     q = as_unit_quat(q)
     v = q[..., 1:]
@@ -391,6 +494,16 @@ def quat_angle(p, q) -> np.ndarray:
     Returns
     -------
     ndarray, shape (...)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> p = axis_angle_to_quat([0, 0, 1], 0.2)
+    >>> q = axis_angle_to_quat([0, 0, 1], 0.9)
+    >>> np.round(quat_angle(p, q), 12)                 # same axis: the angles subtract
+    np.float64(0.7)
+    >>> np.round(quat_angle(q, -q), 12)                # q and -q are the same rotation
+    np.float64(0.0)
     """
     p, q = as_quat(p, "p"), as_quat(q, "q")
     r = quat_mul(quat_conj(p), q)  # the norm does not change the angle below

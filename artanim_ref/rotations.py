@@ -33,6 +33,14 @@ def rot_axis(axis: str, angle) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.allclose(rot_axis("y", 0.3), rot_y(0.3))
+    True
+    >>> np.allclose(rot_axis("z", 0.3) @ rot_axis("z", -0.3), np.eye(3))
+    True
     """
     if axis not in ("x", "y", "z"):
         raise ValueError(f"axis must be 'x', 'y' or 'z', got {axis!r}")
@@ -50,15 +58,38 @@ def rot_axis(axis: str, angle) -> np.ndarray:
 
 
 def rot_x(a) -> np.ndarray:
-    """Rotation by ``a`` radians about x, shape ``(..., 3, 3)``."""
+    """Rotation by ``a`` radians about x, shape ``(..., 3, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(rot_x(np.pi / 2) @ [0, 1, 0], 12) + 0.0     # y turns into z
+    array([0., 0., 1.])
+    """
     return rot_axis("x", a)
 
 
 def rot_y(a) -> np.ndarray:
-    """Rotation by ``a`` radians about y, shape ``(..., 3, 3)``."""
+    """Rotation by ``a`` radians about y, shape ``(..., 3, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(rot_y(np.pi / 2) @ [0, 0, 1], 12) + 0.0     # z turns into x
+    array([1., 0., 0.])
+    """
     return rot_axis("y", a)
 
 
 def rot_z(a) -> np.ndarray:
-    """Rotation by ``a`` radians about z, shape ``(..., 3, 3)``."""
+    """Rotation by ``a`` radians about z, shape ``(..., 3, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(rot_z(np.pi / 2) @ [1, 0, 0], 12) + 0.0     # x turns into y
+    array([0., 1., 0.])
+    >>> rot_z([0.0, 0.1, 0.2]).shape                         # broadcasts over angles
+    (3, 3, 3)
+    """
     return rot_axis("z", a)

@@ -398,6 +398,17 @@ def local_transforms(skeleton: Skeleton, angles, root_translation=None) -> np.nd
     -------
     ndarray, shape (..., J, 4, 4)
         Leading dimensions are those of ``angles`` and ``root_translation`` broadcast.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1],
+    ...                [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> L = local_transforms(arm, [0.0, np.pi / 2])
+    >>> L.shape, L[1, :3, 3]                            # T(offset) R: the offset is not rotated
+    ((3, 4, 4), array([1., 0., 0.]))
+    >>> np.allclose(L[0] @ L[1] @ L[2], forward_kinematics(arm, [0.0, np.pi / 2])[2])
+    True
     """
     a, rt, lead = _flatten_pose(skeleton, angles, root_translation)
     out = _transform_buffer(skeleton.n_joints, a.shape[0])
@@ -489,7 +500,18 @@ def forward_kinematics(skeleton: Skeleton, angles, root_translation=None) -> np.
 
 
 def joint_positions(skeleton: Skeleton, angles, root_translation=None) -> np.ndarray:
-    """World positions of every joint, shape ``(..., J, 3)``."""
+    """World positions of every joint, shape ``(..., J, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1],
+    ...                [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> np.round(joint_positions(arm, [np.pi / 2, 0.0], root_translation=[0.0, 0.0, 2.0]), 12) + 0.0
+    array([[0., 0., 2.],
+           [0., 1., 2.],
+           [0., 2., 2.]])
+    """
     return forward_kinematics(skeleton, angles, root_translation)[..., :3, 3]
 
 
@@ -514,6 +536,14 @@ def sensor_position(skeleton: Skeleton, angles, joint: int | str, point, root_tr
     Returns
     -------
     ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1],
+    ...                [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> np.round(sensor_position(arm, [0.0, np.pi / 2], "elbow", [0.5, 0.0, 0.0]), 12) + 0.0
+    array([1. , 0.5, 0. ])
     """
     j = skeleton.index(joint) if isinstance(skeleton, Skeleton) else joint
     W = forward_kinematics(skeleton, angles, root_translation)
@@ -543,6 +573,11 @@ def count_dofs(dofs: Sequence[str], root_translation: bool = True) -> tuple[int,
     Returns
     -------
     (hierarchy, explicit, constraints) : tuple of int
+
+    Examples
+    --------
+    >>> count_dofs(["xyz", "x", ""])   # 3 + 3 + 1 angles; 18 - 14 constraints
+    (7, 18, 11)
     """
     if isinstance(dofs, str):
         raise ValueError("dofs must be a list of axis strings, one per joint, e.g. ['xyz', 'x', '']")
@@ -578,6 +613,14 @@ def bone_length_violation(positions, parents, offsets) -> np.ndarray:
     -------
     ndarray, shape (..., J)
         Signed: positive where a bone is longer than at rest.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> offsets = [[0, 0, 0], [1, 0, 0], [1, 0, 0]]
+    >>> positions = np.array([[0, 0, 0], [0, 1, 0], [0, 1, 1.5]])   # second bone stretched to 1.5
+    >>> bone_length_violation(positions, [-1, 0, 1], offsets)
+    array([0. , 0. , 0.5])
     """
     parents = _check_parents(parents)
     J = parents.size
@@ -615,6 +658,18 @@ def reroot(skeleton: Skeleton, new_root: int | str) -> Skeleton:
     Skeleton
         Joints renumbered in topological order from the new root; names,
         DOF strings and bone lengths are unchanged.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> leg = Skeleton(["hip", "knee", "foot"], [-1, 0, 1],
+    ...                [[0, 1, 0], [0, -0.5, 0], [0, -0.5, 0]], ["x", "x", ""])
+    >>> planted = reroot(leg, "foot")
+    >>> planted.names, planted.parents.tolist()
+    (('foot', 'knee', 'hip'), [-1, 0, 1])
+    >>> np.allclose(joint_positions(planted, np.zeros(planted.n_dofs))[::-1],   # at rest nothing moves
+    ...             joint_positions(leg, np.zeros(leg.n_dofs)))
+    True
     """
     r = skeleton.index(new_root)
     J = skeleton.n_joints

@@ -85,6 +85,13 @@ def leg_sensor_position(hip_position, angles, offsets, sensor) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> offsets = np.array([[0, -0.5, 0], [0, -0.5, 0], [0, -0.1, 0.1]])
+    >>> leg_sensor_position([0, 1, 0], np.zeros(9), offsets, [0, 0, 0.2])   # at rest: the offsets add up
+    array([ 0. , -0.1,  0.3])
     """
     hip_position = as_vec3(hip_position, "hip_position")
     sensor = as_vec3(sensor, "sensor")
@@ -137,6 +144,14 @@ def planar_fk(lengths, angles) -> np.ndarray:
     -------
     ndarray, shape (..., n + 1, 2)
         The base, every joint, and the tip.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(planar_fk([1.0, 1.0], [np.pi / 2, -np.pi / 2]), 12) + 0.0   # base, elbow, tip
+    array([[0., 0.],
+           [0., 1.],
+           [1., 1.]])
     """
     arm = planar_arm(lengths)
     return joint_positions(arm, angles)[..., :2]

@@ -36,6 +36,17 @@ def swing_twist(q, axis) -> tuple[np.ndarray, np.ndarray]:
         Unit quaternions whose rotation axis is perpendicular to ``axis``.
     twist : ndarray, shape (..., 4)
         Unit quaternions whose rotation axis is ``axis`` (or the identity).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref.quaternion import axis_angle_to_quat, quat_mul, quat_to_axis_angle
+    >>> q = quat_mul(axis_angle_to_quat([1, 0, 0], 0.5), axis_angle_to_quat([0, 0, 1], 0.8))
+    >>> swing, twist = swing_twist(q, [0, 0, 1])
+    >>> np.allclose(twist, axis_angle_to_quat([0, 0, 1], 0.8)), np.allclose(swing, axis_angle_to_quat([1, 0, 0], 0.5))
+    (True, True)
+    >>> np.allclose(quat_mul(swing, twist), q)
+    True
     """
     q = quat_normalize(q)
     a = as_axis(axis)
