@@ -1,7 +1,12 @@
-"""Every example in the conventions page and in the package docstrings runs."""
+"""Every example in the conventions page and in the package docstrings runs.
+
+Every public function has an Examples section: the names in ``artanim_ref.__all__``
+and the public functions of the ``artanim_ref.viz`` modules.
+"""
 
 import doctest
 import importlib
+import inspect
 import pkgutil
 from pathlib import Path
 
@@ -10,11 +15,33 @@ import pytest
 import artanim_ref
 
 ROOT = Path(__file__).resolve().parents[1]
-MATH_MODULES = sorted(
-    m.name
-    for m in pkgutil.walk_packages(artanim_ref.__path__, "artanim_ref.")
-    if not m.name.startswith("artanim_ref.viz")
-)
+MODULES = sorted(m.name for m in pkgutil.walk_packages(artanim_ref.__path__, "artanim_ref."))
+MATH_MODULES = [name for name in MODULES if not name.startswith("artanim_ref.viz")]
+VIZ_MODULES = [name for name in MODULES if name.startswith("artanim_ref.viz.")]
+
+
+def public_functions() -> dict[str, object]:
+    """``{qualified name: function}`` of every public function of the package."""
+    found = {}
+    for name in artanim_ref.__all__:
+        obj = getattr(artanim_ref, name)
+        if inspect.isfunction(obj):
+            found[f"artanim_ref.{name}"] = obj
+    for module_name in VIZ_MODULES:
+        module = importlib.import_module(module_name)
+        for name, obj in vars(module).items():
+            if not name.startswith("_") and inspect.isfunction(obj) and obj.__module__ == module_name:
+                found[f"{module_name}.{name}"] = obj
+    return found
+
+
+def test_every_public_function_has_a_runnable_examples_section():
+    functions = public_functions()
+    assert len(functions) > 120, "the public functions were not found"
+    lacking = [name for name, fn in functions.items()
+               if "\nExamples\n--------\n" not in (inspect.getdoc(fn) or "")
+               or ">>> " not in (inspect.getdoc(fn) or "").split("\nExamples\n--------\n", 1)[-1]]
+    assert not lacking, f"{len(lacking)} public function(s) lack an Examples section with >>> lines: {lacking}"
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 
 
@@ -35,9 +62,12 @@ def test_conventions_table_is_checked_against_the_real_libraries():
         assert real in page, f"the conventions page no longer runs {real!r}"
 
 
-@pytest.mark.parametrize("name", ["artanim_ref", *MATH_MODULES])
+@pytest.mark.parametrize("name", ["artanim_ref", *MATH_MODULES, *VIZ_MODULES])
 def test_docstring_examples_run(name):
+    import matplotlib.pyplot as plt
+
     result = doctest.testmod(importlib.import_module(name), optionflags=FLAGS)
+    plt.close("all")
     assert result.failed == 0, f"{result.failed} docstring example(s) in {name} failed (see output above)"
 
 

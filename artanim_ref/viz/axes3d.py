@@ -29,6 +29,15 @@ def set_equal_aspect(ax, points=None, margin: float = 0.1, center=None, radius: 
     center : array_like, shape (3,), optional
     radius : float, optional
         Half-width of the cube; overrides the one computed from ``points``.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> ax = make_axes3d()
+    >>> set_equal_aspect(ax, center=[0, 1, 0], radius=2.0)
+    >>> [float(hi - lo) for lo, hi in (ax.get_xlim(), ax.get_ylim(), ax.get_zlim())]   # a cube: equal widths
+    [4.0, 4.0, 4.0]
+    >>> plt.close(ax.figure)
     """
     if points is not None:
         P = np.asarray(points, dtype=float).reshape(-1, 3)
@@ -64,6 +73,14 @@ def make_axes3d(fig=None, position=111, title: str | None = None, elev: float = 
     Returns
     -------
     Axes3D
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> ax = make_axes3d(title="rest pose")
+    >>> ax.name, ax.get_title(), (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel())
+    ('3d', 'rest pose', ('x', 'y (up)', 'z'))
+    >>> plt.close(ax.figure)
     """
     fig = plt.figure() if fig is None else fig
     pos = position if isinstance(position, tuple) else (position,)
@@ -126,10 +143,34 @@ class FrameArtist:
 
 
 def draw_frame(ax, T=None, length: float = 0.1, **kwargs) -> FrameArtist:
-    """Draw a coordinate frame (x red, y green, z blue); call ``.update(T)`` to move it."""
+    """Draw a coordinate frame (x red, y green, z blue); call ``.update(T)`` to move it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> ax = make_axes3d()
+    >>> frame = draw_frame(ax, np.eye(4), length=0.5)
+    >>> len(frame.lines)                                  # x, y and z axis
+    3
+    >>> plt.close(ax.figure)
+    """
     return FrameArtist(ax, T, length, **kwargs)
 
 
 def update_frame(frame: FrameArtist, T) -> None:
-    """Move a frame drawn by :func:`draw_frame` to pose ``T``."""
+    """Move a frame drawn by :func:`draw_frame` to pose ``T``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import translation
+    >>> ax = make_axes3d()
+    >>> frame = draw_frame(ax, length=1.0)
+    >>> update_frame(frame, translation([1.0, 2.0, 3.0]))
+    >>> frame.lines[0].get_data_3d()[0]                   # the x axis now starts at x = 1
+    array([1., 2.])
+    >>> plt.close(ax.figure)
+    """
     frame.update(T)

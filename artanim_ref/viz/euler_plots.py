@@ -49,6 +49,17 @@ def plot_jacobian_singular_values(seq="xyz", extrinsic=False, outer=(0.3, -0.5),
     Returns
     -------
     matplotlib.axes.Axes
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> ax = plot_jacobian_singular_values("xyz", n=181)
+    >>> smallest = ax.lines[2]                             # the third singular value
+    >>> degrees, value = smallest.get_xdata(), smallest.get_ydata()
+    >>> float(abs(degrees[np.argmin(value)])), bool(value.min() < 1e-9)   # it vanishes at gimbal lock, ±90°
+    (90.0, True)
+    >>> plt.close(ax.figure)
     """
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 3.6))
@@ -108,6 +119,16 @@ def plot_euler_vs_slerp(q0, q1, seq="xyz", n_ghosts=3, n=201, figsize=(13.5, 4.6
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import axis_angle_to_quat
+    >>> fig = plot_euler_vs_slerp(axis_angle_to_quat([1, 0, 0], 0.0), axis_angle_to_quat([1, 1, 0], 2.0), n=41)
+    >>> len(fig.axes)                                      # Euler path, slerp path, angular speed
+    3
+    >>> plt.close(fig)
     """
     t = np.linspace(0.0, 1.0, n)
     paths = _interpolations(q0, q1, t, seq)

@@ -74,6 +74,17 @@ def gimbal_frames(angles, seq, extrinsic=False):
         Axis index (0, 1, 2 for x, y, z) of the outer, middle and inner ring.
     order : tuple of int
         ``order[n]`` is the index into ``angles`` of the angle that drives ring ``n``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import euler_to_matrix
+    >>> a = np.array([0.3, -0.5, 1.2])
+    >>> frames, axes, order = gimbal_frames(a, "xyz")
+    >>> axes, order                                       # outer ring x, middle y, inner z
+    ((0, 1, 2), (0, 1, 2))
+    >>> np.allclose(frames[2], euler_to_matrix(a, "xyz"))  # the inner ring carries the body
+    True
     """
     axes = parse_sequence(seq)
     angles = np.asarray(angles, dtype=float)
@@ -260,7 +271,16 @@ class GimbalWidget:
 
 
 def gimbal_widget(seq="xyz", extrinsic=False, angles_deg=(0.0, 0.0, 0.0)) -> GimbalWidget:
-    """A gimbal with three angle sliders in degrees; see :class:`GimbalWidget`."""
+    """A gimbal with three angle sliders in degrees; see :class:`GimbalWidget`.
+
+    Examples
+    --------
+    >>> import contextlib, io
+    >>> with contextlib.redirect_stdout(io.StringIO()):   # outside a notebook the figure prints its repr
+    ...     w = gimbal_widget("zyx", angles_deg=(10.0, 20.0, 30.0))
+    >>> [s.value for s in w.sliders], [(s.min, s.max) for s in w.sliders][0]
+    ([10.0, 20.0, 30.0], (-180.0, 180.0))
+    """
     return GimbalWidget(seq, extrinsic, angles_deg)
 
 
@@ -270,6 +290,14 @@ def plot_gimbals(poses_deg, seq="xyz", extrinsic=False, titles=None, figsize=Non
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_gimbals([(0, 0, 0), (0, 90, 0)], titles=["rest", "locked"])
+    >>> [ax.get_title() for ax in fig.axes]
+    ['rest', 'locked']
+    >>> plt.close(fig)
     """
     poses = np.radians(np.asarray(poses_deg, dtype=float).reshape(-1, 3))
     figsize = figsize or (5.2 * len(poses), 5.4)

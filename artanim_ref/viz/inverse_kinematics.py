@@ -35,6 +35,18 @@ def draw_chain(ax, points, **style):
     ax : matplotlib Axes
     points : array_like, shape (n + 1, 2)
         Joint positions, e.g. from :func:`~artanim_ref.planar_fk`.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import planar_fk
+    >>> fig, ax = plt.subplots()
+    >>> line = draw_chain(ax, planar_fk([1.0, 1.0], [0.0, 1.5707963267948966]))
+    >>> line.get_xydata().round(12) + 0.0                 # base, elbow, tip
+    array([[0., 0.],
+           [1., 0.],
+           [1., 1.]])
+    >>> plt.close(fig)
     """
     P = np.asarray(points, dtype=float)
     style = {"marker": "o", "lw": 3, "ms": 5, **style}
@@ -43,7 +55,17 @@ def draw_chain(ax, points, **style):
 
 
 def draw_reach_annulus(ax, lengths, base=(0.0, 0.0), **style):
-    """Shade the ring :math:`r_{\\min} \\le |\\mathbf{t} - \\mathbf{b}| \\le r_{\\max}` the tip can reach."""
+    """Shade the ring :math:`r_{\\min} \\le |\\mathbf{t} - \\mathbf{b}| \\le r_{\\max}` the tip can reach.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> ring = draw_reach_annulus(ax, [1.0, 0.5])
+    >>> ring.r, ring.width                                # outer radius 1 + 0.5, ring from 0.5 to 1.5
+    (1.5, 1.0)
+    >>> plt.close(fig)
+    """
     r_min, r_max = reach_annulus(lengths)
     style = {"color": "tab:green", "alpha": 0.12, "lw": 0, **style}
     patch = Wedge(tuple(np.asarray(base, dtype=float)), r_max, 0, 360, width=r_max - r_min, **style)
@@ -65,6 +87,15 @@ def plot_two_link_solutions(l1, l2, target, ax=None, solver=two_link_ik, title=N
     Returns
     -------
     matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> ax = plot_two_link_solutions(1.0, 1.0, [1.0, 1.0])
+    >>> tips = [line.get_xydata()[-1] for line in ax.lines if len(line.get_xydata()) == 3]
+    >>> all(abs(tip[0] - 1.0) < 1e-9 and abs(tip[1] - 1.0) < 1e-9 for tip in tips), len(tips)   # both elbows reach
+    (True, 2)
+    >>> plt.close(ax.figure)
     """
     if ax is None:
         _, ax = plt.subplots(figsize=(4.5, 4.5))
@@ -86,7 +117,15 @@ def plot_two_link_solutions(l1, l2, target, ax=None, solver=two_link_ik, title=N
 
 
 def star_outline(center, radius, phase, points: int = 5, inner: float = 0.45) -> np.ndarray:
-    """Vertices ``(2 * points + 1, 2)`` of a closed star; its first point is at angle ``phase``."""
+    """Vertices ``(2 * points + 1, 2)`` of a closed star; its first point is at angle ``phase``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> star = star_outline([0.0, 0.0], 1.0, 0.0)
+    >>> star.shape, np.allclose(star[0], star[-1]), np.allclose(star[0], [1.0, 0.0])   # closed, first tip at phase 0
+    ((11, 2), True, True)
+    """
     k = np.arange(2 * points + 1)
     r = np.where(k % 2 == 0, radius, inner * radius)
     a = phase + np.pi * k / points
@@ -201,5 +240,12 @@ class WheelArmWidget(widgets.HBox):
 
 
 def wheel_widget(l1, l2, base, center, radius, **kwargs) -> WheelArmWidget:
-    """The slides' hard example as a live figure; see :class:`WheelArmWidget`."""
+    """The slides' hard example as a live figure; see :class:`WheelArmWidget`.
+
+    Examples
+    --------
+    >>> w = wheel_widget(0.6, 0.5, [0, 0], [0.8, 0.0], 0.4)
+    >>> w.slider.min, w.slider.max                         # the wheel's phase, degrees
+    (-180.0, 180.0)
+    """
     return WheelArmWidget(l1, l2, base, center, radius, **kwargs)

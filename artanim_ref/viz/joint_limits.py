@@ -35,7 +35,15 @@ def _perpendicular_basis(axis):
 
 
 def cone_rim(axis, half_angle, n: int = 97) -> np.ndarray:
-    """Points ``(n, 3)`` of the circle on the unit sphere at ``half_angle`` from ``axis``."""
+    """Points ``(n, 3)`` of the circle on the unit sphere at ``half_angle`` from ``axis``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rim = cone_rim([1.0, 0.0, 0.0], np.radians(30.0))
+    >>> rim.shape, np.allclose(np.linalg.norm(rim, axis=-1), 1.0), np.allclose(rim[:, 0], np.cos(np.radians(30.0)))
+    ((97, 3), True, True)
+    """
     a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
     u, v = _perpendicular_basis(a)
     phi = np.linspace(0, 2 * np.pi, n)[:, None]
@@ -47,6 +55,16 @@ def bone_and_fin(q, axis) -> tuple[np.ndarray, np.ndarray]:
 
     The fin is the bone's first perpendicular direction (see :func:`cone_rim`),
     rotated with the bone, drawn from the tip: it shows the twist.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import axis_angle_to_quat
+    >>> tip, fin = bone_and_fin(axis_angle_to_quat([0, 0, 1], np.pi / 2), [1.0, 0.0, 0.0])
+    >>> np.round(tip, 12) + 0.0                             # the bone x turned to y
+    array([0., 1., 0.])
+    >>> np.allclose(fin[0], tip)                            # the fin starts at the tip
+    True
     """
     a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
     u, _ = _perpendicular_basis(a)
@@ -91,6 +109,15 @@ def plot_swing_twist(q, axis=(1.0, 0.0, 0.0), figsize=(5.2, 4.6)):
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import axis_angle_to_quat
+    >>> fig = plot_swing_twist(axis_angle_to_quat([0, 0, 1], 0.8))
+    >>> fig.axes[0].name
+    '3d'
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
 
@@ -221,7 +248,14 @@ class JointLimitWidget(FigureWidget):
 
 
 def joint_limit_widget(**kwargs) -> JointLimitWidget:
-    """Build the shoulder-limits widget; see :class:`JointLimitWidget`."""
+    """Build the shoulder-limits widget; see :class:`JointLimitWidget`.
+
+    Examples
+    --------
+    >>> w = joint_limit_widget(max_swing_deg=30, twist_limit_deg=20)
+    >>> sorted(w.sliders), w.sliders["cone"].value, w.sliders["twist"].value
+    (['cone', 'twist', 'x', 'y', 'z'], 30.0, 20.0)
+    """
     return JointLimitWidget(**kwargs)
 
 
@@ -236,6 +270,14 @@ def plot_euler_box(seq="zyx", limits_deg=((-60, 60), (-60, 60), (-45, 45)), n: i
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_euler_box("zyx", limits_deg=((-60, 60), (-50, 50), (-45, 45)), n=200)
+    >>> round(float(fig.axes[1].lines[0].get_xdata()[0]), 9)   # the cone of the largest swing limit, 60°
+    60.0
+    >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt
 

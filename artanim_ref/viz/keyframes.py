@@ -65,6 +65,17 @@ def plot_channel(times, values, segment: int = 1, methods=("step", "linear", "ca
     Returns
     -------
     matplotlib.axes.Axes
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> times, values = [0.0, 1.0, 2.0, 3.0], np.radians([0.0, 40.0, 10.0, 30.0])
+    >>> ax = plot_channel(times, values, methods=("linear",), segment=None)
+    >>> line = ax.lines[0]
+    >>> bool(np.isclose(np.interp(0.5, line.get_xdata(), line.get_ydata()), 20.0))   # halfway between 0° and 40°
+    True
+    >>> plt.close(ax.figure)
     """
     f = _keyed(interpolate)
     times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
@@ -97,7 +108,17 @@ def plot_channel(times, values, segment: int = 1, methods=("step", "linear", "ca
 
 
 def plot_hermite_basis(basis: Callable | None = None, ax=None):
-    """The four Hermite basis functions on [0, 1]; ``basis`` replaces :func:`artanim_ref.hermite_basis`."""
+    """The four Hermite basis functions on [0, 1]; ``basis`` replaces :func:`artanim_ref.hermite_basis`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> ax = plot_hermite_basis()
+    >>> [float(np.round(line.get_ydata()[0], 12)) for line in ax.lines[:4]]   # at s = 0 only h00 is 1
+    [1.0, 0.0, 0.0, 0.0]
+    >>> plt.close(ax.figure)
+    """
     basis = ref.hermite_basis if basis is None else basis
     if ax is None:
         _, ax = plt.subplots(figsize=(5, 3.2))
@@ -117,7 +138,16 @@ def plot_hermite_basis(basis: Callable | None = None, ax=None):
 
 
 def dof_labels(skeleton) -> list[str]:
-    """One label per DOF, ``"<joint>.<axis>"``, in the order of the angle vector."""
+    """One label per DOF, ``"<joint>.<axis>"``, in the order of the angle vector.
+
+    Examples
+    --------
+    >>> from artanim_ref import Skeleton
+    >>> arm = Skeleton(["shoulder", "elbow", "hand"], [-1, 0, 1],
+    ...                [[0, 0, 0], [0.3, 0, 0], [0.25, 0, 0]], ["xz", "y", ""])
+    >>> dof_labels(arm)
+    ['shoulder.x', 'shoulder.z', 'elbow.y']
+    """
     return [f"{name}.{axis}" for name, dofs in zip(skeleton.names, skeleton.dofs, strict=True) for axis in dofs]
 
 
@@ -204,7 +234,21 @@ class KeyframedArmWidget:
 
 
 def keyframed_arm_widget(skeleton, channels, **kwargs) -> KeyframedArmWidget:
-    """A :class:`KeyframedArmWidget` (display it as the cell's last value)."""
+    """A :class:`KeyframedArmWidget` (display it as the cell's last value).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import Skeleton
+    >>> arm = Skeleton(["shoulder", "elbow", "hand"], [-1, 0, 1],
+    ...                [[0, 0, 0], [0.3, 0, 0], [0.25, 0, 0]], ["z", "z", ""])
+    >>> channels = [([0.0, 2.0], [0.0, 1.0]), ([0.0, 1.0, 2.0], [0.0, 0.5, 0.0])]   # (times, values) per DOF
+    >>> import contextlib, io
+    >>> with contextlib.redirect_stdout(io.StringIO()):   # outside a notebook the figure prints its repr
+    ...     w = keyframed_arm_widget(arm, channels)
+    >>> w.slider.min, w.slider.max                         # the slider spans the keys' times
+    (0.0, 2.0)
+    """
     return KeyframedArmWidget(skeleton, channels, **kwargs)
 
 
@@ -218,6 +262,15 @@ def orientation_tracks(times, quats, t, seq: str = "xyz", slerp_keys: Callable |
     ``"euler"``: Catmull-Rom through each Euler angle (``seq``, unwrapped so that
     neighbouring keys differ by less than π per angle); ``"slerp"``: piecewise
     slerp; ``"squad"``: Shoemake's squad.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import axis_angle_to_quat
+    >>> keys = axis_angle_to_quat([0, 0, 1], [0.0, 0.5, 1.0])
+    >>> tracks = orientation_tracks([0.0, 1.0, 2.0], keys, [0.0, 1.0, 2.0])
+    >>> sorted(tracks), all(np.allclose(np.abs(np.sum(q * keys, axis=-1)), 1.0) for q in tracks.values())
+    (['euler', 'slerp', 'squad'], True)
     """
     slerp_keys = ref.slerp_keys if slerp_keys is None else slerp_keys
     squad_keys = ref.squad_keys if squad_keys is None else squad_keys
@@ -245,6 +298,17 @@ def plot_tumble(times, quats, tracks: dict[str, np.ndarray] | None = None, body_
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import axis_angle_to_quat, quat_mul
+    >>> keys = [axis_angle_to_quat([1, 0, 0], 0.0), axis_angle_to_quat([0, 1, 0], 2.0),
+    ...         quat_mul(axis_angle_to_quat([0, 0, 1], 2.0), axis_angle_to_quat([0, 1, 0], 2.0))]
+    >>> fig = plot_tumble([0.0, 1.0, 2.0], keys, n=61)
+    >>> len(fig.axes)                                      # axis path, angular speed, spin direction
+    3
+    >>> plt.close(fig)
     """
     times, quats = np.asarray(times, dtype=float), np.asarray(quats, dtype=float)
     t = np.linspace(times[0], times[-1], n)

@@ -49,6 +49,12 @@ def body_faces() -> tuple[list[np.ndarray], list[str]]:
     colors : list of str
         One colour per face: grey fuselage, red nose, green +y wing,
         grey -y wing, blue tail fin.
+
+    Examples
+    --------
+    >>> faces, colors = body_faces()
+    >>> len(faces) == len(colors), all(face.shape[1] == 3 for face in faces)
+    (True, True)
     """
     x0, x1, hy, hz = -0.6, 0.55, 0.12, 0.08
     box = np.array([[x, y, z] for x in (x0, x1) for y in (-hy, hy) for z in (-hz, hz)])
@@ -69,7 +75,17 @@ def body_faces() -> tuple[list[np.ndarray], list[str]]:
 
 
 def setup_axes3d(ax, limit: float = 1.1, title: str | None = None, ticks: bool = False) -> None:
-    """Equal-aspect cube ``[-limit, limit]^3`` with labelled world axes (z up)."""
+    """Equal-aspect cube ``[-limit, limit]^3`` with labelled world axes (z up).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> ax = plt.figure().add_subplot(projection="3d")
+    >>> setup_axes3d(ax, limit=2.0)
+    >>> tuple(map(float, ax.get_xlim())), tuple(map(float, ax.get_zlim()))
+    ((-2.0, 2.0), (-2.0, 2.0))
+    >>> plt.close(ax.figure)
+    """
     set_equal_aspect(ax, radius=limit)
     ax.set_box_aspect((1, 1, 1), zoom=0.88)  # room for the z label inside narrow panels
     ax.set_xlabel("x")
@@ -84,7 +100,19 @@ def setup_axes3d(ax, limit: float = 1.1, title: str | None = None, ticks: bool =
 
 
 def draw_unit_sphere(ax, alpha: float = 0.12, color: str = "0.5") -> None:
-    """A light wireframe unit sphere with its equator."""
+    """A light wireframe unit sphere with its equator.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> ax = plt.figure().add_subplot(projection="3d")
+    >>> draw_unit_sphere(ax)
+    >>> equator = ax.lines[-1].get_data_3d()
+    >>> bool(np.allclose(np.hypot(equator[0], equator[1]), 1.0) and np.allclose(equator[2], 0.0))
+    True
+    >>> plt.close(ax.figure)
+    """
     u = np.linspace(0, 2 * np.pi, 25)
     v = np.linspace(0, np.pi, 13)
     ax.plot_wireframe(np.outer(np.cos(u), np.sin(v)), np.outer(np.sin(u), np.sin(v)),
@@ -158,6 +186,15 @@ def plot_orientations(quats, titles=None, figsize=None, suptitle: str | None = N
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import IDENTITY, axis_angle_to_quat
+    >>> fig = plot_orientations([IDENTITY, axis_angle_to_quat([0, 0, 1], 1.0)], titles=["rest", "yaw"])
+    >>> [ax.get_title() for ax in fig.axes]
+    ['rest', 'yaw']
+    >>> plt.close(fig)
     """
     quats = [np.asarray(q, dtype=float) for q in quats]
     n = len(quats)
@@ -184,6 +221,16 @@ def plot_double_cover(axis=(0.0, 0.0, 1.0), angle=np.pi / 3, figsize=(12, 3.8)):
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_double_cover()
+    >>> w = fig.axes[0].lines[0]                           # w = cos(θ/2) over 0..720°
+    >>> float(np.round(np.interp(360.0, w.get_xdata(), w.get_ydata()), 6))   # -1 at 360°: q turned into -q
+    -1.0
+    >>> plt.close(fig)
     """
     axis = np.asarray(axis, dtype=float)
     theta = np.linspace(0, 4 * np.pi, 361)
@@ -214,7 +261,16 @@ def plot_double_cover(axis=(0.0, 0.0, 1.0), angle=np.pi / 3, figsize=(12, 3.8)):
 
 
 def axis_tip_path(quats, body_axis=(1.0, 0.0, 0.0)) -> np.ndarray:
-    """Where the body axis ``body_axis`` points for each orientation, shape (..., 3)."""
+    """Where the body axis ``body_axis`` points for each orientation, shape (..., 3).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import axis_angle_to_quat
+    >>> np.round(axis_tip_path(axis_angle_to_quat([0, 0, 1], [0.0, np.pi / 2])), 12) + 0.0
+    array([[1., 0., 0.],
+           [0., 1., 0.]])
+    """
     a = np.asarray(body_axis, dtype=float)
     return ref.quat_rotate(quats, a / np.linalg.norm(a))
 
@@ -224,6 +280,15 @@ def interpolators(slerp_fn: Callable | None = None, euler_seq: str | None = "xyz
 
     ``slerp_fn`` replaces the reference slerp (e.g. the student's); it is
     called with one scalar ``t`` at a time, so it need not broadcast.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import axis_angle_to_quat, slerp
+    >>> methods = interpolators()
+    >>> q0, q1 = axis_angle_to_quat([0, 0, 1], 0.0), axis_angle_to_quat([1, 1, 0], 2.0)
+    >>> "slerp" in methods, bool(np.allclose(methods["slerp"](q0, q1, 0.3), slerp(q0, q1, 0.3)))
+    (True, True)
     """
     methods: dict[str, Callable] = {}
     if slerp_fn is None:
@@ -245,6 +310,17 @@ def plot_angular_speed(q0, q1, methods: dict[str, Callable] | None = None, n: in
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import axis_angle_to_quat, slerp
+    >>> q0, q1 = axis_angle_to_quat([0, 0, 1], 0.0), axis_angle_to_quat([0, 0, 1], np.pi / 2)
+    >>> fig = plot_angular_speed(q0, q1, methods={"slerp": slerp}, n=51)
+    >>> np.allclose(fig.axes[0].lines[0].get_ydata(), 90.0)   # 90° turned at a constant rate
+    True
+    >>> plt.close(fig)
     """
     methods = methods or interpolators()
     t = np.linspace(0, 1, n)
@@ -268,7 +344,14 @@ def plot_angular_speed(q0, q1, methods: dict[str, Callable] | None = None, n: in
 
 
 def spherical_axis(azimuth_deg: float, elevation_deg: float) -> np.ndarray:
-    """Unit vector at ``azimuth`` (about z, from x) and ``elevation`` (from the xy-plane), in degrees."""
+    """Unit vector at ``azimuth`` (about z, from x) and ``elevation`` (from the xy-plane), in degrees.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(spherical_axis(90.0, 0.0), 12) + 0.0, np.round(spherical_axis(0.0, 90.0), 12) + 0.0
+    (array([0., 1., 0.]), array([0., 0., 1.]))
+    """
     az, el = np.radians(azimuth_deg), np.radians(elevation_deg)
     return np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
 
@@ -432,10 +515,25 @@ class SlerpExplorer(FigureWidget):
 
 
 def quaternion_explorer(**kwargs) -> QuaternionExplorer:
-    """Build the axis-angle/quaternion explorer; see :class:`QuaternionExplorer`."""
+    """Build the axis-angle/quaternion explorer; see :class:`QuaternionExplorer`.
+
+    Examples
+    --------
+    >>> w = quaternion_explorer()
+    >>> sorted(w.sliders)
+    ['angle', 'azimuth', 'elevation']
+    """
     return QuaternionExplorer(**kwargs)
 
 
 def slerp_explorer(q0, q1, slerp_fn: Callable | None = None, **kwargs) -> SlerpExplorer:
-    """Build the slerp widget; see :class:`SlerpExplorer`."""
+    """Build the slerp widget; see :class:`SlerpExplorer`.
+
+    Examples
+    --------
+    >>> from artanim_ref import axis_angle_to_quat
+    >>> w = slerp_explorer(axis_angle_to_quat([0, 0, 1], 0.0), axis_angle_to_quat([1, 0, 0], 2.0))
+    >>> w.slider.min, w.slider.max
+    (0.0, 1.0)
+    """
     return SlerpExplorer(q0, q1, slerp_fn=slerp_fn, **kwargs)

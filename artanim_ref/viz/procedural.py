@@ -35,7 +35,13 @@ SHORT_LEG_NAMES = ("L1", "L2", "L3", "R1", "R2", "R3")
 
 
 def time_label(seconds: float) -> str:
-    """``h:mm:ss`` on a 12-hour dial (12 for 0) for ``seconds`` since 12:00:00."""
+    """``h:mm:ss`` on a 12-hour dial (12 for 0) for ``seconds`` since 12:00:00.
+
+    Examples
+    --------
+    >>> time_label(0), time_label(3 * 3600 + 25 * 60 + 40), time_label(13 * 3600 + 5)
+    ('12:00:00', '3:25:40', '1:00:05')
+    """
     s = int(np.floor(seconds)) % 43200
     h, rest = divmod(s, 3600)
     return f"{h or 12}:{rest // 60:02d}:{rest % 60:02d}"
@@ -91,7 +97,16 @@ class ClockView:
 
 
 def plot_clocks(times, tips_fn: Callable | None = None, titles=None, figsize=None):
-    """One small clock per time (seconds since 12:00:00); returns the figure."""
+    """One small clock per time (seconds since 12:00:00); returns the figure.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_clocks([0, 3 * 3600])
+    >>> len(fig.axes)
+    2
+    >>> plt.close(fig)
+    """
     times = np.atleast_1d(np.asarray(times, dtype=float))
     n = times.size
     fig, axes = plt.subplots(1, n, figsize=figsize or (2.2 * n, 2.5))
@@ -108,6 +123,14 @@ def plot_slide_clock_check(seconds: float, figsize=(6.4, 3.2)):
     Left: :math:`\\theta = +2\\pi s/60, \\dots` applied as ``rot_z`` to hands that
     start along :math:`+x` (the default of ``rot_z``), which turns them
     counterclockwise from 3 o'clock. Right: :func:`artanim_ref.clock_hand_tips`.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_slide_clock_check(15.0)
+    >>> len(fig.axes)                                      # the slide's angles, the corrected ones
+    2
+    >>> plt.close(fig)
     """
     lengths = ref.CLOCK_HAND_LENGTHS
 
@@ -167,7 +190,14 @@ class ClockWidget(FigureWidget):
 
 
 def clock_widget(tips_fn: Callable | None = None, **kwargs) -> ClockWidget:
-    """Build the clock widget; see :class:`ClockWidget`."""
+    """Build the clock widget; see :class:`ClockWidget`.
+
+    Examples
+    --------
+    >>> w = clock_widget()
+    >>> w.slider.min, w.slider.max                         # twelve hours of seconds
+    (0.0, 43200.0)
+    """
     return ClockWidget(tips_fn, **kwargs)
 
 
@@ -185,6 +215,11 @@ def bug_stride(**gait) -> float:
 
     Moving the body forward by twice this per cycle keeps the planted feet
     roughly still on the ground.
+
+    Examples
+    --------
+    >>> bool(bug_stride() > 0), bool(bug_stride(amplitude=0.0) == 0.0)   # no swing, no stride
+    (True, True)
     """
     _, legs = ref.bug_pose(np.array([0.0, np.pi - 1e-9]), **gait)
     return float(legs[0, 4, 2, 0] - legs[1, 4, 2, 0])
@@ -247,6 +282,14 @@ def plot_gait_diagram(stance_fn: Callable | None = None, ax=None, n: int = 360, 
     Returns
     -------
     matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> ax = plot_gait_diagram(short_names=True)
+    >>> sorted(label.get_text() for label in ax.get_yticklabels())
+    ['L1', 'L2', 'L3', 'R1', 'R2', 'R3']
+    >>> plt.close(ax.figure)
     """
     stance_fn = stance_fn or ref.bug_stance
     if ax is None:
@@ -333,5 +376,12 @@ class BugWidget(FigureWidget):
 
 
 def bug_widget(angles_fn: Callable | None = None, **kwargs) -> BugWidget:
-    """Build the walking-bug widget; see :class:`BugWidget`."""
+    """Build the walking-bug widget; see :class:`BugWidget`.
+
+    Examples
+    --------
+    >>> w = bug_widget(cycles=2)
+    >>> w.slider.max                                       # two walk cycles, degrees of phase
+    720.0
+    """
     return BugWidget(angles_fn, **kwargs)

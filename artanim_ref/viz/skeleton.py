@@ -22,6 +22,19 @@ def bone_polyline(skeleton: Skeleton, positions) -> np.ndarray:
     """All bones as one polyline broken by NaN rows, shape ``(3 (J - 1), 3)``.
 
     One line artist with NaN breaks draws every bone at once.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import Skeleton, joint_positions
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1], [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> bone_polyline(arm, joint_positions(arm, [0.0, 0.0]))   # parent, child, break, per bone
+    array([[ 0.,  0.,  0.],
+           [ 1.,  0.,  0.],
+           [nan, nan, nan],
+           [ 1.,  0.,  0.],
+           [ 2.,  0.,  0.],
+           [nan, nan, nan]])
     """
     P = np.asarray(positions, dtype=float)
     J = skeleton.n_joints
@@ -173,7 +186,17 @@ class SkeletonView2D:
 
 
 def skeleton_extent(skeleton: Skeleton, poses=None) -> np.ndarray:
-    """Joint positions over some poses (angles ``(..., n_dofs)``), for choosing axis limits."""
+    """Joint positions over some poses (angles ``(..., n_dofs)``), for choosing axis limits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import Skeleton
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1], [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> points = skeleton_extent(arm, [[0.0, 0.0], [np.pi / 2, 0.0]])
+    >>> np.round(points.reshape(-1, 3).max(axis=0), 12)    # the arm reaches x = 2, then y = 2
+    array([2., 2., 0.])
+    """
     poses = skeleton.zero_pose() if poses is None else poses
     return forward_kinematics(skeleton, poses)[..., :3, 3].reshape(-1, 3)
 
@@ -196,6 +219,17 @@ def plot_skeleton_3d(skeleton: Skeleton, angles=None, root_translation=None, ax=
     sensor : (joint, point), optional
     radius : float, optional
         Half-width of the displayed cube; fitted to the pose when omitted.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import Skeleton
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1], [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> view = plot_skeleton_3d(arm, [np.pi / 2, 0.0])
+    >>> np.round(view.world[-1, :3, 3], 12) + 0.0           # the tip, drawn where forward kinematics puts it
+    array([0., 2., 0.])
+    >>> plt.close(view.ax.figure)
     """
     if ax is None:
         ax = make_axes3d(plt.figure(figsize=(5, 5)))
@@ -213,7 +247,19 @@ def plot_skeleton_3d(skeleton: Skeleton, angles=None, root_translation=None, ax=
 
 def plot_skeleton_2d(skeleton: Skeleton, angles=None, ax=None, plane: str = "xy", frames: bool = False,
                      title: str | None = None, **kwargs) -> SkeletonView2D:
-    """Draw one pose of a skeleton projected on ``plane``; returns the view."""
+    """Draw one pose of a skeleton projected on ``plane``; returns the view.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import Skeleton
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1], [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> view = plot_skeleton_2d(arm, [0.0, np.pi / 2], plane="xy")
+    >>> np.round(view.bones.get_xydata()[-2], 12) + 0.0     # the tip at (1, 1)
+    array([1., 1.])
+    >>> plt.close(view.ax.figure)
+    """
     if ax is None:
         _, ax = plt.subplots(figsize=(5, 4))
     view = SkeletonView2D(ax, skeleton, skeleton.zero_pose() if angles is None else angles, plane=plane,
@@ -241,6 +287,18 @@ def plot_sensor_sweep(skeleton: Skeleton, angles, dof: int, values, sensor, root
     ax : Axes3D, optional
     n_ghosts : int
         How many intermediate poses are drawn.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import Skeleton
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1], [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> view = plot_sensor_sweep(arm, [0.0, 0.0], 0, np.linspace(0, np.pi / 2, 19), ("tip", [0, 0, 0]))
+    >>> path = np.array(view.ax.lines[-1].get_data_3d()).T   # the sensor's path
+    >>> bool(np.allclose(np.linalg.norm(path, axis=-1), 2.0))   # turning the base: the tip stays 2 away
+    True
+    >>> plt.close(view.ax.figure)
     """
     if ax is None:
         ax = make_axes3d(plt.figure(figsize=(5.5, 5.5)))

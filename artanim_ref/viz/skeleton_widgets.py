@@ -179,5 +179,16 @@ class SkeletonWidget(widgets.HBox):
 
 
 def skeleton_widget(skeleton: Skeleton, angles=None, **kwargs) -> SkeletonWidget:
-    """Sliders (degrees) for every DOF of ``skeleton`` driving a live figure; see :class:`SkeletonWidget`."""
+    """Sliders (degrees) for every DOF of ``skeleton`` driving a live figure; see :class:`SkeletonWidget`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import Skeleton
+    >>> arm = Skeleton(["shoulder", "elbow", "hand"], [-1, 0, 1],
+    ...                [[0, 0, 0], [0.3, 0, 0], [0.25, 0, 0]], ["xyz", "y", ""])
+    >>> w = skeleton_widget(arm, angles=np.radians([10.0, 0.0, 0.0, 45.0]))
+    >>> [round(s.value, 9) for s in w.sliders]             # one slider per DOF, in degrees
+    [10.0, 0.0, 0.0, 45.0]
+    """
     return SkeletonWidget(skeleton, angles, **kwargs)

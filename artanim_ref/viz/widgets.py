@@ -24,6 +24,13 @@ def widget_figure(figsize, toolbar: bool = True):
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig = widget_figure((4.0, 3.0))
+    >>> tuple(fig.get_size_inches().tolist())
+    (4.0, 3.0)
     """
     with plt.ioff():
         fig = plt.figure(figsize=figsize)
@@ -36,7 +43,18 @@ def widget_figure(figsize, toolbar: bool = True):
 
 
 def canvas_widget(fig):
-    """The figure as an ipywidget: the ipympl canvas itself, or an Output showing it."""
+    """The figure as an ipywidget: the ipympl canvas itself, or an Output showing it.
+
+    Examples
+    --------
+    >>> import ipywidgets
+    >>> fig = widget_figure((4.0, 3.0))
+    >>> import contextlib, io
+    >>> with contextlib.redirect_stdout(io.StringIO()):   # outside a notebook the figure prints its repr
+    ...     canvas = canvas_widget(fig)
+    >>> isinstance(canvas, ipywidgets.DOMWidget)
+    True
+    """
     import ipywidgets as widgets
 
     if isinstance(fig.canvas, widgets.DOMWidget):
@@ -50,7 +68,14 @@ def canvas_widget(fig):
 
 
 def degree_slider(description, value, lo, hi, step, readout_format=".0f", suffix="°"):
-    """A continuous ``FloatSlider`` labelled ``description`` + ``suffix`` (degrees by default)."""
+    """A continuous ``FloatSlider`` labelled ``description`` + ``suffix`` (degrees by default).
+
+    Examples
+    --------
+    >>> s = degree_slider("elbow ", 30.0, -90, 90, 1)
+    >>> s.description, s.value, (s.min, s.max)
+    ('elbow °', 30.0, (-90.0, 90.0))
+    """
     import ipywidgets as widgets
 
     return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=f"{description}{suffix}",
