@@ -1,7 +1,9 @@
-"""Hypothesis strategies, random samplers and assertions shared by the rotation tests.
+"""Hypothesis strategies, random samplers and oracles shared by the rotation tests.
 
 Every oracle here is independent of ``artanim_ref``: scipy's ``Rotation``
-(always with ``scalar_first=True``) or plain numpy.
+(always with ``scalar_first=True``) or plain numpy. Rotations are compared with
+the public helpers of :mod:`artanim_ref.testing` (``assert_same_rotation`` for
+quaternions up to sign), which tests/test_testing.py checks against scipy.
 """
 
 from __future__ import annotations
@@ -97,23 +99,6 @@ def hamilton(p, q) -> np.ndarray:
     w = pw * qw - np.sum(pv * qv, axis=-1)
     v = pw[..., None] * qv + qw[..., None] * pv + np.cross(pv, qv)
     return np.concatenate([w[..., None], v], axis=-1)
-
-
-def sign_distance(a, b) -> np.ndarray:
-    """Per-quaternion ``min(|a - b|_inf, |a + b|_inf)``: 0 when ``a`` and ``b`` are the same rotation up to sign."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    return np.minimum(np.abs(a - b).max(axis=-1), np.abs(a + b).max(axis=-1))
-
-
-def assert_same_quat_up_to_sign(actual, expected, atol: float = 1e-12):
-    """Assert ``actual == ±expected`` per quaternion (each may take its own sign)."""
-    actual, expected = np.broadcast_arrays(np.asarray(actual, float), np.asarray(expected, float))
-    d = sign_distance(actual, expected)
-    worst = int(np.argmax(d)) if d.ndim else 0
-    assert np.all(d <= atol), (
-        f"quaternions differ by up to {d.max():.3g} (> {atol:g}) even up to sign; worst case:\n"
-        f"actual   {actual.reshape(-1, 4)[worst]}\nexpected {expected.reshape(-1, 4)[worst]}"
-    )
 
 
 def assert_close(actual, expected, atol: float = 1e-12, what: str = "values"):

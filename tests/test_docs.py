@@ -1,7 +1,8 @@
 """Every example in the conventions page and in the package docstrings runs.
 
-Every public function has an Examples section: the names in ``artanim_ref.__all__``
-and the public functions of the ``artanim_ref.viz`` modules.
+Every public function has an Examples section: the names in ``artanim_ref.__all__``,
+the assertion helpers of ``artanim_ref.testing`` and the public functions of the
+``artanim_ref.viz`` modules.
 """
 
 import doctest
@@ -13,6 +14,7 @@ from pathlib import Path
 import pytest
 
 import artanim_ref
+import artanim_ref.testing
 
 ROOT = Path(__file__).resolve().parents[1]
 MODULES = sorted(m.name for m in pkgutil.walk_packages(artanim_ref.__path__, "artanim_ref."))
@@ -27,6 +29,8 @@ def public_functions() -> dict[str, object]:
         obj = getattr(artanim_ref, name)
         if inspect.isfunction(obj):
             found[f"artanim_ref.{name}"] = obj
+    for name in artanim_ref.testing.__all__:
+        found[f"artanim_ref.testing.{name}"] = getattr(artanim_ref.testing, name)
     for module_name in VIZ_MODULES:
         module = importlib.import_module(module_name)
         for name, obj in vars(module).items():

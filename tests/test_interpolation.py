@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 from rotation_helpers import (
     assert_close,
-    assert_same_quat_up_to_sign,
     hamilton,
     random_axes,
     random_unit_quats,
@@ -14,6 +13,7 @@ from rotation_helpers import (
 from scipy.spatial.transform import Rotation, Slerp
 
 import artanim_ref as ref
+from artanim_ref.testing import assert_same_rotation
 
 T = np.linspace(0.0, 1.0, 11)
 
@@ -26,7 +26,7 @@ def test_slerp_agrees_with_scipy(rng):
     q0, q1 = _pairs(rng, 30)
     for a, b in zip(q0, q1, strict=True):
         expected = scipy_quat(Slerp([0.0, 1.0], scipy_rot(np.stack([a, b])))(T))
-        assert_same_quat_up_to_sign(ref.slerp(a, b, T), expected, atol=1e-14 * 10)
+        assert_same_rotation(ref.slerp(a, b, T), expected, atol=1e-14 * 10)
 
 
 def test_slerp_agrees_with_the_exp_log_formula(rng):
@@ -35,7 +35,7 @@ def test_slerp_agrees_with_the_exp_log_formula(rng):
     t = rng.uniform(0, 1, 100)
     rel = scipy_rot(q0).inv() * scipy_rot(q1)
     expected = scipy_quat(scipy_rot(q0) * Rotation.from_rotvec(rel.as_rotvec() * t[:, None]))
-    assert_same_quat_up_to_sign(ref.slerp(q0, q1, t), expected, atol=1e-14 * 10)
+    assert_same_rotation(ref.slerp(q0, q1, t), expected, atol=1e-14 * 10)
 
 
 def test_slerp_is_exact_at_the_ends(rng):
@@ -143,7 +143,7 @@ def test_slerp_output_is_unit(rng):
 def test_nlerp_ends_short_way_and_same_path(rng):
     q0, q1 = _pairs(rng, 50)
     assert_close(ref.nlerp(q0, q1, 0.0), q0, atol=1e-15)
-    assert_same_quat_up_to_sign(ref.nlerp(q0, q1, 1.0), q1, atol=1e-15)
+    assert_same_rotation(ref.nlerp(q0, q1, 1.0), q1, atol=1e-15)
     mid_n = ref.nlerp(q0, q1, 0.5)
     assert_close(mid_n, ref.slerp(q0, q1, 0.5), atol=1e-14)  # the midpoint of both is the arc's midpoint
     assert_close(np.linalg.norm(ref.nlerp(q0, q1, 0.3), axis=-1), 1.0, atol=1e-15)

@@ -6,7 +6,6 @@ from hypothesis import strategies as st
 from rotation_helpers import (
     angles,
     assert_close,
-    assert_same_quat_up_to_sign,
     axes,
     hamilton,
     quaternions,
@@ -15,6 +14,7 @@ from rotation_helpers import (
 )
 
 import artanim_ref as ref
+from artanim_ref.testing import assert_same_rotation
 
 ONE = np.array([1.0, 0.0, 0.0, 0.0])
 EPS = np.finfo(float).eps
@@ -97,7 +97,7 @@ def test_slerp_stays_in_q0s_hemisphere_and_is_unit(q0, q1, t):
 def test_swing_twist_recomposes_with_twist_about_the_axis(q, axis):
     swing, twist = ref.swing_twist(q, axis)
     a = axis / np.linalg.norm(axis)
-    assert_same_quat_up_to_sign(ref.quat_mul(swing, twist), q / np.linalg.norm(q), atol=16 * EPS)
+    assert_same_rotation(ref.quat_mul(swing, twist), q / np.linalg.norm(q), atol=16 * EPS)
     assert_close(np.cross(twist[1:], a), 0.0, atol=16 * EPS, what="twist axis x axis")
     # Where the twist is undefined (|(w, v.a)| < 1e-12) the identity is used, which leaves up to 1e-12 here.
     assert_close(np.dot(swing[1:], a), 0.0, atol=1e-12, what="swing axis . axis")
@@ -114,7 +114,7 @@ def test_quat_rotate_is_matrix_times_vector_and_keeps_length(q, v):
 def test_matrix_roundtrip_recovers_q_up_to_sign(q):
     out = ref.matrix_to_quat(ref.quat_to_matrix(q))
     assert out[0] >= 0
-    assert_same_quat_up_to_sign(out, q / np.linalg.norm(q), atol=16 * EPS)
+    assert_same_rotation(out, q / np.linalg.norm(q), atol=16 * EPS)
 
 
 @given(axes(), angles())
@@ -122,7 +122,7 @@ def test_axis_angle_roundtrip(axis, angle):
     out_axis, out_angle = ref.quat_to_axis_angle(ref.axis_angle_to_quat(axis, angle))
     assert 0 <= out_angle <= np.pi
     expected = ref.axis_angle_to_quat(axis, angle)
-    assert_same_quat_up_to_sign(ref.axis_angle_to_quat(out_axis, out_angle), expected, atol=16 * EPS)
+    assert_same_rotation(ref.axis_angle_to_quat(out_axis, out_angle), expected, atol=16 * EPS)
 
 
 @given(quaternions(), quaternions())

@@ -5,7 +5,6 @@ import pytest
 from rotation_helpers import (
     COORDINATE_AXES,
     assert_close,
-    assert_same_quat_up_to_sign,
     hamilton,
     random_axes,
     random_quats,
@@ -16,6 +15,7 @@ from rotation_helpers import (
 from scipy.spatial.transform import Rotation
 
 import artanim_ref as ref
+from artanim_ref.testing import assert_same_rotation
 
 ONE, I, J, K = np.eye(4)
 
@@ -59,7 +59,7 @@ def test_quat_mul_matches_hand_expanded_hamilton_for_non_unit_input(rng):
 def test_quat_mul_is_scipy_composition_q_first(rng):
     p, q = random_unit_quats(rng, 200), random_unit_quats(rng, 200)
     expected = scipy_quat(scipy_rot(p) * scipy_rot(q))  # scipy: r1 * r2 applies r2 first
-    assert_same_quat_up_to_sign(ref.quat_mul(p, q), expected, atol=1e-14 * 10)
+    assert_same_rotation(ref.quat_mul(p, q), expected, atol=1e-14 * 10)
 
 
 def test_quat_mul_does_not_renormalize(rng):
@@ -151,7 +151,7 @@ def test_quat_canonical_w_zero_is_sign_invariant(q):
     q = np.array(q)
     a, b = ref.quat_canonical(q), ref.quat_canonical(-q)
     np.testing.assert_array_equal(a, b)
-    assert_same_quat_up_to_sign(a, q, atol=0)
+    assert_same_rotation(a, q, atol=0)
     first = a[np.flatnonzero(a)[0]]
     assert first > 0
 
@@ -161,7 +161,7 @@ def test_quat_canonical_is_sign_invariant_and_has_positive_w(rng):
     a, b = ref.quat_canonical(q), ref.quat_canonical(-q)
     np.testing.assert_array_equal(a, b)
     assert np.all(a[:, 0] > 0)
-    assert_same_quat_up_to_sign(a, q, atol=0)
+    assert_same_rotation(a, q, atol=0)
 
 
 def test_quat_canonical_does_not_normalize():
@@ -207,7 +207,7 @@ def test_matrix_to_quat_matches_scipy_and_has_w_nonnegative(rng):
     R = scipy_rot(q).as_matrix()
     out = ref.matrix_to_quat(R)
     assert np.all(out[:, 0] >= 0)
-    assert_same_quat_up_to_sign(out, q, atol=1e-14 * 10)
+    assert_same_rotation(out, q, atol=1e-14 * 10)
     assert_close(np.linalg.norm(out, axis=-1), 1.0, atol=1e-15)
 
 
@@ -223,7 +223,7 @@ def test_matrix_to_quat_accurate_at_and_near_180_degrees(gap):
     r = Rotation.from_rotvec(axes * (np.pi - gap))
     out = ref.matrix_to_quat(r.as_matrix())
     assert np.all(out[:, 0] >= 0)
-    assert_same_quat_up_to_sign(out, scipy_quat(r), atol=1e-12)
+    assert_same_rotation(out, scipy_quat(r), atol=1e-12)
     # The rotation's axis (not only the quaternion up to sign) is recovered.
     angle = 2 * np.arctan2(np.linalg.norm(out[:, 1:], axis=-1), out[:, 0])
     assert_close(angle, np.pi - gap, atol=1e-12, what="angles")
@@ -233,14 +233,14 @@ def test_matrix_to_quat_exact_half_turns_about_coordinate_axes():
     for axis, expected in zip(range(3), (I, J, K), strict=True):
         R = -np.eye(3)
         R[axis, axis] = 1.0
-        assert_same_quat_up_to_sign(ref.matrix_to_quat(R), expected, atol=0)
+        assert_same_rotation(ref.matrix_to_quat(R), expected, atol=0)
 
 
 def test_matrix_to_quat_near_identity_and_tiny_angles(rng):
     axes = random_axes(rng, 20)
     for angle in (0.0, 1e-12, 1e-8, 1e-4):
         r = Rotation.from_rotvec(axes * angle)
-        assert_same_quat_up_to_sign(ref.matrix_to_quat(r.as_matrix()), scipy_quat(r), atol=1e-15 * 4)
+        assert_same_rotation(ref.matrix_to_quat(r.as_matrix()), scipy_quat(r), atol=1e-15 * 4)
 
 
 def test_matrix_roundtrip(rng):
@@ -294,7 +294,7 @@ def test_quat_rotate_broadcasts(rng):
 def test_axis_angle_to_quat_matches_scipy_rotvec(rng):
     axes, angles = random_axes(rng, 200), rng.uniform(-2 * np.pi, 2 * np.pi, 200)
     expected = scipy_quat(Rotation.from_rotvec(axes * angles[:, None]))
-    assert_same_quat_up_to_sign(ref.axis_angle_to_quat(axes, angles), expected, atol=1e-15 * 4)
+    assert_same_rotation(ref.axis_angle_to_quat(axes, angles), expected, atol=1e-15 * 4)
 
 
 def test_axis_angle_to_quat_normalizes_axis_and_is_half_angle_form():
@@ -308,7 +308,7 @@ def test_axis_angle_to_quat_broadcasts(rng):
     out = ref.axis_angle_to_quat(axis, angle)
     assert out.shape == (5, 6, 4)
     expected = scipy_quat(Rotation.from_rotvec((axis * angle[..., None]).reshape(-1, 3))).reshape(5, 6, 4)
-    assert_same_quat_up_to_sign(out, expected, atol=1e-15 * 4)
+    assert_same_rotation(out, expected, atol=1e-15 * 4)
     assert ref.axis_angle_to_quat([1.0, 0, 0], np.zeros(7)).shape == (7, 4)
 
 
@@ -371,7 +371,7 @@ def test_axis_angle_roundtrip_for_angles_in_0_pi(rng):
 def test_quat_exp_of_half_rotvec_matches_scipy(rng):
     rotvec = random_axes(rng, 200) * rng.uniform(0, 2 * np.pi, (200, 1))
     expected = scipy_quat(Rotation.from_rotvec(rotvec))
-    assert_same_quat_up_to_sign(ref.quat_exp(rotvec / 2), expected, atol=1e-15 * 4)
+    assert_same_rotation(ref.quat_exp(rotvec / 2), expected, atol=1e-15 * 4)
 
 
 def test_quat_exp_hand_cases():
@@ -529,4 +529,4 @@ def test_large_batch_matrices_match_scipy(rng):
     R = ref.quat_to_matrix(q)
     assert R.shape == (8, LARGE // 8, 3, 3)
     assert_close(R.reshape(-1, 3, 3), scipy_rot(q.reshape(-1, 4)).as_matrix(), atol=1e-14 * 10)
-    assert_same_quat_up_to_sign(ref.matrix_to_quat(R).reshape(-1, 4), ref.quat_normalize(q).reshape(-1, 4), 1e-14 * 10)
+    assert_same_rotation(ref.matrix_to_quat(R).reshape(-1, 4), ref.quat_normalize(q).reshape(-1, 4), 1e-14 * 10)

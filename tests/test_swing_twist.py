@@ -5,7 +5,6 @@ import pytest
 from rotation_helpers import (
     COORDINATE_AXES,
     assert_close,
-    assert_same_quat_up_to_sign,
     hamilton,
     random_axes,
     random_quats,
@@ -13,6 +12,7 @@ from rotation_helpers import (
 )
 
 import artanim_ref as ref
+from artanim_ref.testing import assert_same_rotation
 
 
 def _perpendicular(axis, rng):
@@ -24,7 +24,7 @@ def _perpendicular(axis, rng):
 def _check_decomposition(q, axis, swing, twist, atol=1e-13):
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     axis = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
-    assert_same_quat_up_to_sign(hamilton(swing, twist), q, atol=atol)
+    assert_same_rotation(hamilton(swing, twist), q, atol=atol)
     assert_close(np.linalg.norm(swing, axis=-1), 1.0, atol=1e-14, what="|swing|")
     assert_close(np.linalg.norm(twist, axis=-1), 1.0, atol=1e-14, what="|twist|")
     # twist's vector part is parallel to the axis; swing's is perpendicular to it.
@@ -43,8 +43,8 @@ def test_swing_twist_recovers_its_factors(rng):
     twist = ref.axis_angle_to_quat(axis, rng.uniform(-np.pi, np.pi, 100))
     swing = ref.axis_angle_to_quat(_perpendicular(axis, rng), rng.uniform(-np.pi * 0.99, np.pi * 0.99, 100))
     s, t = ref.swing_twist(hamilton(swing, twist), axis)
-    assert_same_quat_up_to_sign(t, twist, atol=1e-12)
-    assert_same_quat_up_to_sign(s, swing, atol=1e-12)
+    assert_same_rotation(t, twist, atol=1e-12)
+    assert_same_rotation(s, swing, atol=1e-12)
 
 
 def test_swing_twist_hand_case_about_z():
@@ -52,24 +52,24 @@ def test_swing_twist_hand_case_about_z():
     sx = np.array([np.cos(0.2), np.sin(0.2), 0, 0])
     tz = np.array([np.cos(0.55), 0, 0, np.sin(0.55)])
     s, t = ref.swing_twist(hamilton(sx, tz), [0.0, 0.0, 1.0])
-    assert_same_quat_up_to_sign(t, tz, atol=1e-15 * 4)
-    assert_same_quat_up_to_sign(s, sx, atol=1e-15 * 4)
+    assert_same_rotation(t, tz, atol=1e-15 * 4)
+    assert_same_rotation(s, sx, atol=1e-15 * 4)
 
 
 def test_pure_twist_has_identity_swing(rng):
     axis = random_axes(rng, 20)
     q = ref.axis_angle_to_quat(axis, rng.uniform(-3, 3, 20))
     s, t = ref.swing_twist(q, axis)
-    assert_same_quat_up_to_sign(s, np.broadcast_to([1.0, 0, 0, 0], s.shape), atol=1e-15 * 4)
-    assert_same_quat_up_to_sign(t, q, atol=1e-15 * 4)
+    assert_same_rotation(s, np.broadcast_to([1.0, 0, 0, 0], s.shape), atol=1e-15 * 4)
+    assert_same_rotation(t, q, atol=1e-15 * 4)
 
 
 def test_pure_swing_has_identity_twist(rng):
     axis = random_axes(rng, 20)
     q = ref.axis_angle_to_quat(_perpendicular(axis, rng), rng.uniform(-3, 3, 20))
     s, t = ref.swing_twist(q, axis)
-    assert_same_quat_up_to_sign(t, np.broadcast_to([1.0, 0, 0, 0], t.shape), atol=1e-14)
-    assert_same_quat_up_to_sign(s, q, atol=1e-14)
+    assert_same_rotation(t, np.broadcast_to([1.0, 0, 0, 0], t.shape), atol=1e-14)
+    assert_same_rotation(s, q, atol=1e-14)
 
 
 @pytest.mark.parametrize("axis", COORDINATE_AXES, ids="xyz")
@@ -80,14 +80,14 @@ def test_half_turn_perpendicular_to_axis_is_all_swing(axis):
     s, t = ref.swing_twist(q, axis)
     assert np.all(np.isfinite(s)) and np.all(np.isfinite(t))
     np.testing.assert_array_equal(t, [1.0, 0, 0, 0])
-    assert_same_quat_up_to_sign(s, q, atol=0)
+    assert_same_rotation(s, q, atol=0)
 
 
 def test_half_turn_about_the_axis_is_all_twist():
     q = np.array([0.0, 0.0, 0.0, 1.0])
     s, t = ref.swing_twist(q, [0.0, 0.0, 2.0])
-    assert_same_quat_up_to_sign(t, q, atol=0)
-    assert_same_quat_up_to_sign(s, [1.0, 0, 0, 0], atol=0)
+    assert_same_rotation(t, q, atol=0)
+    assert_same_rotation(s, [1.0, 0, 0, 0], atol=0)
 
 
 def test_swing_twist_broadcasts(rng):
