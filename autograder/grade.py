@@ -1,7 +1,8 @@
 """Grading one submission: load, read, run in a sandbox, call, judge, score.
 
-:func:`grade_submission` returns the ``result.json`` dictionary (schema in
-DESIGN.md, plus ``isolation``, ``cells`` and per-exercise ``cases``). It
+:func:`grade_submission` returns the ``result.json`` dictionary; every field,
+status and flag is described in ``docs/grading.md`` (kept in step with this
+output by ``tests/autograder/test_grading_doc.py``). It
 never raises because of the submission: a notebook that cannot be read, a
 notebook of another assignment, syntax errors, crashing or hanging cells
 and functions all end up as statuses and messages in the result.
