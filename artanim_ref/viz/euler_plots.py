@@ -128,6 +128,11 @@ def plot_euler_vs_slerp(q0, q1, seq="xyz", n_ghosts=3, n=201, figsize=(13.5, 4.6
     >>> fig = plot_euler_vs_slerp(axis_angle_to_quat([1, 0, 0], 0.0), axis_angle_to_quat([1, 1, 0], 2.0), n=41)
     >>> len(fig.axes)                                      # Euler path, slerp path, angular speed
     3
+    >>> euler, slerp = fig.axes[2].lines[:2]
+    >>> np.allclose(slerp.get_ydata(), np.degrees(2.0))    # slerp turns at the constant rate 2 rad per unit t
+    True
+    >>> bool(np.ptp(euler.get_ydata()) > 10)               # the Euler path speeds up and slows down
+    True
     >>> plt.close(fig)
     """
     t = np.linspace(0.0, 1.0, n)

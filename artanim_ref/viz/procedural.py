@@ -103,8 +103,11 @@ def plot_clocks(times, tips_fn: Callable | None = None, titles=None, figsize=Non
     --------
     >>> import matplotlib.pyplot as plt
     >>> fig = plot_clocks([0, 3 * 3600])
-    >>> len(fig.axes)
-    2
+    >>> [ax.get_title() for ax in fig.axes]
+    ['12:00:00', '3:00:00']
+    >>> second, minute, hour = (line.get_xydata()[-1] for line in fig.axes[1].lines[2:5])
+    >>> bool(hour[0] > 0 and abs(hour[1]) < 1e-12 and minute[1] > 0)   # 3:00: hour hand at 3, minute at 12
+    True
     >>> plt.close(fig)
     """
     times = np.atleast_1d(np.asarray(times, dtype=float))
@@ -128,8 +131,11 @@ def plot_slide_clock_check(seconds: float, figsize=(6.4, 3.2)):
     --------
     >>> import matplotlib.pyplot as plt
     >>> fig = plot_slide_clock_check(15.0)
-    >>> len(fig.axes)                                      # the slide's angles, the corrected ones
-    2
+    >>> literal, corrected = (ax.lines[2].get_xydata()[-1] for ax in fig.axes)   # the second hands at 15 s
+    >>> bool(literal[1] > 0 and abs(literal[0]) < 1e-12)     # the slide's: a quarter turn counterclockwise from 3
+    True
+    >>> bool(corrected[0] > 0 and abs(corrected[1]) < 1e-12)  # a clock's: a quarter turn clockwise from 12
+    True
     >>> plt.close(fig)
     """
     lengths = ref.CLOCK_HAND_LENGTHS
