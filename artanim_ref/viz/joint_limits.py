@@ -114,9 +114,10 @@ def plot_swing_twist(q, axis=(1.0, 0.0, 0.0), figsize=(5.2, 4.6)):
     --------
     >>> import matplotlib.pyplot as plt
     >>> from artanim_ref import axis_angle_to_quat
-    >>> fig = plot_swing_twist(axis_angle_to_quat([0, 0, 1], 0.8))
-    >>> fig.axes[0].name
-    '3d'
+    >>> fig = plot_swing_twist(axis_angle_to_quat([0, 0, 1], 0.8))   # a pure swing of 0.8 rad = 46°
+    >>> labels = [line.get_label() for line in fig.axes[0].lines]
+    >>> "swing 46° (bone tip path)" in labels, "fin after q: twist +0°" in labels
+    (True, True)
     >>> plt.close(fig)
     """
     import matplotlib.pyplot as plt

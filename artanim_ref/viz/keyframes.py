@@ -301,6 +301,7 @@ def plot_tumble(times, quats, tracks: dict[str, np.ndarray] | None = None, body_
 
     Examples
     --------
+    >>> import numpy as np
     >>> import matplotlib.pyplot as plt
     >>> from artanim_ref import axis_angle_to_quat, quat_mul
     >>> keys = [axis_angle_to_quat([1, 0, 0], 0.0), axis_angle_to_quat([0, 1, 0], 2.0),
@@ -308,6 +309,9 @@ def plot_tumble(times, quats, tracks: dict[str, np.ndarray] | None = None, body_
     >>> fig = plot_tumble([0.0, 1.0, 2.0], keys, n=61)
     >>> len(fig.axes)                                      # axis path, angular speed, spin direction
     3
+    >>> slerp_speed = fig.axes[1].lines[1]                 # each segment turns 2 rad in one unit of time
+    >>> slerp_speed.get_label(), bool(np.allclose(slerp_speed.get_ydata(), np.degrees(2.0)))
+    ('slerp', True)
     >>> plt.close(fig)
     """
     times, quats = np.asarray(times, dtype=float), np.asarray(quats, dtype=float)
