@@ -113,7 +113,8 @@ def _write(path, *markdown):
 def test_a_converted_table_passes_and_each_kind_of_break_is_reported(tmp_path):
     table = ("## Common mistakes\n\n| mistake | symptom |\n| --- | --- |\n"
              "| reversed product order | right pieces, wrong orientation |\n| {} | identity reads as 180° |\n")
-    good = _write(tmp_path / "good.ipynb", "# Quaternions", table.format("transposed matrix (the slide's row-vector form)"))
+    good = _write(tmp_path / "good.ipynb", "# Quaternions",
+                  table.format("transposed matrix (the slide's row-vector form)"))
     assert problems(good, "03_quaternions") == []
     wrong = _write(tmp_path / "wrong.ipynb", table.format("`xyzw` order"))
     assert "['`xyzw` order']" in problems(wrong, "03_quaternions")[0]
