@@ -285,7 +285,7 @@ MAX_STEP = 0.2
 
 
 def dls_ik(lengths, angles, target, damping: float = 0.05, iterations: int = 100,
-           tol: float = 1e-6) -> np.ndarray:
+           tol: float = 1e-6, *, settle: bool = True) -> np.ndarray:
     """Damped least squares (Levenberg–Marquardt) steps towards the target.
 
     With the tip error :math:`\\mathbf{e} = \\mathbf{t} - \\mathbf{p}_{\\mathrm{tip}}(\\boldsymbol\\theta)`
@@ -293,16 +293,29 @@ def dls_ik(lengths, angles, target, damping: float = 0.05, iterations: int = 100
 
     .. math::
 
-        \\Delta\\boldsymbol\\theta = J^\\top \\left(J J^\\top + \\lambda^2 I\\right)^{-1} \\mathbf{e},
+        \\Delta\\boldsymbol\\theta = J^\\top \\left(J J^\\top + \\mu I\\right)^{-1} \\mathbf{e},
+        \\qquad \\mu = \\lambda^2 + \\tfrac12 |\\mathbf{e}| \\textstyle\\sum_i l_i ,
 
     the step minimising
-    :math:`|J \\Delta\\boldsymbol\\theta - \\mathbf{e}|^2 + \\lambda^2 |\\Delta\\boldsymbol\\theta|^2`.
-    With :math:`\\lambda = 0` this is the pseudo-inverse step, which blows up
+    :math:`|J \\Delta\\boldsymbol\\theta - \\mathbf{e}|^2 + \\mu |\\Delta\\boldsymbol\\theta|^2`.
+    With :math:`\\mu = 0` this is the pseudo-inverse step, which blows up
     near a singular pose (a straight or folded arm, where :math:`J J^\\top`
     has rank 1); the damping keeps steps bounded there, at the cost of
     slower convergence. Far from the target the linearisation is poor, so
     :math:`\\mathbf{e}` is first shortened to at most :data:`MAX_STEP` times
     the chain's length.
+
+    The term :math:`\\tfrac12|\\mathbf{e}|\\sum_i l_i` (damping that grows with
+    the error, as in Levenberg–Marquardt with :math:`\\mu_k \\propto |F(x_k)|`,
+    Fan & Yuan 2005) matters where the error cannot vanish. Near a straight
+    arm a bend :math:`\\delta` pulls the tip in by at most
+    :math:`\\tfrac12 \\delta^2 \\sum_i l_i`, a curvature the linearisation
+    leaves out; with the textbook step (``settle=False``, :math:`\\mu = \\lambda^2`)
+    an unreachable target then makes the arm bend and unbend by up to
+    :math:`|\\mathbf{e}|/(2\\lambda)` radians per iteration for ever. With the
+    term no bend overshoots, and the arm settles stretched towards the
+    target. Near a reachable target :math:`|\\mathbf{e}| \\to 0` and the step
+    becomes the textbook one.
 
     Parameters
     ----------
@@ -315,25 +328,48 @@ def dls_ik(lengths, angles, target, damping: float = 0.05, iterations: int = 100
     iterations : int
     tol : float
         Stop once every tip is within ``tol`` of its target.
+    settle : bool
+        Add :math:`\\tfrac12|\\mathbf{e}|\\sum_i l_i` to :math:`\\lambda^2` (default);
+        ``False`` takes the textbook step, :math:`\\mu = \\lambda^2`.
 
     Returns
     -------
     ndarray, shape (..., n)
         Final angles, each wrapped to :math:`(-\\pi, \\pi]`.
+
+    Raises
+    ------
+    ValueError
+        With ``damping=0`` and ``settle=False`` at a pose where :math:`J J^\\top`
+        is singular.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> L = [0.5, 0.4, 0.3]
+    >>> a = dls_ik(L, [0.1, 0.2, 0.3], [0.6, 0.5], tol=1e-9)
+    >>> bool(np.linalg.norm(planar_fk(L, a)[-1] - [0.6, 0.5]) < 1e-9)
+    True
+    >>> far = dls_ik(L, [0.1, 0.2, 0.3], [3.0, 4.0], iterations=300)   # out of reach: stretched towards it
+    >>> np.round(np.degrees(np.cumsum(far)), 6)
+    array([53.130102, 53.130102, 53.130102])
     """
     lengths, angles, target, iterations, tol = _iterative_inputs(lengths, angles, target, iterations, tol)
     lam = float(as_float_array(damping, "damping", ()))
     if lam < 0:
         raise ValueError(f"damping must be >= 0, got {lam}")
-    max_step = MAX_STEP * float(lengths.sum())
+    reach = float(lengths.sum())
+    max_step = MAX_STEP * reach
     for _ in range(iterations):
         e = _tip_error(lengths, angles, target)
-        if np.all(np.linalg.norm(e, axis=-1) <= tol):
-            break
         norm = np.linalg.norm(e, axis=-1, keepdims=True)
-        e = e * np.minimum(1.0, max_step / np.maximum(norm, 1e-300))
+        if np.all(norm <= tol):
+            break
+        scale = np.minimum(1.0, max_step / np.maximum(norm, 1e-300))
+        e, norm = e * scale, norm * scale
+        mu = lam * lam + (0.5 * reach * norm[..., None] if settle else 0.0)          # (..., 1, 1)
         J = planar_jacobian(lengths, angles)
-        A = J @ np.swapaxes(J, -1, -2) + lam * lam * np.eye(2)
+        A = J @ np.swapaxes(J, -1, -2) + mu * np.eye(2)
         try:
             y = np.linalg.solve(A, e[..., None])
         except np.linalg.LinAlgError:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import artanim_ref as ref
 from artanim_ref.skeleton import joint_positions, reroot
@@ -158,6 +160,48 @@ def test_iterative_solvers_broadcast_over_targets(solver):
     np.testing.assert_allclose(tip(L, a), t, atol=1e-7)
 
 
+def _random_chain_and_direction(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 6))
+    lengths = rng.uniform(0.2, 0.6, size=n)
+    phi = rng.uniform(-np.pi, np.pi)
+    return rng, lengths, phi, np.array([np.cos(phi), np.sin(phi)])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_dls_unreachable_targets_end_stretched_towards_the_target(seed):
+    # the best reachable point of a target beyond the reach is the arm stretched along the base-target line:
+    # every link's direction Θ_k must be the target's direction
+    rng, lengths, phi, direction = _random_chain_and_direction(seed)
+    target = rng.uniform(1.02, 3.0) * lengths.sum() * direction
+    a = ref.dls_ik(lengths, rng.uniform(-1, 1, size=lengths.size), target, iterations=300)
+    off = np.abs(np.angle(np.exp(1j * (np.cumsum(a) - phi))))
+    assert off.max() <= 1e-6, f"links off the target's direction by up to {off.max():.3g} rad"
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_dls_reachable_targets_end_within_the_tolerance(seed):
+    rng, lengths, _, direction = _random_chain_and_direction(seed)
+    r_min, r_max = ref.reach_annulus(lengths)
+    target = rng.uniform(r_min + 0.05 * r_max, 0.95 * r_max) * direction
+    a = ref.dls_ik(lengths, rng.uniform(-1, 1, size=lengths.size), target, iterations=300, tol=1e-8)
+    assert np.linalg.norm(tip(lengths, a) - target) <= 1e-8
+
+
+def test_dls_settles_on_the_issue_example():
+    # lengths (0.5, 0.4, 0.3), target (1.5, 1.0): the textbook step still jumps after 1000 iterations
+    L, t = [0.5, 0.4, 0.3], np.array([1.5, 1.0])
+    a = ref.dls_ik(L, [0.1, 0.1, 0.1], t, iterations=1000)
+    b = ref.dls_ik(L, a, t, iterations=1)
+    assert np.abs(np.angle(np.exp(1j * (b - a)))).max() < 1e-12
+    np.testing.assert_allclose(tip(L, a), 1.2 * t / np.linalg.norm(t), atol=1e-12)
+    textbook = ref.dls_ik(L, [0.1, 0.1, 0.1], t, iterations=1000, settle=False)
+    jump = ref.dls_ik(L, textbook, t, iterations=1, settle=False) - textbook
+    assert np.abs(np.angle(np.exp(1j * jump))).max() > 0.1
+
+
 def test_ccd_unreachable_target_stretches_towards_it():
     L = [0.5, 0.4, 0.3]
     t = np.array([3.0, 4.0])
@@ -182,7 +226,12 @@ def test_straight_arm_towards_target_on_its_line_stalls_the_jacobian_but_not_ccd
 
 def test_undamped_step_at_straight_arm_is_reported():
     with pytest.raises(ValueError, match="singular"):
-        ref.dls_ik([0.5, 0.4, 0.3], np.zeros(3), [1.0, 0.3], damping=0.0)
+        ref.dls_ik([0.5, 0.4, 0.3], np.zeros(3), [1.0, 0.3], damping=0.0, settle=False)
+
+
+def test_error_damping_keeps_the_undamped_step_finite_at_a_straight_arm():
+    a = ref.dls_ik([0.5, 0.4, 0.3], np.zeros(3), [1.0, 0.3], damping=0.0, iterations=200, tol=1e-9)
+    assert np.linalg.norm(tip([0.5, 0.4, 0.3], a) - [1.0, 0.3]) <= 1e-9
 
 
 def test_zero_iterations_returns_the_start_and_tol_stops_early():
