@@ -18,7 +18,8 @@ the slide's twist formula, with :math:`\\theta_t` taken in :math:`(-\\pi, \\pi]`
 for the full ``q``, not only for its swing or twist part.
 
 A cone limit keeps :math:`\\theta_s \\le` ``max_swing`` by shortening the swing
-about its own axis; a twist limit clamps :math:`\\theta_t` to ``[lo, hi]``. Both
+about its own axis; a twist limit takes :math:`\\theta_t` to ``[lo, hi]`` (to the
+limit nearer on the circle). Both
 act on angles, never on the quaternion's components.
 """
 
@@ -180,12 +181,26 @@ def clamp_cone(q, axis, max_swing) -> np.ndarray:
     return np.where(inside[..., None], q, limited)
 
 
+def _nearer_limit(theta, lo, hi):
+    """``theta`` inside ``[lo, hi]``, else whichever limit is nearer on the circle (ties: ``np.clip``'s)."""
+    d_lo = np.abs(_wrap_pi(theta - lo))
+    d_hi = np.abs(_wrap_pi(theta - hi))
+    outside = np.where(d_hi < d_lo, hi, np.where(d_lo < d_hi, lo, np.clip(theta, lo, hi)))
+    return np.where((theta >= lo) & (theta <= hi), theta, outside)
+
+
 def clamp_twist(q, axis, lo, hi) -> np.ndarray:
     """Limit the twist about ``axis`` to ``[lo, hi]``, keeping the swing.
 
     With ``q = s ⊗ t``, returns :math:`s \\otimes t'` where :math:`t'` turns about
-    ``axis`` by :math:`\\mathrm{clip}(\\theta_t, lo, hi)` (``θ_t`` from :func:`twist_angle`,
-    in :math:`(-\\pi, \\pi]`). Rotations within the range come back unchanged (normalized).
+    ``axis`` by :math:`\\theta'`: the twist :math:`\\theta_t` itself (from
+    :func:`twist_angle`) when it lies in ``[lo, hi]``, else the limit **nearer on
+    the circle**, the one reached by the smaller turn. A twist is an angle
+    on a circle: with the range :math:`[-30°, 90°]`, a twist of :math:`-170°` is
+    :math:`100°` past :math:`90°` (through :math:`\\pm 180°`) but :math:`140°` short of
+    :math:`-30°`, so it goes to :math:`90°`; clipping the number in
+    :math:`(-\\pi, \\pi]` would pick :math:`-30°`. Rotations within the range come
+    back unchanged (normalized).
 
     Parameters
     ----------
@@ -200,14 +215,23 @@ def clamp_twist(q, axis, lo, hi) -> np.ndarray:
     -------
     ndarray, shape (..., 4)
         Unit quaternions with ``lo <= twist_angle <= hi`` and the same swing.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import axis_angle_to_quat, twist_angle
+    >>> q = axis_angle_to_quat([1.0, 0.0, 0.0], np.radians(-170))
+    >>> c = clamp_twist(q, [1.0, 0.0, 0.0], np.radians(-30), np.radians(90))
+    >>> round(float(np.degrees(twist_angle(c, [1.0, 0.0, 0.0]))), 6)
+    90.0
     """
     q, axis = _inputs(q, axis)
     lo, hi = _twist_bounds(lo, hi)
     swing, _ = swing_twist(q, axis)
     theta = twist_angle(q, axis)
-    clipped = np.clip(theta, lo, hi)
-    limited = quat_mul(swing, axis_angle_to_quat(axis, clipped))
-    return np.where((clipped == theta)[..., None], q, limited)
+    limited_angle = _nearer_limit(theta, lo, hi)
+    limited = quat_mul(swing, axis_angle_to_quat(axis, limited_angle))
+    return np.where((limited_angle == theta)[..., None], q, limited)
 
 
 def clamp_joint(q, axis, max_swing, twist_range) -> np.ndarray:

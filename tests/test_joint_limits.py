@@ -149,11 +149,30 @@ def test_clamp_twist_limits_twist_and_keeps_swing():
     q, axes, s_angle, t_angle = built(rng, 200, swing_max=3.0, twist_max=3.1)
     lo, hi = -0.4, 1.1
     c = ref.clamp_twist(q, axes, lo, hi)
-    np.testing.assert_allclose(ref.twist_angle(c, axes), np.clip(t_angle, lo, hi), atol=1e-9)
+    np.testing.assert_allclose(ref.twist_angle(c, axes), nearer_limit_by_scipy(t_angle, axes, lo, hi), atol=1e-9)
     np.testing.assert_allclose(ref.swing_angle(c, axes), s_angle, atol=1e-9)
     # the swing quaternion itself is kept: the bone points the same way
     np.testing.assert_allclose(np.einsum("nij,nj->ni", scipy_matrix(c), axes),
                                np.einsum("nij,nj->ni", scipy_matrix(q), axes), atol=1e-9)
+
+
+def nearer_limit_by_scipy(t_angle, axes, lo, hi):
+    """Inside [lo, hi] the twist itself, else the limit whose twist rotation is the smaller turn away (scipy)."""
+    turn = [(Rotation.from_rotvec(axes * limit) * Rotation.from_rotvec(axes * t_angle[:, None]).inv()).magnitude()
+            for limit in (lo, hi)]
+    return np.where((t_angle >= lo) & (t_angle <= hi), t_angle, np.where(turn[0] < turn[1], lo, hi))
+
+
+def test_clamp_twist_goes_to_the_nearer_limit_on_the_circle():
+    # twist -170° with range [-30°, 90°]: 90° is 100° away (through ±180°), -30° is 140° away
+    deg = np.pi / 180
+    q = ref.quat_mul(scipy_quat(Z * 0.4), scipy_quat(X * (-170 * deg)))
+    c = ref.clamp_twist(q, X, -30 * deg, 90 * deg)
+    assert abs(ref.twist_angle(c, X) - 90 * deg) < 1e-12
+    assert same_rotation(c, ref.quat_mul(scipy_quat(Z * 0.4), scipy_quat(X * (90 * deg))))
+    # and -100° in the same range is nearer -30° (70°) than 90° (170°)
+    q = scipy_quat(X * (-100 * deg))
+    assert abs(ref.twist_angle(ref.clamp_twist(q, X, -30 * deg, 90 * deg), X) + 30 * deg) < 1e-12
 
 
 def test_clamp_twist_hand_case():

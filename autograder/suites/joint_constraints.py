@@ -14,6 +14,7 @@ import numpy as np
 import artanim_ref as ref
 from autograder.compare import same_quaternion_rotation
 from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.formatting import angle
 from autograder.hints import DEGREES_HINT
 
 ASSIGNMENT = "05_joint_constraints"
@@ -39,8 +40,13 @@ def _random_joint(rng, swing_max=np.pi - 0.1):
     return q * rng.choice([-1.0, 1.0]) * rng.uniform(0.5, 2.0), axis
 
 
-def same_angle(atol: float = 1e-9):
-    """Angles compared element-wise; +π and -π count as the same half turn."""
+def same_angle(atol: float = 1e-9, rtol_small: float | None = None):
+    """Angles compared element-wise; +π and -π count as the same half turn.
+
+    With ``rtol_small``, expected angles below ``atol / rtol_small`` must also
+    be right to that relative error (a formula that loses every digit of a
+    tiny angle fails, though its error is below ``atol``).
+    """
 
     def compare(expected, received, case: Case) -> Comparison:
         try:
@@ -55,7 +61,8 @@ def same_angle(atol: float = 1e-9):
         err = np.abs(r - e)
         half_turn = np.abs(np.abs(e) - np.pi) < 1e-9
         err = np.where(half_turn, np.minimum(err, np.abs(r + e)), err)
-        ok = bool(np.all(err <= atol))
+        allowed = atol if rtol_small is None else np.minimum(atol, 1e-15 + rtol_small * np.abs(e))
+        ok = bool(np.all(err <= allowed))
         return Comparison(ok, "" if ok else f"differs by {err.max():.3g} rad")
 
     return compare
@@ -76,6 +83,11 @@ def _twist_about_x(q, axis):
 
 
 AXIS_HINT = "Use the component of v along the given axis, v·a, not always q_x: the bone is not always along x."
+ORDER_HINT = ("The convention is q = swing ⊗ twist (the twist is applied first): the swing is q ⊗ twist*, "
+              "and the limited rotation is swing' ⊗ twist' in that order. twist ⊗ swing moves the bone "
+              "(the swing's axis is turned by the twist).")
+TWICE_HINT = ("The limits are already in radians: np.radians(limit) converts them again, and a limit "
+              f"of {angle(np.pi / 4)} becomes {angle(np.radians(np.pi / 4))}. Convert only values typed in degrees.")
 SIGN_HINT = ("q and -q are the same rotation: with w < 0, 2·atan2(v·a, w) lands outside (-π, π]; "
              "flip q to w >= 0 first (or wrap the angle).")
 
@@ -91,6 +103,7 @@ def _angle_cases(rng):
     yield Case("twist 180° about x (w = 0)", (np.array([0.0, 1.0, 0.0, 0.0]), X))
     yield Case("twist 179° about x", (_aa(X, np.radians(179)), X))
     yield Case("tiny twist 1e-7 with a swing", (_swing_twist_quat(Y, 0.5, X, 1e-7), X))
+    yield Case("tiny swing 1e-9 rad about z, twist 40°", (_swing_twist_quat(Z, 1e-9, X, np.radians(40)), X))
     yield Case("-q (w < 0): twist 50°, swing 30°", (-_swing_twist_quat(Z, np.pi / 6, X, np.radians(50)), X))
     yield Case("bone along y: swing 45° about x, twist -70° about y",
                (_swing_twist_quat(X, np.pi / 4, Y, np.radians(-70)), Y))
@@ -140,6 +153,14 @@ def _swing_fixed_x(q, axis):
     return np.arccos(np.clip(1.0 - 2.0 * (q[2] ** 2 + q[3] ** 2), -1.0, 1.0))
 
 
+def _swing_arccos(q, axis):
+    """arccos of the slide's formula, for the right axis: cos θs = 1 - 2|v⊥|² loses θs² in rounding."""
+    q = ref.quat_normalize(q)
+    a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    perp2 = q[1:] @ q[1:] - (q[1:] @ a) ** 2
+    return np.arccos(np.clip(1.0 - 2.0 * perp2, -1.0, 1.0))
+
+
 def _swing_degrees(q, axis):
     return np.degrees(ref.swing_angle(q, axis))
 
@@ -157,8 +178,15 @@ SWING_ANGLE = Exercise(
     points=2,
     oracle=ref.swing_angle,
     cases=_angle_cases,
-    compare=same_angle(atol=1e-8),
+    compare=same_angle(atol=1e-8, rtol_small=1e-6),
+    hint=("Split v into its parts along and across the bone: v·a and v⊥ = v - (v·a) a. With |q| = 1, "
+          "sin(θs/2) = |v⊥| and cos(θs/2) = sqrt(w² + (v·a)²), so θs = 2·atan2(|v⊥|, sqrt(w² + (v·a)²)). "
+          "np.arccos(1 - 2|v⊥|²) is the same angle on paper, but 1 - 2|v⊥|² rounds away a tiny swing."),
     misconceptions=(
+        Misconception("arccos of the slide's formula",
+                      "arccos(1 - 2|v⊥|²) loses the digits of a small swing: for a swing of 1e-9 rad, "
+                      "1 - 2|v⊥|² rounds to exactly 1 and arccos gives 0. Use 2·atan2(|v⊥|, sqrt(w² + (v·a)²)), "
+                      "which keeps both |v⊥| and the rest of q.", _swing_arccos),
         Misconception("q_y² + q_z² for every axis", "The slide's formula is for a bone along x; for the axis a "
                       "use |v|² - (v·a)², the part of v perpendicular to a.", _swing_fixed_x),
         Misconception("total rotation angle", "The swing angle leaves out the twist: it is the angle between "
@@ -205,6 +233,16 @@ def _cone_degrees(q, axis, max_swing):
     return ref.clamp_cone(q, axis, np.radians(max_swing))
 
 
+def _cone_twist_first(q, axis, max_swing):
+    """The limited swing put back on the wrong side: t ⊗ s' instead of s' ⊗ t."""
+    q = ref.quat_normalize(q)
+    swing, twist = ref.swing_twist(q, axis)
+    swing_axis, swing_angle = ref.quat_to_axis_angle(swing)
+    if swing_angle <= max_swing:
+        return q
+    return ref.quat_mul(twist, ref.axis_angle_to_quat(swing_axis, max_swing))
+
+
 def _cone_drops_twist(q, axis, max_swing):
     return ref.swing_twist(ref.clamp_cone(q, axis, max_swing), axis)[0]
 
@@ -220,9 +258,10 @@ CLAMP_CONE = Exercise(
     cases=_cone_cases,
     compare=same_quaternion_rotation(atol=1e-8),
     misconceptions=(
+        Misconception("swing and twist in the wrong order (t ⊗ s)", ORDER_HINT, _cone_twist_first),
         Misconception("scaled components", "Scaling the quaternion's components does not set its angle: "
                       "rebuild the swing from its axis and the limited angle.", _cone_scaled_components),
-        Misconception("degrees", "max_swing is in radians.", _cone_degrees),
+        Misconception("limit converted to radians twice", TWICE_HINT, _cone_degrees),
         Misconception("twist dropped", "Keep the twist: return swing' ⊗ twist, not the limited swing alone.",
                       _cone_drops_twist),
         Misconception("cone about x instead of the given axis", "Decompose about the given bone axis.",
@@ -245,6 +284,8 @@ def _twist_cases(rng):
                (-_swing_twist_quat(Z, 2.0, X, np.radians(50)), X, 0.0, np.pi / 3))
     yield Case("-q (w < 0): twist 170°, range ±90°",
                (-_swing_twist_quat(Y, 0.6, X, np.radians(170)), X, -np.pi / 2, np.pi / 2))
+    yield Case("twist -170°, range [-30°, 90°]: 90° is the nearer limit (100° away, -30° is 140°)",
+               (_swing_twist_quat(Z, 0.4, X, np.radians(-170)), X, np.radians(-30), np.radians(90)))
     yield Case("no twist allowed (range [0, 0])", (_swing_twist_quat([0, 1, 1], 1.1, X, 0.9), X, 0.0, 0.0))
     yield Case("bone along z, non-unit q", (2.0 * _swing_twist_quat([1, 1, 0], 1.0, Z, 2.0), Z, -1.0, 1.0))
     yield Case("oblique axis, not normalized",
@@ -255,19 +296,45 @@ def _twist_cases(rng):
         yield Case(f"random {k + 1}", (q, axis, lo, float(lo + rng.uniform(0.0, 2.5))))
 
 
+def _nearer_limit(theta, lo, hi):
+    """theta inside [lo, hi], else the limit reached by the smaller turn (the circle, not the number line)."""
+    if lo <= theta <= hi:
+        return theta
+    gap = lambda limit: abs(np.angle(np.exp(1j * (theta - limit))))   # noqa: E731
+    return hi if gap(hi) < gap(lo) else lo
+
+
+def _twist_clipped_on_the_line(q, axis, lo, hi):
+    """np.clip of the twist in (-π, π]: -170° in [-30°, 90°] goes to -30°, 140° away instead of 100°."""
+    q = ref.quat_normalize(q)
+    swing, _ = ref.swing_twist(q, axis)
+    return ref.quat_mul(swing, ref.axis_angle_to_quat(axis, np.clip(ref.twist_angle(q, axis), lo, hi)))
+
+
 def _twist_order_swapped(q, axis, lo, hi):
     """q read as twist ⊗ swing: the swing is taken as t* q and put back after the new twist."""
     q = ref.quat_normalize(q)
     _, twist = ref.swing_twist(q, axis)
     swing_right = ref.quat_mul(ref.quat_conj(twist), q)
-    limited = ref.axis_angle_to_quat(axis, np.clip(ref.twist_angle(q, axis), lo, hi))
+    limited = ref.axis_angle_to_quat(axis, _nearer_limit(ref.twist_angle(q, axis), lo, hi))
     return ref.quat_mul(limited, swing_right)
+
+
+def _twist_recombined_twist_first(q, axis, lo, hi):
+    """The right swing and limited twist, multiplied in the wrong order: t' ⊗ s."""
+    q = ref.quat_normalize(q)
+    theta = ref.twist_angle(q, axis)
+    limited = _nearer_limit(theta, lo, hi)
+    if limited == theta:
+        return q
+    swing, _ = ref.swing_twist(q, axis)
+    return ref.quat_mul(ref.axis_angle_to_quat(axis, limited), swing)
 
 
 def _twist_clip_unwrapped(q, axis, lo, hi):
     q = ref.quat_normalize(q)
     swing, _ = ref.swing_twist(q, axis)
-    return ref.quat_mul(swing, ref.axis_angle_to_quat(axis, np.clip(_twist_no_wrap(q, axis), lo, hi)))
+    return ref.quat_mul(swing, ref.axis_angle_to_quat(axis, _nearer_limit(_twist_no_wrap(q, axis), lo, hi)))
 
 
 def _twist_scaled_components(q, axis, lo, hi):
@@ -278,7 +345,7 @@ def _twist_scaled_components(q, axis, lo, hi):
         return q
     swing, twist = ref.swing_twist(q, axis)
     a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    limit = hi if theta > hi else lo
+    limit = _nearer_limit(theta, lo, hi)
     t = np.concatenate([[abs(twist[0])], np.sin(limit / 2) * a])
     return ref.quat_mul(swing, ref.quat_normalize(t))
 
@@ -298,12 +365,18 @@ CLAMP_TWIST = Exercise(
     cases=_twist_cases,
     compare=same_quaternion_rotation(atol=1e-8),
     misconceptions=(
-        Misconception("twist ⊗ swing order", "The convention is q = swing ⊗ twist: the swing is q ⊗ twist*, "
-                      "and the result is swing ⊗ twist'.", _twist_order_swapped),
+        Misconception("swing and twist in the wrong order (t ⊗ s)", ORDER_HINT, _twist_recombined_twist_first),
+        Misconception("q decomposed as twist ⊗ swing", "The convention is q = swing ⊗ twist: the swing is "
+                      "q ⊗ twist*, not twist* ⊗ q, and the result is swing ⊗ twist'.", _twist_order_swapped),
         Misconception("sign of q (no wrap for w < 0)", SIGN_HINT, _twist_clip_unwrapped),
         Misconception("scaled components", "Setting the twist's component to sin(limit/2) does not give the "
                       "limit angle: rebuild the twist from the clipped angle.", _twist_scaled_components),
-        Misconception("degrees", "lo and hi are in radians.", _twist_clamp_degrees),
+        Misconception("clipped on the number line, not to the nearer limit",
+                      "A twist outside the range goes to the limit it is nearer to on the circle: with the range "
+                      f"[{angle(np.radians(-30))}, {angle(np.radians(90))}], a twist of {angle(np.radians(-170))} "
+                      f"is {angle(np.radians(100))} from the upper limit (through ±180°) but {angle(np.radians(140))} "
+                      "from the lower one; np.clip picks the lower one.", _twist_clipped_on_the_line),
+        Misconception("limit converted to radians twice", TWICE_HINT, _twist_clamp_degrees),
         Misconception("twist about x instead of the given axis", AXIS_HINT, _twist_clamp_about_x),
     ),
 )
