@@ -60,3 +60,28 @@ def test_wheel_widget_uses_the_given_solver():
     w = vik.WheelArmWidget(0.6, 0.5, [0, 0], [0.8, 0.0], 0.4, elbow="down", solver=solver)
     w.slider.value = 90
     assert calls and set(calls) == {"down"}
+
+
+def test_boundary_phases_put_the_pin_on_the_rim():
+    # |c + r(cos φ, sin φ)|² = 0.8 + 0.64 cos φ = 1.21 -> cos φ = 0.640625
+    phases = vik.boundary_phases([0, 0], [0.8, 0.0], 0.4, 1.1)
+    np.testing.assert_allclose(np.cos(phases), 0.640625, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(ref.wheel_pin([0.8, 0.0], 0.4, phases), axis=-1), 1.1, atol=1e-12)
+    assert vik.boundary_phases([0, 0], [0.8, 0.0], 0.4, 2.0).size == 0
+
+
+def test_wheel_reach_figure_draws_both_elbows_up_to_the_boundary():
+    fig = vik.plot_wheel_reach(0.6, 0.5, [0.8, 0.0], 0.4)
+    up = next(ln for ln in fig.axes[1].lines if ln.get_label().endswith('"up"'))
+    x, y = up.get_data()
+    edge = np.degrees(np.arccos(0.640625))
+    assert np.nanmin(np.abs(np.abs(x[np.isfinite(y)]) - edge)) < 1e-9
+
+
+def test_joint_steps_of_the_textbook_step_do_not_settle_out_of_reach_but_the_reference_does():
+    L, start, target = [0.5, 0.4, 0.3], [0.3, 0.4, 0.3], [1.5, 1.0]
+    textbook = vik.joint_steps(L, start, target, 200, damping=0.01, settle=False)
+    settled = vik.joint_steps(L, start, target, 200, damping=0.01)
+    assert textbook[-20:].max() > 0.1 and settled[-20:].max() < 1e-12
+    fig = vik.plot_unreachable_dls(L, start, target, damping=0.01, iterations=50)
+    assert len(fig.axes[0].lines) == 2

@@ -16,7 +16,9 @@ from matplotlib.patches import Wedge
 
 from artanim_ref.inverse_kinematics import (
     arm_angle_on_wheel,
+    dls_ik,
     is_reachable,
+    planar_jacobian,
     reach_annulus,
     two_link_ik,
     wheel_pin,
@@ -83,6 +85,158 @@ def plot_two_link_solutions(l1, l2, target, ax=None, solver=two_link_ik, title=N
     ax.set_title(title or f"l1 = {l1:g}, l2 = {l2:g}, target {np.round(t, 2).tolist()}"
                  + ("" if reachable else " (out of reach)"), fontsize=10)
     return ax
+
+
+def boundary_phases(base, center, radius, r) -> np.ndarray:
+    """Wheel phases at which the pin is exactly ``r`` from ``base`` (0, 1 or 2 of them, radians).
+
+    :math:`|\\mathbf{c} - \\mathbf{b} + \\rho(\\cos\\varphi, \\sin\\varphi)|^2 = r^2` is
+    :math:`\\mathbf{d}\\cdot(\\cos\\varphi, \\sin\\varphi) = (r^2 - |\\mathbf{d}|^2 - \\rho^2)/(2\\rho)`
+    with :math:`\\mathbf{d} = \\mathbf{c} - \\mathbf{b}`.
+    """
+    d = np.asarray(center, dtype=float) - np.asarray(base, dtype=float)
+    c = (r * r - d @ d - radius * radius) / (2.0 * radius * np.linalg.norm(d))
+    if abs(c) > 1:
+        return np.array([])
+    towards = np.arctan2(d[1], d[0])
+    return np.unique(np.angle(np.exp(1j * (towards + np.array([-1.0, 1.0]) * np.arccos(c)))))
+
+
+def plot_wheel_reach(l1, l2, center, radius, base=(0.0, 0.0), solver=two_link_ik, samples: int = 361):
+    """Over a whole turn of the wheel: the pin's distance against the annulus, and both shoulder angles.
+
+    The phases where the pin crosses the annulus's rims (:func:`boundary_phases`) are added to the
+    samples, so the two elbow curves are drawn up to the point where they meet.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    r_min, r_max = reach_annulus([l1, l2])
+    edges = np.concatenate([boundary_phases(base, center, radius, r) for r in (r_min, r_max) if r > 0])
+    phi = np.union1d(np.radians(np.linspace(-180, 180, samples)), edges)
+    offset = wheel_pin(center, radius, phi) - np.asarray(base, dtype=float)
+    ok = is_reachable([l1, l2], offset, tol=1e-9)
+    fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.4))
+    a0.plot(np.degrees(phi), np.linalg.norm(offset, axis=-1), "k")
+    a0.axhspan(r_min, r_max, color="tab:green", alpha=0.15, label="reachable")
+    top = 1.2 * max(r_max, float(np.linalg.norm(offset, axis=-1).max()))
+    a0.fill_between(np.degrees(phi), 0, top, where=~ok, color="tab:red", alpha=0.1, label="no solution")
+    a0.set(xlabel="φ (°)", ylabel="|w − b|", ylim=(0, top), title="distance from the base to the pin")
+    a0.legend(fontsize=8)
+    for elbow, color in (("up", UP_COLOR), ("down", DOWN_COLOR)):
+        theta1 = np.asarray(solver(l1, l2, offset, elbow))[:, 0]
+        a1.plot(np.degrees(phi), np.where(ok, np.degrees(theta1), np.nan), color=color, label=f'θ1, elbow "{elbow}"')
+    a1.plot(np.degrees(edges), np.degrees(np.asarray(solver(l1, l2, wheel_pin(center, radius, edges)
+                                                             - np.asarray(base, dtype=float), "up"))[:, 0]),
+            "ko", ms=4, label="boundary: one solution")
+    a1.set(xlabel="φ (°)", ylabel="shoulder angle (°)", title="the two solutions meet on the boundary")
+    a1.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def plot_convergence(steps: dict, lengths, start, target, iterations: int = 40):
+    """Distance to the target per iteration, and the final poses, for several one-iteration solvers.
+
+    Parameters
+    ----------
+    steps : dict
+        ``{label: step}`` with ``step(angles) -> angles`` one iteration of a solver.
+    lengths, start, target : array_like
+        The chain, its initial pose ``(n,)`` and the target ``(2,)``.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    target = np.asarray(target, dtype=float)
+    fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.6))
+    for label, step in steps.items():
+        a, err = np.array(start, dtype=float), []
+        for _ in range(iterations):
+            err.append(np.linalg.norm(target - planar_fk(lengths, a)[-1]))
+            a = step(a)
+        a0.semilogy(np.maximum(err, 1e-16), label=label)
+        draw_chain(a1, planar_fk(lengths, a), label=label, lw=2)
+    draw_chain(a1, planar_fk(lengths, start), color="0.7", lw=1.5, label="start")
+    a1.plot(*target, "r*", ms=12)
+    a0.set(xlabel="iteration", ylabel="|t − p_tip|", title="convergence")
+    a0.legend(fontsize=8)
+    a1.set(aspect="equal", title="final poses")
+    a1.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def joint_steps(lengths, start, target, iterations: int, **dls_options) -> np.ndarray:
+    """The largest joint change (radians, on the circle) of each of ``iterations`` single :func:`dls_ik` steps."""
+    a, steps = np.array(start, dtype=float), []
+    for _ in range(iterations):
+        b = dls_ik(lengths, a, target, iterations=1, tol=0.0, **dls_options)
+        steps.append(np.abs(np.angle(np.exp(1j * (b - a)))).max())
+        a = b
+    return np.array(steps)
+
+
+def plot_straight_arm_steps(lengths, target, dampings=(1e-4, 0.05), start_bend: float = 1e-3,
+                            iterations: int = 30):
+    """Textbook DLS steps from a nearly straight arm, and the smallest singular value of J against the bend.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    n = len(lengths)
+    fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.4))
+    for lam in dampings:
+        a0.semilogy(joint_steps(lengths, np.full(n, start_bend), target, iterations, damping=lam, settle=False),
+                    label=f"λ = {lam:g}")
+    a0.set(xlabel="iteration", ylabel="largest joint step (rad)", title="step sizes from a straight arm")
+    a0.legend()
+    bend = np.radians(np.linspace(-90, 90, 181))
+    poses = np.zeros((bend.size, n))
+    poses[:, n // 2] = bend
+    sv = np.linalg.svd(planar_jacobian(lengths, poses), compute_uv=False)
+    a1.plot(np.degrees(bend), sv[:, -1])
+    a1.set(xlabel=f"bend of the middle joint, angles[{n // 2}] (°)", ylabel="smallest singular value of J",
+           title="straight arm = singular")
+    fig.tight_layout()
+    return fig
+
+
+def plot_unreachable_dls(lengths, start, target, damping: float = 0.05, iterations: int = 200):
+    """Textbook DLS against the settling reference on a target out of reach.
+
+    Left: the largest joint step per iteration, for ``settle=False`` (the textbook step) and the
+    default. Right: the textbook arm's last ten poses (it keeps moving) and the settled arm,
+    stretched towards the target, with the circle of reach.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    target = np.asarray(target, dtype=float)
+    fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.8))
+    for settle, color, label in ((False, FAIL_COLOR, "textbook: μ = λ²"), (True, UP_COLOR, "μ = λ² + |e| Σl / 2")):
+        a0.semilogy(np.maximum(joint_steps(lengths, start, target, iterations, damping=damping, settle=settle),
+                               1e-17), color=color, label=label)
+    a = dls_ik(lengths, start, target, damping=damping, iterations=iterations, settle=False)
+    for k in range(10):
+        draw_chain(a1, planar_fk(lengths, a), color=FAIL_COLOR, alpha=0.35, lw=1.5,
+                   label="textbook, last 10 iterations" if k == 0 else None)
+        a = dls_ik(lengths, a, target, damping=damping, iterations=1, settle=False)
+    draw_chain(a1, planar_fk(lengths, dls_ik(lengths, start, target, damping=damping, iterations=iterations)),
+               color=UP_COLOR, lw=3, label="settled")
+    reach = float(np.sum(lengths))
+    a1.add_patch(plt.Circle((0, 0), reach, fill=False, ls=":", color="tab:green"))
+    a1.plot(*target, "*", ms=14, color=TARGET_COLOR, label="target")
+    a0.set(xlabel="iteration", ylabel="largest joint step (rad)", title=f"target out of reach, λ = {damping:g}")
+    a0.legend(fontsize=8)
+    a1.set(aspect="equal", title="where the arm ends")
+    a1.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    return fig
 
 
 def star_outline(center, radius, phase, points: int = 5, inner: float = 0.45) -> np.ndarray:

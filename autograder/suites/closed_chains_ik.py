@@ -15,7 +15,7 @@ import numpy as np
 
 import artanim_ref as ref
 from autograder.compare import _as_float_array, allclose
-from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.exercise import Case, Comparison, Exercise, Misconception, prediction
 from autograder.hints import DEGREES_HINT
 
 ASSIGNMENT = "07_closed_chains_ik"
@@ -91,7 +91,7 @@ def _same_angle(atol=1e-9):
 
 
 def _two_link_cases(rng):
-    yield Case("target (0.9, 0.5) behind a bend, elbow up", (0.7, 0.5, np.array([-0.6, 0.7]), "up"))
+    yield Case("target (-0.6, 0.7), behind the base (x < 0), elbow up", (0.7, 0.5, np.array([-0.6, 0.7]), "up"))
     yield Case("same target, elbow down", (0.7, 0.5, np.array([-0.6, 0.7]), "down"))
     yield Case("l1 = l2 = 1, target (1, 1), elbow down: right angle", (1.0, 1.0, np.array([1.0, 1.0]), "down"))
     yield Case("l1 = l2 = 1, target (1, 1), elbow up", (1.0, 1.0, np.array([1.0, 1.0]), "up"))
@@ -131,6 +131,8 @@ TWO_LINK_IK = Exercise(
     oracle=ref.two_link_ik,
     cases=_two_link_cases,
     compare=_same_arm(lambda case: [case.args[0], case.args[1]], atol=1e-9),
+    hint=("cos θ2 = (d² − l1² − l2²) / (2 l1 l2), clipped to [−1, 1], θ2 = ∓arccos (up: θ2 ≤ 0); then "
+          "θ1 = atan2(t_y, t_x) − atan2(l2 sin θ2, l1 + l2 cos θ2)."),
     misconceptions=(
         Misconception("atan instead of atan2", ATAN_HINT, lambda a, b, t, e: _two_link_variant(a, b, t, e, "atan")),
         Misconception("law of cosines for the interior angle",
@@ -183,6 +185,9 @@ PLANAR_JACOBIAN = Exercise(
     oracle=ref.planar_jacobian,
     cases=_jacobian_cases,
     compare=allclose(atol=1e-9),
+    hint=("Turning joint i by δ swings the tip about p_i: the tip moves by δ · ẑ × (p_tip − p_i), and "
+          "ẑ × (x, y) = (−y, x). So column i is (−(p_tip − p_i)_y, (p_tip − p_i)_x) = Σ_{k ≥ i} l_k (−sin Θ_k, cos Θ_k), "
+          "with Θ_k = θ_0 + … + θ_k."),
     misconceptions=(
         Misconception("relative angles", "Link k points at the cumulative angle Θ_k = θ_0 + … + θ_k, "
                       "not at its own θ_k.", _jac("relative angles")),
@@ -236,6 +241,8 @@ ARM_ANGLE_ON_WHEEL = Exercise(
     oracle=ref.arm_angle_on_wheel,
     cases=_wheel_cases,
     compare=_same_angle(atol=1e-9),
+    hint=("The bar points from the pivot p at the pin w = c + r (cos φ, sin φ): "
+          "α = atan2(w_y − p_y, w_x − p_x). atan2 (not atan of the ratio) keeps the quadrant."),
     misconceptions=(
         Misconception("atan instead of atan2", ATAN_HINT, _whl("atan")),
         Misconception("angle seen from the wheel's centre", "The arm turns about its pivot: aim from the pivot "
@@ -251,6 +258,7 @@ ARM_ANGLE_ON_WHEEL = Exercise(
 
 
 def _iterative_cases(rng, extra=(), unreachable=True):
+    """Cases of both iterative solvers; ``extra`` come after the named ones."""
     yield Case("3 links, target (0.6, 0.5)", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([0.6, 0.5])))
     yield Case("target behind the base", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([-0.5, -0.6])))
     yield Case("from a straight arm", (LENGTHS, np.zeros(3), np.array([0.3, 0.8])))
@@ -277,7 +285,8 @@ def _ccd_variant(lengths, angles, target, iterations=100, tol=1e-6, mistake=""):
         if np.linalg.norm(ref.planar_fk(L, a)[-1] - t) <= tol:
             break
         for i in range(L.size - 1, -1, -1):
-            P = ref.planar_fk(L, a)
+            if mistake != "stale positions" or i == L.size - 1:
+                P = ref.planar_fk(L, a)
             u, v = P[-1] - P[i], t - P[i]
             if mistake == "atan":
                 with np.errstate(divide="ignore", invalid="ignore"):
@@ -285,6 +294,8 @@ def _ccd_variant(lengths, angles, target, iterations=100, tol=1e-6, mistake=""):
                 step = 0.0 if not np.isfinite(step) else step
             elif mistake == "cross order":
                 step = np.arctan2(_cross(v, u), u @ v)
+            elif mistake == "stale positions":
+                step = np.arctan2(_cross(u, v), u @ v)
             else:
                 step = np.degrees(np.arctan2(_cross(u, v), u @ v))
             a[i] += step
@@ -295,11 +306,18 @@ def _ccd(mistake):
     return lambda *args, **kw: _ccd_variant(*args, **kw, mistake=mistake)
 
 
+def _ccd_cases(rng):
+    yield from _iterative_cases(rng, extra=(
+        Case("one sweep only (iterations=1): the tip after it", (LENGTHS, np.array([0.4, 0.4, 0.4]), np.array([0.2, 0.7])),
+             {"iterations": 1, "tol": 0.0}),
+    ))
+
+
 CCD_IK = Exercise(
     name="ccd_ik",
     points=3,
     oracle=ref.ccd_ik,
-    cases=_iterative_cases,
+    cases=_ccd_cases,
     compare=_reaches(atol=1e-4),
     misconceptions=(
         Misconception("atan instead of atan2", "Turn each joint by atan2(a × b, a · b): atan of the ratio "
@@ -308,6 +326,10 @@ CCD_IK = Exercise(
         Misconception("cross product order", "The turn from a = tip − p_i to b = target − p_i is "
                       "atan2(a_x b_y − a_y b_x, a · b); with b × a every joint turns away from the target.",
                       _ccd("cross order")),
+        Misconception("joint positions not recomputed after each turn",
+                      "After joint i turns, every joint beyond it and the tip have moved: recompute the positions "
+                      "(planar_fk) before turning joint i − 1, or each turn aims with a stale tip.",
+                      _ccd("stale positions")),
         Misconception("degrees for radians", DEGREES_HINT, _ccd("degrees")),
     ),
 )
@@ -316,19 +338,29 @@ CCD_IK = Exercise(
 # --------------------------------------------------------------------------- dls_ik
 
 
+def textbook_dls_ik(lengths, angles, target, damping=0.05, iterations=100, tol=1e-6):
+    """The exercise's step, μ = λ² (``ref.dls_ik`` with ``settle=False``)."""
+    return ref.dls_ik(lengths, angles, target, damping, iterations, tol, settle=False)
+
+
+textbook_dls_ik.__name__ = textbook_dls_ik.__qualname__ = "dls_ik"
+
+
 def _dls_variant(lengths, angles, target, damping=0.05, iterations=100, tol=1e-6, mistake=""):
     L = np.asarray(lengths, dtype=float)
     a = np.array(angles, dtype=float)
     t = np.asarray(target, dtype=float)
+    mu = {"no damping": 0.0, "lambda": damping}.get(mistake, damping ** 2)
     for _ in range(iterations):
         e = t - ref.planar_fk(L, a)[-1]
         if np.linalg.norm(e) <= tol:
             break
-        e = e * min(1.0, ref.inverse_kinematics.MAX_STEP * L.sum() / np.linalg.norm(e))
+        if mistake != "no clamp":
+            e = e * min(1.0, ref.inverse_kinematics.MAX_STEP * L.sum() / np.linalg.norm(e))
         if mistake == "error reversed":
             e = -e
         J = ref.planar_jacobian(L, a)
-        a = a + J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(2), e)
+        a = a + J.T @ np.linalg.solve(J @ J.T + mu * np.eye(2), e)
     return a
 
 
@@ -339,20 +371,43 @@ def _dls(mistake):
 def _dls_cases(rng):
     yield from _iterative_cases(rng, unreachable=False, extra=(
         Case("strong damping 0.3", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([0.2, 0.9])), {"damping": 0.3}),
+        Case("3 steps from a nearly straight arm to (1.15, 0.1): the tip after them",
+             (LENGTHS, np.full(3, 1e-3), np.array([1.15, 0.1])), {"iterations": 3, "tol": 0.0}),
+        Case("2 steps towards a far target (-0.8, -0.6): the error is clamped",
+             (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([-0.8, -0.6])), {"iterations": 2, "tol": 0.0}),
     ))
 
 
 DLS_IK = Exercise(
     name="dls_ik",
     points=2,
-    oracle=ref.dls_ik,
+    oracle=textbook_dls_ik,
     cases=_dls_cases,
     compare=_reaches(atol=1e-4),
+    hint=("Set the gradient of |J Δθ − e|² + λ²|Δθ|² to zero: (JᵀJ + λ²I) Δθ = Jᵀe. The identity "
+          "(JᵀJ + λ²I)⁻¹Jᵀ = Jᵀ(JJᵀ + λ²I)⁻¹ turns it into a 2×2 system: "
+          "Δθ = Jᵀ · np.linalg.solve(J Jᵀ + λ² I, e). Shorten e first: e ← e · min(1, 0.2 Σl / |e|)."),
     misconceptions=(
         Misconception("error reversed", "The error is e = target − tip; with tip − target every step "
                       "walks away from the target.", _dls("error reversed")),
+        Misconception("no damping", "Without λ²I the step is J⁺e: near a straight arm JJᵀ is almost singular and "
+                      "the step huge (at a straight arm np.linalg.solve raises LinAlgError). Add λ² I to J Jᵀ.",
+                      _dls("no damping")),
+        Misconception("λ instead of λ²", "The penalty is λ²|Δθ|², so the matrix is J Jᵀ + λ² I: with λ I the "
+                      "damping is 20 times too strong for λ = 0.05.", _dls("lambda")),
+        Misconception("error not clamped", "Shorten the error before the step, e ← e · min(1, 0.2 Σl / |e|): the "
+                      "linearisation only holds for small moves, and a far target asks for a huge one.",
+                      _dls("no clamp")),
     ),
 )
 
 
-EXERCISES = [TWO_LINK_IK, PLANAR_JACOBIAN, ARM_ANGLE_ON_WHEEL, CCD_IK, DLS_IK]
+PREDICT_DLS_UNREACHABLE = prediction(
+    "predict_dls_unreachable", "b", choices=["a", "b", "c"],
+    wrong={"a": "The target is out of reach, so the error never vanishes; near a straight arm the textbook step "
+                "|e|/(2λ) is large. Run the next cell.",
+           "c": "The damping λ = 0.01 > 0 keeps J Jᵀ + λ²I invertible: solve never fails."},
+    hint="What is the error at the best pose? What is the step's size when the arm is almost straight?")
+
+
+EXERCISES = [ARM_ANGLE_ON_WHEEL, TWO_LINK_IK, PLANAR_JACOBIAN, CCD_IK, DLS_IK, PREDICT_DLS_UNREACHABLE]
