@@ -186,7 +186,8 @@ PLANAR_JACOBIAN = Exercise(
     cases=_jacobian_cases,
     compare=allclose(atol=1e-9),
     hint=("Turning joint i by δ swings the tip about p_i: the tip moves by δ · ẑ × (p_tip − p_i), and "
-          "ẑ × (x, y) = (−y, x). So column i is (−(p_tip − p_i)_y, (p_tip − p_i)_x) = Σ_{k ≥ i} l_k (−sin Θ_k, cos Θ_k), "
+          "ẑ × (x, y) = (−y, x). So column i is (−(p_tip − p_i)_y, (p_tip − p_i)_x) "
+          "= Σ_{k ≥ i} l_k (−sin Θ_k, cos Θ_k), "
           "with Θ_k = θ_0 + … + θ_k."),
     misconceptions=(
         Misconception("relative angles", "Link k points at the cumulative angle Θ_k = θ_0 + … + θ_k, "
@@ -308,8 +309,8 @@ def _ccd(mistake):
 
 def _ccd_cases(rng):
     yield from _iterative_cases(rng, extra=(
-        Case("one sweep only (iterations=1): the tip after it", (LENGTHS, np.array([0.4, 0.4, 0.4]), np.array([0.2, 0.7])),
-             {"iterations": 1, "tol": 0.0}),
+        Case("one sweep only (iterations=1): the tip after it",
+             (LENGTHS, np.array([0.4, 0.4, 0.4]), np.array([0.2, 0.7])), {"iterations": 1, "tol": 0.0}),
     ))
 
 
