@@ -22,6 +22,7 @@ from artanim_ref.procedural import (
     clock_hand_tips,
 )
 from artanim_ref.rotations import rot_z
+from artanim_ref.transforms import make_transform, transform_points, translation
 from autograder.compare import allclose, same_rotation_via
 from autograder.exercise import Case, Exercise, Misconception
 
@@ -168,6 +169,16 @@ def _leg_rotate_before_translate(theta1, theta2, lengths):
     return np.stack([np.zeros_like(knee), knee, foot], axis=-2)
 
 
+def _leg_premultiplied(theta1, theta2, lengths):
+    """The stack multiplied on the wrong side, M ← X·M: the calls apply in reverse, R(θ2) T(L1) R(θ1)."""
+    t1, t2 = np.broadcast_arrays(np.asarray(theta1, dtype=float), np.asarray(theta2, dtype=float))
+    L1, L2 = np.asarray(lengths, dtype=float)
+    R1, R2 = make_transform(rot_z(t1)), make_transform(rot_z(t2))
+    knee = translation([L1, 0.0, 0.0]) @ R1
+    return np.stack([np.zeros(t1.shape + (3,)), transform_points(knee, [0.0, 0.0, 0.0]),
+                     transform_points(R2 @ knee, [L2, 0.0, 0.0])], axis=-2)
+
+
 BUG_LEG_POINTS = Exercise(
     name="bug_leg_points",
     points=3,
@@ -180,6 +191,10 @@ BUG_LEG_POINTS = Exercise(
         Misconception("rotated before translating", "In draw_bug_leg, translate(L1, 0, 0) comes before "
                       "rotate(θ2): the knee must first move to the end of segment 1, then turn.",
                       _leg_rotate_before_translate),
+        Misconception("matrix stack multiplied on the wrong side (M ← X·M)",
+                      "Each call multiplies the current matrix on the right, M ← M·X, so the first call is the "
+                      "outermost: foot = R(θ1) T(L1) R(θ2) (L2, 0, 0). With M ← X·M the calls act in reverse order "
+                      "and the knee stays at (L1, 0, 0) whatever θ1.", _leg_premultiplied),
         Misconception("degrees for radians", DEGREES_HINT,
                       lambda t1, t2, lengths: bug_leg_points(np.degrees(t1), np.degrees(t2), lengths)),
     ),
