@@ -57,6 +57,7 @@ __all__ = [
     "clock_angles",
     "clock_hand_tips",
     "clock_seconds",
+    "draw_bug",
 ]
 
 TAU = 2.0 * np.pi
@@ -360,6 +361,54 @@ def _draw_bug(stack: MatrixStack, position, leg_angles, lengths) -> tuple[np.nda
         stack.pop()
     stack.pop()
     return body, legs
+
+
+def draw_bug(leg_angles, position=(0.0, 0.0, 0.0), stack=None) -> tuple[np.ndarray, np.ndarray]:
+    """The slides' ``draw_bug`` / ``draw_bug_leg``, line by line, on a matrix stack.
+
+    ``push``; ``translate(position)``; the body at the origin; then for each
+    leg ``i``: ``push``, ``translate(BUG_HIPS[i])``, and ``draw_bug_leg``
+    (``push``, ``rotate(z, θ1)``, segment 1, ``translate(L1, 0, 0)``,
+    ``rotate(z, θ2)``, segment 2, ``pop``), ``pop``; finally ``pop``.
+    "Drawing" a point records where the current matrix puts it. Every push
+    is popped, so the stack ends as it began. Each call multiplies on the
+    right (:class:`~artanim_ref.skeleton.MatrixStack`), so the foot is at
+
+    .. math::
+
+        T(\\mathbf{x})\\,T(\\mathbf{h}_i)\\,R_z(\\theta_1)\\,T(L_1, 0, 0)\\,R_z(\\theta_2)\\,(L_2, 0, 0, 1)^\\top .
+
+    Parameters
+    ----------
+    leg_angles : array_like, shape (6, 2)
+        ``(θ1, θ2)`` of each leg, radians (e.g. :func:`bug_leg_angles`).
+    position : array_like, shape (3,)
+        The body's position ``(xpos, ypos, zpos)``.
+    stack : MatrixStack, optional
+        The stack to draw on (a new one by default); its top is the bug's parent frame.
+
+    Returns
+    -------
+    body : ndarray, shape (3,)
+    legs : ndarray, shape (6, 3, 3)
+        ``legs[i, k]``: leg ``i``'s hip (k = 0), knee (1) and foot (2).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> body, legs = draw_bug(np.zeros((6, 2)), [1.0, 0.0, 0.0])
+    >>> np.round(legs[0], 6)                     # leg 0, straight along +x from its hip
+    array([[1.45, 0.15, 0.  ],
+           [1.85, 0.15, 0.  ],
+           [2.3 , 0.15, 0.  ]])
+    """
+    leg_angles = as_float_array(leg_angles, "leg_angles", (6, 2))
+    if leg_angles.shape != (6, 2):
+        raise ValueError(f"leg_angles must be (θ1, θ2) for each of the 6 legs, shape (6, 2), got {leg_angles.shape}")
+    position = as_vec3(position, "position")
+    if position.shape != (3,):
+        raise ValueError(f"position must be one point (3,), got shape {position.shape}")
+    return _draw_bug(MatrixStack() if stack is None else stack, position, leg_angles, BUG_LEG_LENGTHS)
 
 
 def bug_pose(phase, position=(0.0, 0.0, 0.0), angles=None, lengths=BUG_LEG_LENGTHS, **gait):

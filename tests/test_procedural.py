@@ -233,3 +233,25 @@ def test_bug_pose_takes_given_angles_and_broadcasts():
     _, legs = ref.bug_pose(np.zeros((2, 3)), [1.0, 0.0, 0.0], angles=A)
     assert legs.shape == (2, 3, 6, 3, 3)
     np.testing.assert_allclose(legs[1, 2, :, 2], BUG_HIPS + [1.0 + BUG_LEG_LENGTHS.sum(), 0, 0])
+
+
+def test_draw_bug_is_bug_pose_and_pops_every_push():
+    from artanim_ref.skeleton import MatrixStack
+    stack = MatrixStack()
+    angles = ref.bug_leg_angles(1.3)
+    body, legs = ref.draw_bug(angles, [0.3, -0.1, 0.2], stack)
+    ref_body, ref_legs = ref.bug_pose(1.3, [0.3, -0.1, 0.2])
+    assert len(stack) == 1
+    np.testing.assert_allclose(body, ref_body, atol=1e-15)
+    np.testing.assert_allclose(legs, ref_legs, atol=1e-15)
+
+
+def test_draw_bug_hand_case_and_bad_input():
+    # leg 3 (right front, hip (0.45, -0.15)) turned 90° at the hip and 90° at the knee: knee straight up from
+    # the hip, foot to the left of the knee
+    angles = np.zeros((6, 2))
+    angles[3] = [np.pi / 2, np.pi / 2]
+    _, legs = ref.draw_bug(angles, [0.0, 0.0, 0.0])
+    np.testing.assert_allclose(legs[3], [[0.45, -0.15, 0], [0.45, 0.25, 0], [0.0, 0.25, 0]], atol=1e-12)
+    with pytest.raises(ValueError, match="leg_angles"):
+        ref.draw_bug(np.zeros((5, 2)), [0, 0, 0])

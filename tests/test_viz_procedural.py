@@ -92,3 +92,30 @@ def test_bug_widget_uses_the_given_angles():
     w.slider.value = 90
     assert np.isclose(seen[-1], np.pi / 2)
     np.testing.assert_allclose(w.cursor.get_xdata(), [90, 90])
+
+
+def test_hand_turns_figure_counts_the_turns_of_the_clock():
+    s = np.arange(0, 12 * 3600 + 1, 60.0)
+    fig = pv.plot_hand_turns(s, ref.clock_angles(s))
+    minute, hour = fig.axes[0].lines
+    assert abs(minute.get_ydata()[-1] - 12) < 1e-12 and abs(hour.get_ydata()[-1] - 1) < 1e-12
+
+
+def test_gait_and_swing_figure_draws_the_swing_within_the_amplitude():
+    fig = pv.plot_gait_and_swing(cycles=1)
+    swing = [ln for ln in fig.axes[1].lines if "swing" in ln.get_label()]
+    assert len(swing) == 2
+    for ln in swing:
+        assert np.abs(ln.get_ydata()).max() <= np.degrees(0.35) + 1e-9
+
+
+def test_hour_hand_mistakes_figure_shows_the_jump():
+    from autograder.suites import procedural as suite
+    def wrong(exercise, name):
+        return next(m.wrong for m in exercise.misconceptions if m.name == name)
+
+    fig, clocks = pv.plot_hour_hand_mistakes(wrong(suite.CLOCK_ANGLES, "hour hand from whole hours"),
+                                             wrong(suite.CLOCK_HAND_TIPS, "hour hand from whole hours"),
+                                             wrong(suite.CLOCK_HAND_TIPS, "counterclockwise"))
+    whole = fig.axes[0].lines[1].get_ydata()
+    assert np.isclose(np.diff(whole).max(), 30.0) and len(clocks.axes) == 3

@@ -335,3 +335,95 @@ class BugWidget(FigureWidget):
 def bug_widget(angles_fn: Callable | None = None, **kwargs) -> BugWidget:
     """Build the walking-bug widget; see :class:`BugWidget`."""
     return BugWidget(angles_fn, **kwargs)
+
+
+def plot_hand_turns(seconds, angles):
+    """Clockwise turns of the minute and hour hands against time (hours).
+
+    Parameters
+    ----------
+    seconds : array_like, shape (n,)
+    angles : array_like, shape (n, 3)
+        ``clock_angles(seconds)``: second, minute, hour.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    s, a = np.asarray(seconds, dtype=float), np.asarray(angles, dtype=float)
+    fig, ax = plt.subplots(figsize=(6.5, 2.8))
+    for k, name in ((1, "minute"), (2, "hour")):
+        style = {key: v for key, v in HAND_STYLES[k].items() if key != "label"}
+        ax.plot(s / 3600, -a[:, k] / (2 * np.pi), label=f"{name} hand", **style)
+    ax.set_xlabel("time since 12:00 (hours)")
+    ax.set_ylabel("clockwise turns")
+    ax.legend(fontsize=8)
+    ax.set_title("the minute hand turns 12 times per turn of the hour hand", fontsize=10)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_gait_and_swing(angles_fn: Callable | None = None, cycles: float = 2.0, legs=(0, 3)):
+    """The gait diagram over ``cycles`` and, below it, the swing ψ = -σ(θ1 - γ) and knee |θ2| of ``legs``.
+
+    Parameters
+    ----------
+    angles_fn : callable, optional
+        ``angles_fn(phase) -> (..., 6, 2)``; :func:`~artanim_ref.bug_leg_angles` by default.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    angles_fn = ref.bug_leg_angles if angles_fn is None else angles_fn
+    phi = np.linspace(0, cycles * 2 * np.pi, int(360 * cycles) + 1)
+    A = np.asarray(angles_fn(phi))
+    fig, (a0, a1) = plt.subplots(2, 1, figsize=(7, 4.6), sharex=True)
+    plot_gait_diagram(ax=a0, cycles=cycles)
+    a0.set_xlabel("")
+    for i, color in zip(legs, ("tab:orange", "tab:purple", "tab:green")[: len(legs)], strict=True):
+        psi = -ref.BUG_SIDE[i] * (A[:, i, 0] - ref.BUG_REST_YAW[i])          # foot forward
+        a1.plot(np.degrees(phi), np.degrees(psi), color=color, lw=2, label=f"{BUG_LEG_NAMES[i]}: swing ψ")
+        a1.plot(np.degrees(phi), np.degrees(np.abs(A[:, i, 1])), ":", color=color,
+                label=f"{BUG_LEG_NAMES[i]}: knee |θ2|")
+    a1.set_xlabel("walk phase φ (degrees)")
+    a1.set_ylabel("degrees")
+    a1.grid(alpha=0.3)
+    a1.legend(fontsize=7, ncol=2, loc="upper right")
+    a1.set_ylim(-30, 95)
+    fig.tight_layout()
+    return fig
+
+
+def plot_hour_hand_mistakes(hours_only_angles: Callable, hours_only_tips: Callable, ccw_tips: Callable):
+    """The hour hand from whole hours against the fractional one over 4 h, and three clocks at 2:30.
+
+    Parameters
+    ----------
+    hours_only_angles : callable
+        ``seconds -> (..., 3)`` angles with the hour hand from whole hours.
+    hours_only_tips, ccw_tips : callable
+        ``(seconds, lengths) -> (..., 3, 2)`` tips of the two wrong clocks.
+
+    Returns
+    -------
+    (Figure, Figure)
+    """
+    s = np.linspace(0, 4 * 3600, 481)
+    fig, ax = plt.subplots(figsize=(6, 2.8))
+    ax.plot(s / 3600, -np.degrees(ref.clock_angles(s)[:, 2]), color="tab:blue", lw=2.5, label="h = s / 3600")
+    ax.plot(s / 3600, -np.degrees(np.asarray(hours_only_angles(s))[:, 2]), "--", color="tab:red", lw=2,
+            label="whole hours")
+    ax.set_xlabel("time since 12:00 (hours)")
+    ax.set_ylabel("hour hand, degrees clockwise")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    clocks, axes = plt.subplots(1, 3, figsize=(7, 2.6))
+    for a, fn, title in ((axes[0], None, "2:30, right"), (axes[1], hours_only_tips, "whole hours"),
+                         (axes[2], ccw_tips, "counterclockwise")):
+        ClockView(a, fn).update(ref.clock_seconds(2, 30))
+        a.set_title(title, fontsize=10)
+    clocks.tight_layout()
+    return fig, clocks

@@ -14,17 +14,21 @@ from __future__ import annotations
 import numpy as np
 
 from artanim_ref.procedural import (
+    BUG_HIPS,
     BUG_KNEE_SIGN,
+    BUG_LEG_LENGTHS,
     BUG_REST_YAW,
     bug_leg_angles,
     bug_leg_points,
     clock_angles,
     clock_hand_tips,
+    draw_bug,
 )
 from artanim_ref.rotations import rot_z
+from artanim_ref.skeleton import MatrixStack
 from artanim_ref.transforms import make_transform, transform_points, translation
-from autograder.compare import allclose, same_rotation_via
-from autograder.exercise import Case, Exercise, Misconception
+from autograder.compare import allclose, each, same_rotation_via
+from autograder.exercise import Case, Exercise, Misconception, prediction
 
 ASSIGNMENT = "06_procedural"
 
@@ -77,6 +81,9 @@ def _angles_wrong(seconds, whole_minutes=False, whole_hours=False):
 
 CLOCK_ANGLES = Exercise(
     name="clock_angles",
+    hint=("A hand that turns once per period T, clockwise, from 12 o'clock at s = 0 has θ = −2π s / T: "
+          "T = 60 s, 3600 s and 43200 s. With m = s/60 and h = m/60 (fractional): "
+          "θs = −2π s/60, θm = −2π m/60, θh = −2π h/12."),
     points=2,
     oracle=clock_angles,
     cases=_clock_times,
@@ -237,6 +244,9 @@ _MIRROR = [1, 1, 1, -1, -1, -1]
 
 BUG_LEG_ANGLES = Exercise(
     name="bug_leg_angles",
+    hint=("u = ((φ + δ) mod 2π) / 2π with δ = 0 for legs (0, 4, 2) and π for (3, 1, 5). Stance (u < ½): "
+          "ψ = A (1 − 4u), f = 0. Swing (u ≥ ½): v = 2u − 1, ψ = −A cos(π v), f = F sin(π v). "
+          "Then θ1 = γ − σ ψ and θ2 = k (κ + f), with γ, σ, k = BUG_REST_YAW, BUG_SIDE, BUG_KNEE_SIGN."),
     points=3,
     oracle=bug_leg_angles,
     cases=_gait_cases,
@@ -256,4 +266,84 @@ BUG_LEG_ANGLES = Exercise(
 )
 
 
-EXERCISES = [CLOCK_ANGLES, CLOCK_HAND_TIPS, BUG_LEG_POINTS, BUG_LEG_ANGLES]
+# --------------------------------------------------------------------------- draw_bug
+
+
+def _bug_cases(rng):
+    yield Case("walk phase 100°, body at (0.3, -0.1, 0)", (bug_leg_angles(100 * DEG), np.array([0.3, -0.1, 0.0])))
+    yield Case("all legs straight, body at the origin", (np.zeros((6, 2)), np.zeros(3)))
+    yield Case("rest pose, body lifted to z = 0.2", (bug_leg_angles(np.pi / 2, amplitude=0.0, lift=0.0),
+                                                     np.array([0.0, 0.0, 0.2])))
+    yield Case("knees only: θ1 = 0, θ2 = 90°", (np.tile([0.0, np.pi / 2], (6, 1)), np.array([-1.0, 2.0, 0.0])))
+    for k in range(3):
+        yield Case(f"random {k + 1}", (rng.uniform(-np.pi, np.pi, size=(6, 2)), rng.uniform(-2, 2, size=3)))
+
+
+def _bug_variant(leg_angles, position, mistake, stack=None):
+    """draw_bug with one of the usual slips; the stack calls in the same order otherwise."""
+    stack = MatrixStack() if stack is None else stack
+    L1, L2 = BUG_LEG_LENGTHS
+    legs = np.zeros((6, 3, 3))
+    stack.push()
+    if mistake != "no body translation":
+        stack.translate(position)
+    body = stack.point([0.0, 0.0, 0.0])
+    for i, (theta1, theta2) in enumerate(np.asarray(leg_angles, dtype=float)):
+        stack.push()
+        stack.translate(BUG_HIPS[i])
+        stack.push()
+        stack.rotate("z", theta1)
+        legs[i, 0] = stack.point([0.0, 0.0, 0.0])
+        if mistake == "rotate first":
+            stack.rotate("z", theta2)
+            stack.translate([L1, 0.0, 0.0])
+            legs[i, 1] = stack.point([0.0, 0.0, 0.0])
+        else:
+            stack.translate([L1, 0.0, 0.0])
+            legs[i, 1] = stack.point([0.0, 0.0, 0.0])
+            stack.rotate("z", theta2)
+        legs[i, 2] = stack.point([L2, 0.0, 0.0])
+        stack.pop()
+        if mistake != "no pop":
+            stack.pop()
+    return body, legs
+
+
+def bug_without_pops(leg_angles, position, stack=None):
+    """draw_bug without the pop after each leg (for the notebook's figure and the misconception)."""
+    return _bug_variant(leg_angles, position, "no pop", stack)
+
+
+DRAW_BUG = Exercise(
+    name="draw_bug",
+    points=3,
+    oracle=draw_bug,
+    cases=_bug_cases,
+    compare=each(allclose(atol=1e-9), allclose(atol=1e-9)),
+    hint=("Follow the pseudo-code call by call: stack.push(); stack.translate(position); body = stack.point(0); "
+          "for each leg: stack.push(); stack.translate(BUG_HIPS[i]); then draw_bug_leg as push, rotate('z', θ1), "
+          "record the hip, translate([L1, 0, 0]), record the knee, rotate('z', θ2), record the point (L2, 0, 0), "
+          "pop; then pop the leg's push; finally pop the body's push."),
+    misconceptions=(
+        Misconception("popmatrix forgotten", "Every push needs its pop: without the pop after each leg, the next "
+                      "leg starts from this leg's hip frame and the hip offsets add up.", bug_without_pops),
+        Misconception("body translation missing", "translate(position) comes first, before the body and the legs "
+                      "are drawn: every point moves with the body.",
+                      lambda a, p: _bug_variant(a, p, "no body translation")),
+        Misconception("rotated before translating", "In draw_bug_leg, translate(L1, 0, 0) comes before "
+                      "rotate(θ2): the frame first moves to the knee, then turns.",
+                      lambda a, p: _bug_variant(a, p, "rotate first")),
+    ),
+)
+
+
+PREDICT_HANDS_MEET = prediction(
+    "predict_hands_meet", 11, tolerance=0.0,
+    wrong={12: "The minute hand gains one turn on the hour hand every 12/11 h, not every hour: "
+               "in 12 hours it gains 11 turns, so they meet 11 times (12:00 counted once).",
+           24: "Count only the meetings within 12 hours, 12:00 once: the minute hand gains 11 turns on the hour hand."},
+    hint="How many turns does the minute hand make in 12 hours, and how many the hour hand? "
+         "Each turn gained is one meeting.")
+
+
+EXERCISES = [CLOCK_ANGLES, PREDICT_HANDS_MEET, CLOCK_HAND_TIPS, BUG_LEG_POINTS, DRAW_BUG, BUG_LEG_ANGLES]
