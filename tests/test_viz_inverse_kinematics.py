@@ -85,3 +85,14 @@ def test_joint_steps_of_the_textbook_step_do_not_settle_out_of_reach_but_the_ref
     assert textbook[-20:].max() > 0.1 and settled[-20:].max() < 1e-12
     fig = vik.plot_unreachable_dls(L, start, target, damping=0.01, iterations=50)
     assert len(fig.axes[0].lines) == 2
+
+
+def test_loop_closure_figure_plots_the_closure_errors():
+    L, hip = [0.5, 0.33, 0.3], np.array([0.16, 0.0])
+    start = ref.close_chain(L, [np.pi / 2, 0, 0], hip, elbow="down")
+    frozen = np.tile(start, (5, 1))
+    frozen[:, 0] += np.linspace(0, 0.4, 5)
+    fig = vik.plot_loop_closure(L, frozen, ref.close_chain(L, frozen, hip, elbow="down"), hip, np.arange(5),
+                                shown=(0, 4))
+    fk_line, ik_line = fig.axes[1].lines
+    assert fk_line.get_ydata()[-1] > 0.1 and np.abs(ik_line.get_ydata()).max() < 1e-12

@@ -136,6 +136,37 @@ def plot_wheel_reach(l1, l2, center, radius, base=(0.0, 0.0), solver=two_link_ik
     return fig
 
 
+def plot_loop_closure(lengths, fk_only, closed, anchor, frames, shown=(0, 15, 45)):
+    """Frozen-arm FK against IK every frame: a few poses of each, and the loop-closure error over time.
+
+    Parameters
+    ----------
+    lengths : array_like, shape (n,)
+    fk_only, closed : array_like, shape (frames, n)
+        The poses with the last joints frozen, and re-solved (``close_chain``).
+    anchor : array_like, shape (2,)
+    frames : array_like, shape (frames,)
+        Times, for the x axis.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    anchor = np.asarray(anchor, dtype=float)
+    fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.8))
+    for k in shown:
+        draw_chain(a0, planar_fk(lengths, fk_only[k]), color="tab:red", alpha=0.35, lw=2)
+        draw_chain(a0, planar_fk(lengths, closed[k]), color="tab:blue", alpha=0.6, lw=2)
+    a0.plot(*anchor, "k*", ms=12)
+    a0.set(aspect="equal", title="red: FK with frozen arm, blue: IK every frame")
+    for poses, color, label in ((fk_only, "r", "FK only"), (closed, "b", "IK every frame")):
+        a1.plot(frames, np.linalg.norm(anchor - planar_fk(lengths, poses)[..., -1, :], axis=-1), color, label=label)
+    a1.set(xlabel="time", ylabel="|a − p_hand|", title="loop-closure error")
+    a1.legend()
+    fig.tight_layout()
+    return fig
+
+
 def plot_convergence(steps: dict, lengths, start, target, iterations: int = 40):
     """Distance to the target per iteration, and the final poses, for several one-iteration solvers.
 

@@ -147,6 +147,75 @@ TWO_LINK_IK = Exercise(
 )
 
 
+# --------------------------------------------------------------------------- close_chain
+
+
+BODY = [0.5, 0.33, 0.3]
+
+
+def _close_cases(rng):
+    hip = np.array([0.16, 0.0])
+    yield Case("torso upright, hand on the hip (the notebook's body), elbow down",
+               (BODY, np.array([np.pi / 2, 0.0, 0.0]), hip, "down"))
+    yield Case("torso leaning by 0.4 rad, elbow up", (BODY, np.array([np.pi / 2 + 0.4, 0.3, -0.2]), hip, "up"))
+    frames = np.c_[np.pi / 2 + np.linspace(-0.4, 0.4, 4), np.zeros((4, 2))]
+    yield Case("batch of 4 frames (angles (4, 3))", (BODY, frames, hip, "down"))
+    yield Case("4 links: the first two move, the last two close the loop",
+               ([0.4, 0.3, 0.35, 0.3], np.array([1.2, -0.5, 0.0, 0.0]), np.array([0.5, 0.2]), "up"))
+    yield Case("2 links: the whole chain is solved", ([0.6, 0.5], np.array([0.3, 0.3]), np.array([-0.4, 0.7]), "down"))
+    yield Case("anchor out of the last two links' reach: stretched towards it",
+               (BODY, np.array([np.pi / 2, 0.0, 0.0]), np.array([1.5, 0.0]), "up"))
+    for k in range(3):
+        n = int(rng.integers(3, 6))
+        L = rng.uniform(0.2, 0.6, size=n)
+        a = rng.uniform(-np.pi, np.pi, size=n)
+        P = ref.planar_fk(L, a)
+        r = rng.uniform(abs(L[-2] - L[-1]) + 0.05, L[-2] + L[-1] - 0.05)
+        phi = rng.uniform(-np.pi, np.pi)
+        yield Case(f"random {k + 1} ({n} links)", (L, a, P[n - 2] + r * np.array([np.cos(phi), np.sin(phi)]),
+                                                   "up" if k % 2 else "down"))
+
+
+def _close_variant(lengths, angles, anchor, elbow="up", mistake=""):
+    L = np.asarray(lengths, dtype=float)
+    a = np.array(angles, dtype=float)
+    n = L.size
+    P = ref.planar_fk(L, a)
+    frame = a[..., : n - 2].sum(axis=-1)
+    d = np.asarray(anchor, dtype=float) - (0.0 if mistake == "from the base" else P[..., n - 2, :])
+    turn = {"not turned": 0.0, "turned the wrong way": frame}.get(mistake, -frame)
+    c, s = np.cos(turn), np.sin(turn)
+    local = np.stack([c * d[..., 0] - s * d[..., 1], s * d[..., 0] + c * d[..., 1]], axis=-1)
+    out = np.broadcast_to(a, np.broadcast_shapes(a.shape, local.shape[:-1] + (n,))).copy()
+    out[..., n - 2:] = ref.two_link_ik(L[n - 2], L[n - 1], local, elbow)
+    return out
+
+
+def _cls(mistake):
+    return lambda *args, **kw: _close_variant(*args, **kw, mistake=mistake)
+
+
+CLOSE_CHAIN = Exercise(
+    name="close_chain",
+    points=3,
+    oracle=ref.close_chain,
+    cases=_close_cases,
+    compare=_same_arm(lambda case: case.args[0], atol=1e-9),
+    hint=("The sub-problem starts at joint n − 2, at p_{n−2} = planar_fk(lengths, angles)[..., n − 2, :]. Its θ is "
+          "measured from the direction of link n − 3, Θ = θ_0 + … + θ_{n−3} (0 for two links). So solve "
+          "two_link_ik(l_{n−2}, l_{n−1}, R(−Θ) (a − p_{n−2}), elbow) and put the two angles at the end."),
+    misconceptions=(
+        Misconception("anchor not turned into the joint's frame",
+                      "two_link_ik measures θ from its first link's parent direction, the direction of link n − 3 "
+                      "at angle Θ = θ_0 + … + θ_{n−3}: turn a − p_{n−2} by −Θ first.", _cls("not turned")),
+        Misconception("anchor turned the wrong way", "Into the joint's frame is a turn by −Θ (the inverse of the "
+                      "frame's rotation), not +Θ.", _cls("turned the wrong way")),
+        Misconception("anchor taken from the base", "The last two links start at joint n − 2, not at the base: "
+                      "subtract p_{n−2} from the anchor.", _cls("from the base")),
+    ),
+)
+
+
 # --------------------------------------------------------------------------- planar_jacobian
 
 
@@ -411,4 +480,4 @@ PREDICT_DLS_UNREACHABLE = prediction(
     hint="What is the error at the best pose? What is the step's size when the arm is almost straight?")
 
 
-EXERCISES = [ARM_ANGLE_ON_WHEEL, TWO_LINK_IK, PLANAR_JACOBIAN, CCD_IK, DLS_IK, PREDICT_DLS_UNREACHABLE]
+EXERCISES = [ARM_ANGLE_ON_WHEEL, TWO_LINK_IK, CLOSE_CHAIN, PLANAR_JACOBIAN, CCD_IK, DLS_IK, PREDICT_DLS_UNREACHABLE]
