@@ -95,4 +95,7 @@ def test_loop_closure_figure_plots_the_closure_errors():
     fig = vik.plot_loop_closure(L, frozen, ref.close_chain(L, frozen, hip, elbow="down"), hip, np.arange(5),
                                 shown=(0, 4))
     fk_line, ik_line = fig.axes[1].lines
-    assert fk_line.get_ydata()[-1] > 0.1 and np.abs(ik_line.get_ydata()).max() < 1e-12
+    # the frozen chain turns rigidly about the pelvis by 0.4 rad: the hand leaves the hip by 2 |a| sin(0.2)
+    assert fk_line.get_ydata()[0] < 1e-12
+    assert abs(fk_line.get_ydata()[-1] - 2 * 0.16 * np.sin(0.2)) < 1e-12
+    assert np.abs(ik_line.get_ydata()).max() < 1e-12
