@@ -63,3 +63,12 @@ def test_static_figures_build():
     q = ref.quat_mul(ref.axis_angle_to_quat([0, 0, 1], 1.0), ref.axis_angle_to_quat([1, 0, 0], 0.8))
     assert viz.plot_swing_twist(q).axes
     assert len(viz.plot_euler_box(n=200).axes) == 2
+
+
+def test_limited_channel_figure_draws_the_clipped_curve_within_the_range():
+    kt, kv = np.arange(5.0), np.radians([10, 40, 140, 150, 60])
+    t = np.linspace(0, 4, 401)
+    curve = ref.interpolate_keys(kt, kv, t, "catmull_rom")
+    ax = viz.plot_limited_channel(kt, kv, t, curve, np.clip(curve, 0, np.radians(150)), 0.0, np.radians(150))
+    limited = next(ln for ln in ax.lines if ln.get_label() == "after the joint limit")
+    assert np.max(limited.get_ydata()) <= 150 + 1e-9 < np.degrees(curve.max())

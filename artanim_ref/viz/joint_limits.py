@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import matplotlib.pyplot as plt
 import numpy as np
 
 import artanim_ref as ref
@@ -264,3 +265,33 @@ def plot_euler_box(seq="zyx", limits_deg=((-60, 60), (-60, 60), (-45, 45)), n: i
     axs[1].legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def plot_limited_channel(times, values, t, curve, limited, lo, hi, ax=None):
+    """A keyed angle channel (degrees on the plot), its interpolated curve, the curve clipped to ``[lo, hi]``.
+
+    Parameters
+    ----------
+    times, values : array_like, shape (K,)
+        The keys (radians).
+    t, curve, limited : array_like, shape (n,)
+        Sample times, the interpolated curve and the limited curve (radians).
+    lo, hi : float
+        The joint's limits (radians), drawn as a band.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.5, 3.0))
+    ax.axhspan(np.degrees(lo), np.degrees(hi), color="tab:blue", alpha=0.08, label="allowed range")
+    ax.plot(t, np.degrees(curve), color="0.5", lw=1.5, ls="--", label="Catmull-Rom curve")
+    ax.plot(t, np.degrees(limited), color="tab:red", lw=2.5, label="after the joint limit")
+    ax.plot(times, np.degrees(values), "ko", ms=6, label="keys")
+    ax.set_xlabel("time")
+    ax.set_ylabel("elbow angle (°)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower center")
+    ax.figure.tight_layout()
+    return ax

@@ -13,7 +13,7 @@ import numpy as np
 
 import artanim_ref as ref
 from autograder.compare import same_quaternion_rotation
-from autograder.exercise import Case, Comparison, Exercise, Misconception
+from autograder.exercise import Case, Comparison, Exercise, Misconception, prediction
 from autograder.formatting import angle
 from autograder.hints import DEGREES_HINT
 
@@ -382,4 +382,18 @@ CLAMP_TWIST = Exercise(
 )
 
 
-EXERCISES = [TWIST_ANGLE, SWING_ANGLE, CLAMP_CONE, CLAMP_TWIST]
+PREDICT_CATMULL_OVERSHOOT = prediction(
+    "predict_catmull_overshoot", "b", choices=["a", "b", "c"],
+    wrong={"a": "Catmull-Rom passes through the keys, but its slope at the 150° key is the average of its "
+                "neighbours' rise and fall, so the curve keeps rising for a while after the key.",
+           "c": "Near t = 0 the curve rises from 10° towards 40°; look where the keys climb steeply, then flatten."},
+    hint="What is the Catmull-Rom tangent at the 150° key, (p4 − p2) / 2? Is it zero?")
+
+PREDICT_SWING_OF_HALF_Q = prediction(
+    "predict_swing_of_half_q", 90.0, tolerance=0.5,
+    wrong={120.0: "120° is the angle of the whole rotation, 2·arccos(w): the swing leaves the twist out.",
+           60.0: "(1 − cos θs)/2 = q_y² + q_z² = 0.5 gives cos θs = 0."},
+    hint="Use the cone formula: (1 − cos θs)/2 = q_y² + q_z² for a bone along x.")
+
+
+EXERCISES = [PREDICT_CATMULL_OVERSHOOT, PREDICT_SWING_OF_HALF_Q, TWIST_ANGLE, SWING_ANGLE, CLAMP_CONE, CLAMP_TWIST]
