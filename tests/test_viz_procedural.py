@@ -119,3 +119,17 @@ def test_hour_hand_mistakes_figure_shows_the_jump():
                                              wrong(suite.CLOCK_HAND_TIPS, "counterclockwise"))
     whole = fig.axes[0].lines[1].get_ydata()
     assert np.isclose(np.diff(whole).max(), 30.0) and len(clocks.axes) == 3
+
+
+def test_leg_mistake_figure_draws_segment_two_detached_when_asked():
+    right = ref.bug_leg_points(1.0, -0.5, ref.BUG_LEG_LENGTHS)
+    start2 = np.array([0.1, 0.2, 0.0])
+    ax = pv.plot_leg_mistake(right, right + 0.1, "shifted", segment2_start=start2)
+    second = ax.lines[-1]
+    np.testing.assert_allclose(np.c_[second.get_data()][0], start2[:2])
+    np.testing.assert_allclose(np.c_[second.get_data()][1], (right + 0.1)[2, :2])
+
+
+def test_leg_poses_figure_ends_each_leg_at_its_foot():
+    ax = pv.plot_leg_poses(ref.bug_leg_points, ref.BUG_LEG_LENGTHS, poses_deg=((0, 0),))
+    np.testing.assert_allclose(np.c_[ax.lines[0].get_data()][-1], [sum(ref.BUG_LEG_LENGTHS), 0.0], atol=1e-12)

@@ -427,3 +427,52 @@ def plot_hour_hand_mistakes(hours_only_angles: Callable, hours_only_tips: Callab
         a.set_title(title, fontsize=10)
     clocks.tight_layout()
     return fig, clocks
+
+
+def plot_leg_mistake(right, wrong, name: str, segment2_start=None):
+    """One leg drawn right (blue) and with a mistake (red, dashed), seen from above.
+
+    Parameters
+    ----------
+    right, wrong : array_like, shape (3, 3)
+        Hip, knee and foot (:func:`~artanim_ref.bug_leg_points`, or a wrong variant).
+    name : str
+        The mistake, for the legend and title.
+    segment2_start : array_like, shape (3,), optional
+        Where the wrong stack starts segment 2, when that is not the knee (it is then drawn detached).
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    right, wrong = np.asarray(right, dtype=float), np.asarray(wrong, dtype=float)
+    start2 = wrong[1] if segment2_start is None else np.asarray(segment2_start, dtype=float)
+    fig, ax = plt.subplots(figsize=(3.8, 3.2))
+    ax.plot(*right[:, :2].T, "o-", lw=3, color="tab:blue", label="right")
+    ax.plot(*wrong[:2, :2].T, "o--", lw=2, color="tab:red", label=name)
+    ax.plot(*np.stack([start2, wrong[2]])[:, :2].T, "o--", lw=2, color="tab:red")
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(name, fontsize=10)
+    fig.tight_layout()
+    return ax
+
+
+def plot_leg_poses(points_fn: Callable, lengths, poses_deg=((0, 0), (30, -45), (60, -90), (90, 45))):
+    """A few poses of one leg, ``points_fn(θ1, θ2, lengths) -> (3, 3)``, angles given in degrees.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    fig, ax = plt.subplots(figsize=(6, 3.2))
+    for t1, t2 in np.radians(np.asarray(poses_deg, dtype=float)):
+        pts = np.asarray(points_fn(t1, t2, lengths))
+        ax.plot(*pts[:, :2].T, "o-", lw=2.5, label=f"θ1 = {np.degrees(t1):.0f}°, θ2 = {np.degrees(t2):.0f}°")
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1))
+    ax.set_title("draw_bug_leg(θ1, θ2)", fontsize=10)
+    fig.tight_layout()
+    return ax
