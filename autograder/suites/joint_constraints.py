@@ -389,6 +389,13 @@ PREDICT_CATMULL_OVERSHOOT = prediction(
            "c": "Near t = 0 the curve rises from 10° towards 40°; look where the keys climb steeply, then flatten."},
     hint="What is the Catmull-Rom tangent at the 150° key, (p4 − p2) / 2? Is it zero?")
 
+PREDICT_CONE_READING = prediction(
+    "predict_cone_reading", "b", choices=["a", "b", "c"],
+    wrong={"a": "With the whole rotation angle, (1 − cos θ)/2 = sin²(θ/2) = q_x² + q_y² + q_z²: off by q_x², "
+                "which is not zero once q twists.",
+           "c": "The twist about x leaves the bone where it is, but q_y² + q_z² measures how far the bone moves."},
+    hint="For a bone along x, cos θ = x · R x = R_00 = 1 − 2(q_y² + q_z²). Which angle is the one between x and R x?")
+
 PREDICT_SWING_OF_HALF_Q = prediction(
     "predict_swing_of_half_q", 90.0, tolerance=0.5,
     wrong={120.0: "120° is the angle of the whole rotation, 2·arccos(w): the swing leaves the twist out.",
@@ -396,4 +403,5 @@ PREDICT_SWING_OF_HALF_Q = prediction(
     hint="Use the cone formula: (1 − cos θs)/2 = q_y² + q_z² for a bone along x.")
 
 
-EXERCISES = [PREDICT_CATMULL_OVERSHOOT, PREDICT_SWING_OF_HALF_Q, TWIST_ANGLE, SWING_ANGLE, CLAMP_CONE, CLAMP_TWIST]
+EXERCISES = [PREDICT_CATMULL_OVERSHOOT, PREDICT_SWING_OF_HALF_Q, PREDICT_CONE_READING,
+             SWING_ANGLE, CLAMP_CONE, TWIST_ANGLE, CLAMP_TWIST]
