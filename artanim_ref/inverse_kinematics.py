@@ -343,6 +343,13 @@ def dls_ik(lengths, angles, target, damping: float = 0.05, iterations: int = 100
         With ``damping=0`` and ``settle=False`` at a pose where :math:`J J^\\top`
         is singular.
 
+    References
+    ----------
+    S. R. Buss, "Introduction to inverse kinematics with Jacobian transpose,
+    pseudoinverse and damped least squares methods", 2004.
+    J. Fan and Y. Yuan, "On the quadratic convergence of the Levenberg-Marquardt
+    method without nonsingularity assumption", Computing 74, 2005.
+
     Examples
     --------
     >>> import numpy as np
