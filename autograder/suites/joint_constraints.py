@@ -384,10 +384,13 @@ CLAMP_TWIST = Exercise(
 
 PREDICT_CATMULL_OVERSHOOT = prediction(
     "predict_catmull_overshoot", "b", choices=["a", "b", "c"],
-    wrong={"a": "Catmull-Rom passes through the keys, but its slope at the 150° key is the average of its "
-                "neighbours' rise and fall, so the curve keeps rising for a while after the key.",
-           "c": "Near t = 0 the curve rises from 10° towards 40°; look where the keys climb steeply, then flatten."},
-    hint="What is the Catmull-Rom tangent at the 150° key, (p4 − p2) / 2? Is it zero?")
+    wrong={"a": "Catmull-Rom passes through the keys, but not between their values: it leaves the "
+                f"{angle(np.radians(140))} key rising and arrives at the {angle(np.radians(150))} key falling "
+                "(its tangent there points towards the next key), so in between it goes over the top.",
+           "c": f"Near t = 0 the curve rises from {angle(np.radians(10))} towards {angle(np.radians(40))}; look where "
+                "the keys climb steeply, then turn back."},
+    hint=("The Catmull-Rom tangent at key k is (p_{k+1} − p_{k−1}) / 2 per time unit. With which slope does the curve "
+          "leave the third key, and with which does it arrive at the fourth?"))
 
 PREDICT_CONE_READING = prediction(
     "predict_cone_reading", "b", choices=["a", "b", "c"],
@@ -398,7 +401,8 @@ PREDICT_CONE_READING = prediction(
 
 PREDICT_SWING_OF_HALF_Q = prediction(
     "predict_swing_of_half_q", 90.0, tolerance=0.5,
-    wrong={120.0: "120° is the angle of the whole rotation, 2·arccos(w): the swing leaves the twist out.",
+    wrong={120.0: f"{angle(2 * np.pi / 3)} is the angle of the whole rotation, 2·arccos(w): the swing leaves the "
+                  "twist out.",
            60.0: "(1 − cos θs)/2 = q_y² + q_z² = 0.5 gives cos θs = 0."},
     hint="Use the cone formula: (1 − cos θs)/2 = q_y² + q_z² for a bone along x.")
 
