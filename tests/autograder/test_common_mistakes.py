@@ -19,9 +19,6 @@ REPO = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((REPO / "solutions").glob("*.ipynb"))
 
 NOT_YET_CONVERTED = {
-    "05_joint_constraints": "table not yet converted",
-    "06_procedural": "table not yet converted",
-    "07_closed_chains_ik": "table not yet converted",
 }
 """Notebooks whose tables do not follow the convention yet on this branch (removed at merge)."""
 

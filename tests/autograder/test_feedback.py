@@ -36,9 +36,9 @@ def _rows(text):
 
 def test_exercises_are_listed_in_the_order_of_the_notebook():
     suite = get_suite("01_hierarchies")
-    ids = [e.name for e in suite.exercises]
+    ids = [e.name for e in suite.exercises][::-1]  # a result whose exercises are not in the notebook's order
     in_cells = _cell_order("01_hierarchies", ids)
-    assert in_cells != ids, "the test needs a notebook whose cells are not in the suite's order"
+    assert in_cells != ids, "the test needs a result whose exercises are not in the notebook's order"
     assert _rows(feedback.markdown(_result("01_hierarchies", ids))) == in_cells
     page = feedback.to_html(_result("01_hierarchies", ids))
     assert re.findall(r"<tr><td><code>(\w+)</code>", page) == in_cells

@@ -37,13 +37,14 @@ STUDENT_CELLS = [
     "def quat_inv(q):\n    while True:\n        pass",                           # timeout, then not_run
     "import artanim_ref\n\ndef quat_rotate(q, v):\n    return artanim_ref.quat_rotate(q, v)",   # calls reference
     "1 / 0",                                                                    # a cell that raises
+    "def axis_angle_to_quat(axis, angle):\n    return quat_conj(np.array([1.0, 0, 0, 0]))",  # follow_on
     "def slerp(q0, q1, t):\n"                                                   # correct: passed
     "    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)\n"
     "    if np.dot(q0, q1) < 0:\n        q1 = -q1\n"
     "    omega = np.arccos(np.clip(np.dot(q0, q1), -1, 1))\n"
     "    if omega < 1e-9:\n        return q0\n"
     "    return (np.sin((1 - t) * omega) * q0 + np.sin(t * omega) * q1) / np.sin(omega)",
-]   # axis_angle_to_quat and quat_to_matrix are not written: missing
+]   # quat_to_matrix is not written: missing
 
 
 def documented(name: str) -> list[str]:
