@@ -1,11 +1,17 @@
-"""Start a kernel under limits: run as a script, then replaced by the kernel.
+"""Start a kernel under limits and isolation; each stage ends in ``exec``.
 
-``python _launcher.py SETTINGS_FILE -- KERNEL_ARGV...``
+``python -I -S _launcher.py STAGE SETTINGS_FILE -- ARGV...``
 
-Runs as the grader's user, applies the resource limits, moves into a new
-network namespace when the system allows it, drops to an unprivileged uid
-when started as root, then ``exec``s the kernel (same pid, so the grader can
-still interrupt it). What was applied is written to ``settings["report"]``.
+``outer`` (on the host, as the grader's user): resource limits, the
+kernel's cgroup, ``PR_SET_PDEATHSIG``, a clean environment, then ``exec``
+of ``ARGV`` (bubblewrap, which runs the ``inner`` stage in the new
+namespaces). ``inner`` (inside the sandbox): drops to the leased uid when
+started as root (empty capability bounding set, ``no_new_privs``), checks
+that no capability is left and that the software is readable, writes what
+applied to ``settings["report"]``, then ``exec``s the kernel. ``trusted``
+(``--unsafe-trusted-no-sandbox`` only): limits and ``PR_SET_PDEATHSIG``,
+then the kernel, unisolated. A check that fails writes ``{"fatal": ...}``
+to the report and exits: the grader then refuses instead of grading.
 This file imports only the standard library: it must start fast.
 """
 
@@ -13,132 +19,137 @@ import ctypes
 import json
 import os
 import resource
+import signal
+import socket
 import sys
 
-CLONE_NEWUSER = 0x10000000
-CLONE_NEWNET = 0x40000000
-
-
-def _unshare(flags):
-    libc = ctypes.CDLL(None, use_errno=True)
-    if libc.unshare(flags) != 0:
-        return os.strerror(ctypes.get_errno())
-    return None
-
-
-MS_RDONLY, MS_NOSUID, MS_NODEV, MS_NOEXEC = 1, 2, 4, 8
-MS_REMOUNT, MS_BIND, MS_MOVE, MS_REC, MS_PRIVATE = 32, 4096, 8192, 16384, 1 << 18
-CLONE_NEWNS = 0x00020000
+PR_SET_PDEATHSIG = 1
 PR_CAPBSET_DROP = 24
-# CAP_NET_ADMIN, CAP_SYS_MODULE, CAP_SYS_RAWIO, CAP_SYS_PTRACE, CAP_SYS_ADMIN, CAP_MKNOD
-DROPPED_CAPABILITIES = (12, 16, 17, 19, 21, 27)
+PR_SET_NO_NEW_PRIVS = 38
+EXIT_REFUSED = 78
 
 
-def _mount(libc, source, target, fstype, flags, data):
-    args = [None if a is None else a.encode() for a in (source, target, fstype)]
-    if libc.mount(args[0], args[1], args[2], flags, None if data is None else data.encode()) != 0:
-        raise OSError(ctypes.get_errno(), os.strerror(ctypes.get_errno()), target)
-
-
-def _bridge(libc, blocked, keep, stage):
-    """Cover ``blocked`` with an empty tmpfs and mount its child ``keep`` back into it."""
-    os.makedirs(stage, mode=0o700)
-    _mount(libc, keep, stage, None, MS_BIND | MS_REC, None)
-    _mount(libc, "tmpfs", blocked, "tmpfs", MS_NOSUID | MS_NODEV, "size=16k,mode=755")
-    os.mkdir(keep, 0o755)
-    _mount(libc, stage, keep, None, MS_MOVE, None)
-    _mount(libc, None, keep, None, MS_BIND | MS_REMOUNT | MS_RDONLY, None)
-
-
-def _isolate_files(hide, readonly, bridges=(), stage=""):
-    """Root only: hide the grader's folders and make the software read-only, in a
-    private mount namespace, then drop the capabilities that could undo it.
-
-    ``bridges`` are ``[blocked, keep]`` pairs from the grader: folders the
-    kernel's uid cannot enter, and the child of each that holds the software
-    the kernel needs (see ``sandbox._bridges_for``).
-    """
+def _prctl(option, arg):
     libc = ctypes.CDLL(None, use_errno=True)
-    if libc.unshare(CLONE_NEWNS) != 0:
-        return f"not applied ({os.strerror(ctypes.get_errno())})"
-    try:
-        _mount(libc, None, "/", None, MS_REC | MS_PRIVATE, None)
-        for i, (blocked, keep) in enumerate(bridges):
-            _bridge(libc, blocked, keep, f"{stage}-{i}")
-        for path in readonly:
-            if os.path.isdir(path):
-                _mount(libc, path, path, None, MS_BIND | MS_REC, None)
-                _mount(libc, None, path, None, MS_BIND | MS_REMOUNT | MS_RDONLY, None)
-        for path in hide:
-            if os.path.isdir(path):
-                _mount(libc, "tmpfs", path, "tmpfs", MS_NOSUID | MS_NODEV | MS_NOEXEC,
-                       "size=16k,mode=000")
-        for cap in DROPPED_CAPABILITIES:
-            libc.prctl(PR_CAPBSET_DROP, cap, 0, 0, 0)
-    except OSError as exc:
-        return f"partly applied ({exc})"
-    shown = f", {len(bridges)} private folder(s) reduced to the software in them" if bridges else ""
-    return (f"grader folders hidden ({len(hide)}), software read-only ({len(readonly)}){shown}, "
-            "mount capabilities dropped")
+    return libc.prctl(option, arg, 0, 0, 0)
 
 
-def _isolate_network(can_setuid):
-    error = _unshare(CLONE_NEWNET)
-    if error is None:
-        return "none (new network namespace)"
-    if not can_setuid:
-        error2 = _unshare(CLONE_NEWUSER | CLONE_NEWNET)
-        if error2 is None:
-            return "none (new user and network namespace)"
-        error = f"{error}; user namespace: {error2}"
-    return f"not applied ({error})"
-
-
-def main():
-    split = sys.argv.index("--")
-    with open(sys.argv[1]) as fh:
-        settings = json.load(fh)
-    argv = sys.argv[split + 1:]
-    report = {}
-    limits = settings["limits"]
+def _apply_limits(limits, report):
     for name, value in limits.items():
         if value is None:
             continue
-        which = getattr(resource, name)
         try:
-            resource.setrlimit(which, (value, value))
+            resource.setrlimit(getattr(resource, name), (value, value))
             report[name] = value
         except (ValueError, OSError) as exc:
             report[name] = f"not applied ({exc})"
-    is_root = os.geteuid() == 0
-    report["network"] = _isolate_network(is_root) if settings.get("no_network", True) else "allowed"
-    uid, gid = settings.get("uid"), settings.get("gid")
-    bridges = settings.get("bridges", [])
-    if is_root:
-        report["files"] = _isolate_files(settings.get("hide", []), settings.get("readonly", []),
-                                         bridges, settings.get("stage", ""))
-    else:
-        report["files"] = "not applied (needs root)"
-    unreachable = bridges and not report["files"].startswith("grader folders hidden")
-    if unreachable:
-        uid = None  # the software would be out of the unprivileged user's reach
-    if is_root and uid is not None:
+
+
+def _fatal(settings, message):
+    with open(settings["report"], "w") as fh:
+        json.dump({"fatal": message}, fh)
+    sys.exit(EXIT_REFUSED)
+
+
+def _capabilities():
+    caps = {}
+    with open("/proc/self/status") as fh:
+        for line in fh:
+            if line.startswith("Cap"):
+                key, value = line.split(":")
+                caps[key] = int(value, 16)
+    return caps
+
+
+def _outer(settings, argv):
+    report = {}
+    _apply_limits({k: v for k, v in settings["limits"].items() if k != "RLIMIT_NPROC"}, report)
+    for procs in settings.get("cgroup_procs", []):
+        with open(procs, "w") as fh:
+            fh.write(str(os.getpid()))
+    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() == 1:
+        sys.exit(1)  # the grader is already gone
+    os.execve(argv[0], argv, settings["env"])
+
+
+def _inner(settings, argv):
+    report = {}
+    uid = settings.get("uid")
+    if settings["mode"] == "root-uid":
+        if os.geteuid() != 0 or uid is None:
+            _fatal(settings, "the root-uid sandbox did not start as root")
+        for cap in range(64):
+            _prctl(PR_CAPBSET_DROP, cap)
         os.setgroups([])
-        os.setgid(gid)
-        os.setuid(uid)
-        report["user"] = f"uid {uid}"
-    else:
-        why = ": the software could not be made reachable" if unreachable else ""
-        report["user"] = f"uid {os.getuid()} (not changed{why})"
+        os.setresgid(uid, uid, uid)
+        os.setresuid(uid, uid, uid)
+    _apply_limits(settings["limits"], report)
+    _prctl(PR_SET_NO_NEW_PRIVS, 1)
+    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    caps = _capabilities()
+    if caps.get("CapEff") or caps.get("CapPrm") or caps.get("CapAmb"):
+        _fatal(settings, f"the kernel still has capabilities ({caps}); refusing to grade")
+    if settings["mode"] == "root-uid" and os.getuid() == 0:
+        _fatal(settings, "the kernel is still root; refusing to grade")
+    for path in settings.get("needed", []):
+        if not os.access(path, os.R_OK | os.X_OK):
+            _fatal(settings, f"the sandbox uid {os.getuid()} cannot read {path}: install Python "
+                   "and the course where every user can read them (e.g. chmod -R a+rX), or run "
+                   "the grader as an ordinary user (user-namespace mode)")
+    names = sorted(name for _, name in socket.if_nameindex())
+    namespace = "user namespace, " if settings["mode"] == "user-namespace" else ""
+    report.update({
+        "user": (f"uid {os.getuid()} (leased for this kernel), no capabilities, no_new_privs"
+                 if settings["mode"] == "root-uid" else
+                 f"uid {os.getuid()} in its own user namespace, no capabilities, no_new_privs"),
+        "network": f"none (own network namespace; interfaces: {', '.join(names) or 'none'})",
+        "files": (f"{namespace}own mount namespace: only the software (read-only) and the kernel's "
+                  "folder; private tmpfs /tmp /var/tmp /dev/shm /run"),
+        "processes": "own pid namespace (other processes invisible), killed as a whole",
+    })
+    _start_kernel(settings, argv, report)
+
+
+def _trusted(settings, argv):
+    report = {}
+    _apply_limits(settings["limits"], report)
+    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    os.setsid()
+    report.update({
+        "user": f"uid {os.getuid()} (UNISOLATED: the grader's own user, trusted option)",
+        "network": "allowed (UNISOLATED)",
+        "files": "everything the grader's user can reach (UNISOLATED)",
+        "processes": "own session; not contained",
+    })
+    home = settings["home"]
+    settings["home"] = os.path.join(os.path.dirname(settings["report"]), "home")
+    settings["env"] = {k: v.replace(home, settings["home"]) for k, v in settings["env"].items()}
+    _start_kernel(settings, argv, report)
+
+
+def _start_kernel(settings, argv, report):
+    home = settings["home"]
+    os.umask(0o077)
+    for sub in ("", ".matplotlib", ".ipython", ".jupyter"):
+        os.makedirs(os.path.join(home, sub), exist_ok=True)
     with open(settings["report"], "w") as fh:
         json.dump(report, fh)
     log = os.open(settings["log"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
     os.dup2(log, 1)
     os.dup2(log, 2)
     os.close(log)
-    os.chdir(settings["cwd"])
-    os.umask(0o077)
+    os.chdir(home)
     os.execve(argv[0], argv, settings["env"])
+
+
+def main():
+    split = sys.argv.index("--")
+    stage, settings_file = sys.argv[1], sys.argv[2]
+    with open(settings_file) as fh:
+        settings = json.load(fh)
+    argv = sys.argv[split + 1:]
+    {"outer": _outer, "inner": _inner, "trusted": _trusted}[stage](settings, argv)
 
 
 if __name__ == "__main__":

@@ -8,20 +8,25 @@ collects everyone. Every file is written atomically, and a student whose
 
 from __future__ import annotations
 
+import ctypes
+import hashlib
 import json
 import os
 import re
 import secrets
+import signal
+import stat
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from autograder import feedback
 from autograder.files import write_atomic, write_json
 from autograder.gradebook import write_gradebook
 from autograder.gradescope import results_json
-from autograder.sandbox import Limits
+from autograder.sandbox import Limits, SandboxUnavailable, select_mode
 from autograder.suites import get_suite
 
 
@@ -29,14 +34,44 @@ class GraderError(Exception):
     """The grader itself cannot run (bad arguments, unknown assignment, no output folder)."""
 
 
+RESERVED_NAMES = frozenset({"gradebook.csv", "student"})
+"""Names of files the grader writes in the output folder (never a student's folder)."""
+
+
 @dataclass
 class Submission:
     student: str
     notebooks: list[Path]
+    notes: list[str] = field(default_factory=list)
+    """Problems found while collecting the files (refused files, renamed folder)."""
 
 
 def _safe_name(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9._@-]", "_", name).strip(".") or "student"
+
+
+def _short_hash(raw: str) -> str:
+    return hashlib.sha256(raw.encode("utf-8", "surrogateescape")).hexdigest()[:8]
+
+
+def _notebooks_in(folder: Path, notes: list[str]) -> list[Path]:
+    """Regular ``*.ipynb`` files under ``folder``, never following a symbolic link."""
+    found = []
+    for top, dirs, files in os.walk(folder, followlinks=False):
+        dirs[:] = sorted(d for d in dirs if d != ".ipynb_checkpoints" and not d.startswith(".")
+                         and not os.path.islink(os.path.join(top, d)))
+        for name in sorted(files):
+            if not name.endswith(".ipynb"):
+                continue
+            path = Path(top) / name
+            st = os.lstat(path)
+            if stat.S_ISREG(st.st_mode):
+                found.append(path)
+            else:
+                kind = "a symbolic link" if stat.S_ISLNK(st.st_mode) else "not a regular file"
+                notes.append(f"{path.relative_to(folder)} was not graded: it is {kind} "
+                             "(hand in the notebook file itself)")
+    return found
 
 
 def find_submissions(paths: list[Path]) -> list[Submission]:
@@ -44,22 +79,48 @@ def find_submissions(paths: list[Path]) -> list[Submission]:
 
     A folder with subfolders: one student per subfolder. A folder without
     subfolders: that folder is one student. A notebook file: its parent
-    folder is the student.
+    folder is the student. Symbolic links, FIFOs and devices are never
+    graded (the student's result says so). Folder names are cleaned to
+    ``[A-Za-z0-9._@-]``; names that collide after cleaning, or that are
+    reserved for the grader's own files, get a short hash of the raw name
+    appended (e.g. ``zo_-1a2b3c4d``), and the result says so.
     """
-    by_student: dict[str, list[Path]] = {}
+    raw: dict[str, tuple[list[Path], list[str]]] = {}
     for path in paths:
+        if path.is_symlink():
+            raise GraderError(f"{path} is a symbolic link; give the real folder")
         if path.is_dir():
-            subdirs = sorted(p for p in path.iterdir() if p.is_dir() and not p.name.startswith("."))
-            folders = subdirs or [path]
-            for folder in folders:
-                found = sorted(p for p in folder.rglob("*.ipynb")
-                               if ".ipynb_checkpoints" not in p.parts)
-                by_student.setdefault(_safe_name(folder.name), []).extend(found)
+            subdirs = sorted(p for p in path.iterdir() if not p.name.startswith(".")
+                             and not p.is_symlink() and p.is_dir())
+            for folder in subdirs or [path]:
+                notes: list[str] = []
+                found = _notebooks_in(folder, notes)
+                entry = raw.setdefault(folder.name, ([], []))
+                entry[0].extend(found)
+                entry[1].extend(notes)
+            for link in sorted(p for p in path.iterdir() if p.is_symlink()):
+                entry = raw.setdefault(link.name, ([], []))
+                entry[1].append(f"{link.name} is a symbolic link; it was not graded")
         elif path.is_file():
-            by_student.setdefault(_safe_name(path.resolve().parent.name), []).append(path)
+            entry = raw.setdefault(path.resolve().parent.name, ([], []))
+            entry[0].append(path)
         else:
             raise GraderError(f"{path} does not exist")
-    return [Submission(s, nbs) for s, nbs in sorted(by_student.items())]
+    by_clean: dict[str, list[str]] = {}
+    for name in raw:
+        by_clean.setdefault(_safe_name(name), []).append(name)
+    submissions = []
+    for clean, names in by_clean.items():
+        for name in names:
+            student, notes = clean, list(raw[name][1])
+            if len(names) > 1 or clean.lower() in RESERVED_NAMES:
+                student = f"{clean}-{_short_hash(name)}"
+                why = ("is reserved for the grader's own files" if clean.lower() in RESERVED_NAMES
+                       else f"collides with {', '.join(repr(n) for n in names if n != name)} "
+                            "once cleaned")
+                notes.append(f"folder {name!r} {why}; its results are in {student}/")
+            submissions.append(Submission(student, raw[name][0], notes))
+    return sorted(submissions, key=lambda s: s.student)
 
 
 def choose_notebook(sub: Submission, assignment: str) -> tuple[Path | None, list[str]]:
@@ -70,7 +131,7 @@ def choose_notebook(sub: Submission, assignment: str) -> tuple[Path | None, list
         return sub.notebooks[0], []
     named = [p for p in sub.notebooks if p.stem == assignment] or \
             [p for p in sub.notebooks if assignment in p.stem]
-    chosen = named[0] if named else max(sub.notebooks, key=lambda p: p.stat().st_mtime)
+    chosen = named[0] if named else max(sub.notebooks, key=lambda p: os.lstat(p).st_mtime)
     others = ", ".join(p.name for p in sub.notebooks if p != chosen)
     return chosen, [f"several notebooks were handed in; graded {chosen.name} (not {others})"]
 
@@ -92,23 +153,41 @@ def write_student(out_dir: Path, result: dict) -> None:
     write_json(folder / "result.json", result)  # last: its presence means "done"
 
 
-def _grade_one(sub: Submission, assignment: str, out_dir: Path, seed: int, limits: Limits) -> dict:
-    from autograder.grade import grade_submission
+def _grade_one(sub: Submission, assignment: str, out_dir: Path, seed: int, limits: Limits,
+               overlays=()) -> dict:
+    from autograder.grade import grade_submission, not_graded_result
 
     suite = get_suite(assignment)
     path, notes = choose_notebook(sub, assignment)
     try:
-        result = grade_submission(path, sub.student, suite, seed, limits, notes)
+        result = grade_submission(path, sub.student, suite, seed, limits, sub.notes + notes,
+                                  overlays=overlays)
     except Exception as exc:  # a grader bug must not cost the other students their grade
-        result = {"student": sub.student, "assignment": assignment, "score": 0.0,
-                  "max_score": suite.max_score, "seed": seed, "isolation": None,
-                  "errors": [f"internal grader error ({type(exc).__name__}: {exc}); "
-                             "please report it"],
-                  "exercises": [{"id": e.name, "score": 0.0, "max_score": float(e.points),
-                                 "status": "error", "feedback": "not graded (grader error)",
-                                 "flags": []} for e in suite.exercises]}
+        result = not_graded_result(sub.student, suite, seed,
+                                   f"not graded (grader error: {type(exc).__name__}: {exc}); "
+                                   "please report it", sub.notes + notes, path)
     write_student(out_dir, result)
-    return {"student": sub.student, "score": result["score"], "max_score": result["max_score"]}
+    return {"student": sub.student, "score": result["score"], "max_score": result["max_score"],
+            "graded": result.get("graded", True)}
+
+
+def _write_not_graded(sub: Submission, assignment: str, out_dir: Path, seed: int,
+                      why: str) -> dict:
+    from autograder.grade import not_graded_result
+
+    result = not_graded_result(sub.student, get_suite(assignment), seed,
+                               f"not graded (grader error): {why}", sub.notes)
+    write_student(out_dir, result)
+    return {"student": sub.student, "score": 0.0, "max_score": result["max_score"],
+            "graded": False}
+
+
+def _die_with_parent() -> None:
+    """Worker initializer: a worker (and so its kernels) never outlives the grader."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
 
 
 def _already_done(out_dir: Path, student: str, assignment: str) -> bool:
@@ -118,57 +197,108 @@ def _already_done(out_dir: Path, student: str, assignment: str) -> bool:
         return False
 
 
+def _inside(path: Path, folder: Path) -> bool:
+    return path == folder or folder in path.parents
+
+
+def check_folders(paths: list[Path], out_dir: Path) -> None:
+    """Refuse an output folder inside a submissions folder (or the other way round)."""
+    out = out_dir.resolve()
+    for path in paths:
+        root = path.resolve() if path.is_dir() else path.resolve().parent
+        if _inside(out, root):
+            raise GraderError(f"--out {out_dir} is inside the submissions folder {path}: a student "
+                              "could plant results there; choose an output folder outside it")
+        if _inside(root, out):
+            raise GraderError(f"the submissions {path} are inside the output folder {out_dir}; "
+                              "choose an output folder outside them")
+
+
 def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1,
                 seed: int | None = None, cell_timeout: float = 60.0, force: bool = False,
-                progress: bool = False) -> str:
-    """Grade every submission; returns a one-line summary."""
+                progress: bool = False, submission_timeout: float = 1800.0,
+                unsafe_trusted_no_sandbox: bool = False, overlays=()) -> str:
+    """Grade every submission; returns a one-line summary.
+
+    ``submission_timeout`` is the wall-clock deadline of one submission;
+    ``overlays`` are read-only ``(host_path, path_in_kernel)`` mounts given to
+    every kernel. Without ``unsafe_trusted_no_sandbox`` the batch is refused
+    (:class:`GraderError`) when the kernels cannot be isolated here.
+    """
     try:
         suite = get_suite(assignment)
     except KeyError as exc:
         raise GraderError(exc.args[0]) from exc
     if jobs < 1:
         raise GraderError("--jobs must be at least 1")
+    if not submission_timeout > 0:
+        raise GraderError("--submission-timeout must be positive")
+    limits = Limits(cell_timeout=cell_timeout, submission_timeout=submission_timeout,
+                    unsafe_trusted_no_sandbox=unsafe_trusted_no_sandbox)
+    try:
+        mode = select_mode(limits)
+    except SandboxUnavailable as exc:
+        raise GraderError(str(exc)) from exc
     submissions = find_submissions(paths)
     if not submissions:
         raise GraderError("no submissions found")
+    check_folders(paths, out_dir)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
-        if os.geteuid() == 0:
-            os.chmod(out_dir, 0o700)  # sandboxed kernels run as another uid
+        os.chmod(out_dir, 0o700)
     except OSError as exc:
         raise GraderError(f"cannot create {out_dir}: {exc}") from exc
     seed = secrets.randbelow(2**31) if seed is None else seed
-    hide = [str(out_dir.resolve())] + [str(p.resolve() if p.is_dir() else p.resolve().parent)
-                                       for p in paths]
-    limits = Limits(cell_timeout=cell_timeout, hide=tuple(dict.fromkeys(hide)))
     todo = [s for s in submissions if force or not _already_done(out_dir, s.student, assignment)]
     started = time.monotonic()
     done, failed = [], []
+
+    def report(row):
+        done.append(row)
+        if progress:
+            shown = f"{row['score']:g}/{row['max_score']:g}" if row["graded"] else "not graded"
+            print(f"  {row['student']}: {shown}")
+
     if jobs == 1 or len(todo) <= 1:
         for sub in todo:
             try:
-                done.append(_grade_one(sub, assignment, out_dir, seed, limits))
+                report(_grade_one(sub, assignment, out_dir, seed, limits, overlays))
             except Exception as exc:
                 failed.append(f"{sub.student}: {type(exc).__name__}: {exc}")
-                continue
-            if progress:
-                print(f"  {done[-1]['student']}: {done[-1]['score']:g}/{done[-1]['max_score']:g}")
     else:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = [pool.submit(_grade_one, s, assignment, out_dir, seed, limits) for s in todo]
-            for sub, future in zip(todo, futures, strict=True):
-                try:
-                    done.append(future.result())
-                except Exception as exc:
-                    failed.append(f"{sub.student}: {type(exc).__name__}: {exc}")
-                    continue
-                if progress:
-                    print(f"  {done[-1]['student']}: {done[-1]['score']:g}/{done[-1]['max_score']:g}")
+        pending = list(todo)
+        while pending:
+            broken = []
+            with ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent) as pool:
+                futures = [pool.submit(_grade_one, s, assignment, out_dir, seed, limits, overlays)
+                           for s in pending]
+                for sub, future in zip(pending, futures, strict=True):
+                    try:
+                        report(future.result())
+                    except BrokenProcessPool:
+                        broken.append(sub)
+                    except Exception as exc:
+                        failed.append(f"{sub.student}: {type(exc).__name__}: {exc}")
+            if len(broken) == len(pending):
+                # no progress: grade each alone, so one that breaks its worker costs only itself
+                for sub in broken:
+                    with ProcessPoolExecutor(max_workers=1, initializer=_die_with_parent) as alone:
+                        try:
+                            report(alone.submit(_grade_one, sub, assignment, out_dir, seed,
+                                                limits, overlays).result())
+                        except Exception as exc:
+                            report(_write_not_graded(sub, assignment, out_dir, seed,
+                                                     f"the grading process died ({exc})"))
+                broken = []
+            pending = broken
     write_gradebook(out_dir, [e.name for e in suite.exercises], assignment)
     if failed:
         raise GraderError("could not write the results of: " + "; ".join(failed))
     elapsed = time.monotonic() - started
     skipped = len(submissions) - len(todo)
-    return (f"graded {len(done)} submission(s) of {assignment} in {elapsed:.1f} s"
+    not_graded = [row["student"] for row in done if not row["graded"]]
+    return (f"graded {len(done) - len(not_graded)} submission(s) of {assignment} in {elapsed:.1f} s"
+            + (f", NOT graded because of a grader error: {', '.join(not_graded)}"
+               if not_graded else "")
             + (f", kept {skipped} already graded (use --force to redo)" if skipped else "")
-            + f"; seed {seed}; results in {out_dir}")
+            + f"; kernels: {mode}; seed {seed}; results in {out_dir}")

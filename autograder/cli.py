@@ -3,7 +3,8 @@
 Subcommands::
 
     release [--check]
-    grade SUBMISSIONS... --assignment NAME --out DIR [--jobs N] [--seed S] [--timeout SECONDS] [--force]
+    grade SUBMISSIONS... --assignment NAME --out DIR [--jobs N] [--seed S] [--timeout SECONDS]
+          [--submission-timeout SECONDS] [--force] [--unsafe-trusted-no-sandbox]
     gradescope --assignment NAME -o autograder.zip
 
 Exit status 0 means every submission got a result (whatever its score);
@@ -66,7 +67,8 @@ def _grade(args) -> int:
         summary = grade_batch(
             [Path(p) for p in args.submissions], args.assignment, Path(args.out),
             jobs=args.jobs, seed=args.seed, cell_timeout=args.timeout, force=args.force,
-            progress=not args.quiet)
+            progress=not args.quiet, submission_timeout=args.submission_timeout,
+            unsafe_trusted_no_sandbox=args.unsafe_trusted_no_sandbox)
     except GraderError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_GRADER_ERROR
@@ -109,6 +111,13 @@ def build_parser() -> argparse.ArgumentParser:
     gr.add_argument("--jobs", type=int, default=1, help="submissions graded in parallel")
     gr.add_argument("--seed", type=int, default=None, help="seed of the random cases")
     gr.add_argument("--timeout", type=float, default=60.0, help="time limit of one cell, seconds")
+    gr.add_argument("--submission-timeout", type=float, default=1800.0,
+                    help="wall-clock deadline of one whole submission, seconds (default 1800)")
+    gr.add_argument("--unsafe-trusted-no-sandbox", action="store_true",
+                    help="DANGER: if the kernels cannot be isolated here (no bubblewrap, no user "
+                         "namespaces), run them anyway as your own user with resource limits "
+                         "only. The students' code can then read, change and delete whatever "
+                         "you can. Only for notebooks you trust")
     gr.add_argument("--force", action="store_true", help="re-grade students already graded")
     gr.add_argument("--quiet", action="store_true", help="print nothing on success")
     gr.set_defaults(run=_grade)

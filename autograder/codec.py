@@ -32,6 +32,9 @@ MAX_ELEMENTS = 2_000_000
 MAX_DEPTH = 32
 """Deepest nesting of lists, tuples and dicts accepted."""
 
+MAX_JOINTS = 10_000
+"""Most joints accepted in one decoded skeleton."""
+
 _DTYPES = {"float64", "float32", "float16", "int64", "int32", "int16", "int8",
            "uint64", "uint32", "uint16", "uint8", "bool", "complex128", "complex64"}
 
@@ -128,6 +131,16 @@ def _decode_skeleton(data: Any):
         raise CodecError("artanim_ref.Skeleton is not available to decode a skeleton") from exc
     if not isinstance(data, dict):
         raise CodecError("malformed skeleton")
+    names = data.get("names")
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise CodecError("malformed skeleton: names must be a list of strings")
+    if len(names) > MAX_JOINTS:
+        raise CodecError(f"skeleton with {len(names)} joints is larger than {MAX_JOINTS}")
+    seen: set[str] = set()
+    for name in names:  # linear; the constructor's own message costs O(J^2) to find the name
+        if name in seen:
+            raise CodecError(f"malformed skeleton: joint name {name[:40]!r} appears more than once")
+        seen.add(name)
     try:
         return Skeleton.from_dict(data)
     except (TypeError, ValueError, KeyError) as exc:

@@ -8,6 +8,7 @@ the result) and the hint. The whole text is capped at :data:`MAX_CHARS`.
 from __future__ import annotations
 
 import html
+import re
 
 MAX_CHARS = 20_000
 
@@ -24,30 +25,54 @@ def _cap(text: str) -> str:
     return text[: MAX_CHARS - 60] + "\n\n… (feedback cut: too long)\n"
 
 
+_MARKDOWN_SPECIAL = re.compile(r"([\\`*_\[\]#|~>]|^[-+=]|(?<=^\d)[.)]|(?<=^\d\d)[.)])")
+
+
+def md_text(text) -> str:
+    r"""Student-controlled text as inert Markdown: one line, HTML escaped, markup escaped.
+
+    Newlines become spaces (no new heading, table row or list item can
+    start), ``<``/``>``/``&`` become entities, and every Markdown
+    punctuation character is backslash-escaped.
+
+    Examples
+    --------
+    >>> md_text("x\n# Score: 18 | <b>")
+    'x \\# Score: 18 \\| &lt;b&gt;'
+    """
+    one_line = " ".join(str(text).split())
+    return _MARKDOWN_SPECIAL.sub(r"\\\1", html.escape(one_line, quote=False))
+
+
+def md_code(text) -> str:
+    """Student-controlled text as an inline code span that cannot be closed early."""
+    one_line = " ".join(str(text).split()).replace("|", "\u2502")
+    return f"<code>{html.escape(one_line)}</code>"
+
+
 def markdown(result: dict) -> str:
-    lines = [f"# Feedback: {result['assignment']}, {result['student']}", "",
+    lines = [f"# Feedback: {md_text(result['assignment'])}, {md_text(result['student'])}", "",
              f"**Score: {_fmt(result['score'])} / {_fmt(result['max_score'])}**"
              f" (random cases from seed {result['seed']})", ""]
     if result.get("errors"):
         lines += ["## Problems with the notebook", ""]
-        lines += [f"- {e}" for e in result["errors"][:20]] + [""]
+        lines += [f"- {md_text(e)}" for e in result["errors"][:20]] + [""]
     lines += ["## Exercises", "", "| exercise | status | score | |", "| --- | --- | --- | --- |"]
     for ex in result["exercises"]:
-        summary = ex["feedback"].replace("|", "\\|").replace("\n", " ")
-        lines.append(f"| `{ex['id']}` | {_ICON.get(ex['status'], '')} {ex['status']} | "
-                     f"{_fmt(ex['score'])} / {_fmt(ex['max_score'])} | {summary} |")
+        lines.append(f"| {md_code(ex['id'])} | {_ICON.get(ex['status'], '')} {md_text(ex['status'])} | "
+                     f"{_fmt(ex['score'])} / {_fmt(ex['max_score'])} | {md_text(ex['feedback'])} |")
     for ex in result["exercises"]:
         if not ex.get("cases"):
             continue
-        lines += ["", f"### `{ex['id']}`: failing cases", ""]
+        lines += ["", f"### {md_code(ex['id'])}: failing cases", ""]
         for case in ex["cases"]:
-            lines.append(f"- **{case['case']}** ({case['outcome']})")
-            lines.append(f"  - input: `{case['input']}`")
+            lines.append(f"- **{md_text(case['case'])}** ({md_text(case['outcome'])})")
+            lines.append(f"  - input: {md_code(case['input'])}")
             for key in ("expected", "received", "detail"):
                 if key in case:
-                    lines.append(f"  - {key}: `{case[key]}`")
+                    lines.append(f"  - {key}: {md_code(case[key])}")
             if "hint" in case:
-                lines.append(f"  - hint: {case['hint']}")
+                lines.append(f"  - hint: {md_text(case['hint'])}")
     return _cap("\n".join(lines) + "\n")
 
 

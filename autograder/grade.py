@@ -9,6 +9,7 @@ and functions all end up as statuses and messages in the result.
 
 from __future__ import annotations
 
+import errno
 import inspect
 import json
 import time
@@ -22,16 +23,26 @@ from autograder.analysis import analyze, calls_own_reference
 from autograder.exercise import Case, Exercise
 from autograder.formatting import short, short_args, short_text
 from autograder.judge import CaseResult, expected_for, judge
-from autograder.sandbox import Kernel, Limits, read_limited
+from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
 from autograder.suites import Suite, all_suites
 
 MAX_FAILING_CASES_SHOWN = 3
 MAX_KERNEL_STARTS = 6
+START_ATTEMPTS = 3
+"""Attempts to start one kernel (a loaded machine can make a start time out)."""
+MAX_NOTEBOOK_BYTES = 32 * 2**20
+"""Largest notebook file read; larger ones are refused before reading."""
+EXERCISE_SLACK_SECONDS = 5.0
+"""Added to cases x per-call limit for the wall-clock deadline of one exercise."""
 _HELPER_SOURCE = None
 
 
 class SubmissionError(Exception):
     """The submission as a whole cannot be graded (the message says why)."""
+
+
+class NotGraded(Exception):
+    """The grader could not grade this submission (its kernel would not start)."""
 
 
 def _helper_source() -> str:
@@ -46,9 +57,15 @@ def _helper_source() -> str:
 def load_notebook(path: Path) -> nbformat.NotebookNode:
     """Read a notebook; raise :class:`SubmissionError` with a clear message."""
     try:
-        raw = path.read_bytes()
+        raw = read_limited(path, MAX_NOTEBOOK_BYTES)
     except OSError as exc:
-        raise SubmissionError(f"cannot read {path.name}: {exc.strerror}") from exc
+        why = exc.strerror or str(exc)
+        if exc.errno == errno.ELOOP:
+            why = "it is a symbolic link (only regular files are graded)"
+        raise SubmissionError(f"cannot read {path.name}: {why}") from exc
+    if len(raw) > MAX_NOTEBOOK_BYTES:
+        raise SubmissionError(f"{path.name} is larger than {MAX_NOTEBOOK_BYTES // 2**20} MiB; "
+                              "clear its outputs and hand it in again")
     try:
         data = json.loads(raw.decode("utf-8"))
     except (UnicodeDecodeError, ValueError) as exc:
@@ -101,10 +118,35 @@ class Runner:
 
     cells: list[tuple[int, str]]
     limits: Limits
+    overlays: tuple = ()
+    """Read-only ``(host_path, path_in_kernel)`` overlays of every kernel (see :class:`Kernel`)."""
+    deadline: float = float("inf")
+    """``time.monotonic()`` after which no more student code is run."""
     kernel: Kernel | None = None
     excluded: set = field(default_factory=set)
     problems: dict = field(default_factory=dict)
     starts: int = 0
+    isolation: dict | None = None
+
+    def remaining(self) -> float:
+        return self.deadline - time.monotonic()
+
+    def _start_kernel(self) -> Kernel:
+        """Start a kernel, retrying when the start fails (a loaded machine); else :class:`NotGraded`."""
+        errors = []
+        for attempt in range(START_ATTEMPTS):
+            try:
+                kernel = Kernel(self.limits, overlays=self.overlays).start()
+            except SandboxUnavailable as exc:
+                raise NotGraded(str(exc)) from exc
+            except KernelStartError as exc:
+                errors.append(str(exc))
+                time.sleep(min(2.0 ** attempt, max(self.remaining(), 0)))
+                continue
+            self.isolation = kernel.isolation.to_dict()
+            return kernel
+        raise NotGraded(f"the sandboxed kernel did not start in {START_ATTEMPTS} attempts "
+                        f"({errors[-1]})")
 
     def ensure(self) -> Kernel | None:
         """A live kernel in which the notebook has run; ``None`` if that keeps failing."""
@@ -112,16 +154,18 @@ class Runner:
             if self.kernel is not None:
                 self.kernel.shutdown()
                 self.kernel = None
-            if self.starts >= MAX_KERNEL_STARTS:
+            if self.starts >= MAX_KERNEL_STARTS or self.remaining() <= 0:
                 return None
             self.starts += 1
-            kernel = Kernel(self.limits).start()
+            kernel = self._start_kernel()
             self.kernel = kernel
             kernel.execute(HEADLESS_PRELUDE, self.limits.cell_timeout, silent=True)
             for index, source in self.cells:
                 if index in self.excluded:
                     continue
-                outcome = kernel.execute(source, self.limits.cell_timeout)
+                if self.remaining() <= 0:
+                    break
+                outcome = kernel.execute(source, min(self.limits.cell_timeout, self.remaining()))
                 if outcome.status == "ok":
                     continue
                 if outcome.status == "error":
@@ -166,6 +210,9 @@ def call_in_kernel(runner: Runner, exercise: Exercise, cases: list[Case]) -> lis
     """
     kernel = runner.ensure()
     if kernel is None:
+        if runner.remaining() <= 0:
+            return [{"status": "timeout", "error": "not run: the submission ran past its "
+                     f"{runner.limits.submission_timeout:g} s deadline"}] * len(cases)
         return [{"status": "error", "error": "the kernel could not be started"}] * len(cases)
     payload = codec.dumps([[list(c.args), c.kwargs] for c in cases])
     out = kernel.new_file("calls")
@@ -173,17 +220,9 @@ def call_in_kernel(runner: Runner, exercise: Exercise, cases: list[Case]) -> lis
     code = ("(lambda __ns: (__import__('builtins').exec(" + repr(_helper_source()) + ", __ns), "
             f"__ns['run_cases'](globals(), {exercise.name!r}, {payload!r}, {str(out)!r}, "
             f"{float(exercise.timeout)!r}, {ref_file!r}, {ref_line!r})))({{}})")
-    seen = [0]
-
-    def progress() -> bool:
-        lines = _read_records(out)
-        if len(lines) > seen[0]:
-            seen[0] = len(lines)
-            return True
-        return False
-
-    outcome = kernel.execute(code, exercise.timeout + 3.0, silent=True, progress=progress)
-    records = _read_records(out)
+    deadline = min(len(cases) * float(exercise.timeout) + EXERCISE_SLACK_SECONDS, runner.remaining())
+    outcome = kernel.execute(code, deadline, silent=True)
+    records = _read_records(out, len(cases))
     if records and records[0].get("missing"):
         return "missing"
     if outcome.status == "died" or outcome.hung:
@@ -199,21 +238,39 @@ def call_in_kernel(runner: Runner, exercise: Exercise, cases: list[Case]) -> lis
     return records
 
 
-def _read_records(path: Path) -> list[dict]:
+def _read_records(path: Path, n_cases: int | None = None) -> list[dict]:
+    """The kernel's records, in case order: the first readable record of each case index.
+
+    Lines that are not JSON objects, nested too deeply, or beyond ``n_cases``
+    are ignored; the records stop at the first case without one.
+    """
     try:
         data = read_limited(path, codec.MAX_BYTES * 4)
     except OSError:
         return []
-    records = []
+    first: dict[int, dict] = {}
+    missing = None
     for line in data.decode("utf-8", "replace").split("\n"):
         if not line.endswith("}"):
             continue
         try:
             record = json.loads(line)
-        except ValueError:
+        except (ValueError, RecursionError):
             continue
-        if isinstance(record, dict):
-            records.append(record)
+        if not isinstance(record, dict):
+            continue
+        if record.get("missing") is True and missing is None:
+            missing = record
+            continue
+        index = record.get("i")
+        if (isinstance(index, int) and not isinstance(index, bool) and index >= 0
+                and (n_cases is None or index < n_cases)):
+            first.setdefault(index, record)
+    if missing is not None and not first:
+        return [missing]
+    records = []
+    while len(records) in first:
+        records.append(first[len(records)])
     return records
 
 
@@ -232,7 +289,7 @@ def judge_records(exercise: Exercise, cases: list[Case], records) -> list[CaseRe
             continue
         try:
             received = codec.decode(record.get("value"))
-        except codec.CodecError as exc:
+        except (codec.CodecError, RecursionError) as exc:
             results.append(CaseResult(case, "error", detail=f"the answer could not be read: {exc}"))
             continue
         results.append(judge(exercise, case, received, expected_for(exercise, case)))
@@ -307,12 +364,21 @@ def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_re
 
 # -- the pipeline ----------------------------------------------------------
 def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
-                     limits: Limits | None = None, notes: list[str] | None = None) -> dict:
-    """Grade one notebook file (``path=None``: the student handed in none)."""
+                     limits: Limits | None = None, notes: list[str] | None = None,
+                     overlays=()) -> dict:
+    """Grade one notebook file (``path=None``: the student handed in none).
+
+    ``overlays`` are read-only ``(host_path, path_in_kernel)`` mounts given
+    to every kernel of this submission (see :class:`autograder.sandbox.Kernel`).
+    When no kernel can be started (the sandbox is unavailable or the machine
+    too loaded), the result says ``"graded": false`` and every exercise
+    "not graded (grader error)" instead of scoring 0.
+    """
     limits = limits or Limits()
     started = time.monotonic()
     result = {"student": student, "assignment": suite.assignment, "score": 0.0,
-              "max_score": suite.max_score, "seed": int(seed), "errors": list(notes or []),
+              "max_score": suite.max_score, "seed": int(seed), "graded": True,
+              "errors": list(notes or []),
               "exercises": [], "notebook": path.name if path else None,
               "isolation": None, "cells": []}
     definitions = {}
@@ -330,10 +396,14 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
             raise SubmissionError(
                 f"this notebook looks like assignment {other}, not {suite.assignment}: "
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
-        result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result)
+        result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result,
+                                             overlays, started + limits.submission_timeout)
         graded = True
     except SubmissionError as exc:
         result["errors"].append(str(exc))
+    except NotGraded as exc:
+        return not_graded_result(student, suite, seed, f"not graded (grader error): {exc}",
+                                 result["errors"], path)
     if not graded:
         result["exercises"] = [exercise_result(e, None, False, False) for e in suite.exercises]
     result["score"] = round(sum(e["score"] for e in result["exercises"]), 6)
@@ -341,13 +411,25 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     return result
 
 
-def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, result: dict) -> list:
-    runner = Runner(cells, limits)
+def not_graded_result(student: str, suite: Suite, seed: int, message: str,
+                      notes: list[str] = (), path: Path | None = None) -> dict:
+    """The result of a submission the grader failed to grade: no score, a clear reason."""
+    return {"student": student, "assignment": suite.assignment, "score": 0.0,
+            "max_score": suite.max_score, "seed": int(seed), "graded": False,
+            "errors": [*notes, message], "notebook": path.name if path else None,
+            "isolation": None, "cells": [],
+            "exercises": [{"id": e.name, "score": 0.0, "max_score": float(e.points),
+                           "status": "error", "feedback": "not graded (grader error)",
+                           "flags": []} for e in suite.exercises]}
+
+
+def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
+                   overlays=(), deadline: float = float("inf")) -> list:
+    runner = Runner(cells, limits, overlays=tuple(overlays), deadline=deadline)
     entries = []
     try:
         runner.ensure()
-        if runner.kernel is not None:
-            result["isolation"] = runner.kernel.isolation.to_dict()
+        result["isolation"] = runner.isolation
         for exercise in suite.exercises:
             definition = analysis.definitions.get(exercise.name)
             cases = exercise.make_cases(seed)
@@ -361,8 +443,7 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
             runtime = any(r.get("called_reference") for r in records)
             entries.append(exercise_result(exercise, judged, static or runtime, True))
     finally:
-        if runner.kernel is not None and result["isolation"] is None:
-            result["isolation"] = runner.kernel.isolation.to_dict()
+        result["isolation"] = runner.isolation
         runner.close()
     for index, message in analysis.syntax_errors.items():
         runner.problems.setdefault(index, ("error", f"cell {index} has a syntax error, {message}"))
@@ -370,6 +451,9 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
         kind, message = runner.problems[index]
         result["cells"].append({"cell": index, "status": kind, "message": message})
         result["errors"].append(message)
-    if runner.starts >= MAX_KERNEL_STARTS and runner.kernel is None:
+    if runner.remaining() <= 0:
+        result["errors"].append(f"grading stopped at the submission's deadline "
+                                f"({limits.submission_timeout:g} s)")
+    elif runner.starts >= MAX_KERNEL_STARTS and runner.kernel is None:
         result["errors"].append("the kernel kept dying; grading stopped early")
     return entries

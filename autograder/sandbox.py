@@ -1,21 +1,55 @@
-"""A student's kernel: a separate process under limits, in a throw-away folder.
+"""A student's kernel: a separate process, isolated, under limits, in a throw-away folder.
 
-:class:`Kernel` starts an IPython kernel through ``_launcher.py`` (resource
-limits, no network where the system allows it, an unprivileged uid when the
-grader runs as root), with a fresh temporary working directory and HOME,
-talking over Unix sockets inside that folder. :meth:`Kernel.execute` runs
-code with a time limit, interrupts it when it runs too long, notices when the
-kernel dies, and throws the output away (only its size is counted).
+:class:`Kernel` starts an IPython kernel in one of three *modes* (the
+``isolation`` record of ``result.json`` says which one applied):
+
+``root-uid``
+    The grader is root. ``bubblewrap`` builds new mount, pid, network, IPC
+    and UTS namespaces; inside them the kernel drops to a uid of its own
+    (leased under a lock from :data:`UID_RANGE`, never shared with another
+    kernel, even of another grader run), with an empty capability bounding
+    set and ``no_new_privs``.
+``user-namespace``
+    The grader is an ordinary user. ``bubblewrap`` builds the same
+    namespaces inside a new user namespace, with every capability dropped
+    and no further user namespaces.
+``unisolated-trusted``
+    Only when asked for by name (``Limits(unsafe_trusted_no_sandbox=True)``,
+    ``--unsafe-trusted-no-sandbox``): the kernel runs as the grader's own
+    user, with resource limits only. For notebooks the instructor trusts.
+
+Anything else is refused (:class:`SandboxUnavailable`, with what to do):
+the grader never runs a kernel as root with capabilities, nor an
+unisolated kernel as an ordinary user, unless the trusted option is given.
+
+In both isolated modes the kernel sees only ``/usr``, ``/etc``, the Python
+installation and the installed packages (for an editable install: only the
+``autograder`` and ``artanim_ref`` folders, not the project around them), read-only;
+its own folder (connection file, sockets, results files) read-write; private,
+size-limited tmpfs at ``/tmp`` (also HOME), ``/var/tmp``, ``/dev/shm`` and
+``/run``; a ``/proc`` of its own pid namespace; no network at all (not even
+host Unix sockets). Resources are counted per kernel: a cgroup per kernel
+(memory, processes, CPU weight) where the system lets the grader create one
+(cgroup v2 with delegation, or v1 as root), otherwise rlimits (memory per
+process, CPU time, file size, process count of the kernel's own uid).
+Cleanup kills the kernel's pid namespace (and cgroup); ``--die-with-parent``
+and ``PR_SET_PDEATHSIG`` make sure no kernel outlives the grader.
+
+:meth:`Kernel.execute` runs code with a hard wall-clock limit, interrupts it
+when it runs too long (and replaces a kernel that does not stop), notices
+when the kernel dies, and throws the output away (only its size is counted).
 """
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import queue
-import resource
+import random
 import shutil
 import signal
+import subprocess
 import sys
 import tempfile
 import time
@@ -23,24 +57,41 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 LAUNCHER = Path(__file__).with_name("_launcher.py")
-UID_BASE = 61000
-"""Kernels started by root run as uid ``UID_BASE + pid % 4000`` (one uid per grader process)."""
+UID_RANGE = range(61000, 65000)
+"""Sandbox uids for kernels started by root; each kernel leases one under a lock."""
+UID_LOCK_DIRS = ("/run/artanim-sandbox", "/var/lock/artanim-sandbox")
+MODES = ("root-uid", "user-namespace", "unisolated-trusted")
+KERNEL_HOME = "/tmp/home"
+
+
+class SandboxUnavailable(RuntimeError):
+    """The kernel cannot be isolated here; the message says why and what to do."""
+
+
+class KernelStartError(RuntimeError):
+    """The kernel did not start (often because the machine is loaded; worth a retry)."""
 
 
 @dataclass
 class Limits:
-    """Limits of one kernel. Memory and file size in bytes, times in seconds."""
+    """Limits of one kernel. Memory and file size in bytes, times in seconds.
+
+    ``tmpfs_bytes`` is the size of each private tmpfs (``/tmp``, ``/var/tmp``,
+    ``/dev/shm``, ``/run``). ``unsafe_trusted_no_sandbox`` allows running
+    without isolation when bubblewrap cannot be used (trusted notebooks only).
+    ``submission_timeout`` is the wall-clock deadline of one whole submission.
+    """
 
     memory_bytes: int = 2 * 2**30
     cpu_seconds: int = 600
     file_bytes: int = 64 * 2**20
-    processes: int = 256
+    processes: int = 64
+    tmpfs_bytes: int = 64 * 2**20
     cell_timeout: float = 60.0
     startup_timeout: float = 60.0
+    submission_timeout: float = 1800.0
     no_network: bool = True
-    drop_privileges: bool = True
-    hide: tuple[str, ...] = ()
-    """Folders the kernel must not see (grader output, submissions); hidden when root."""
+    unsafe_trusted_no_sandbox: bool = False
 
     def rlimits(self) -> dict:
         return {"RLIMIT_AS": self.memory_bytes, "RLIMIT_CPU": self.cpu_seconds,
@@ -66,92 +117,405 @@ class ExecOutcome:
 class Isolation:
     """What isolation the kernel actually got (stored in result.json)."""
 
+    mode: str = ""
     user: str = ""
     network: str = ""
     files: str = ""
+    processes: str = ""
+    resources: str = ""
     limits: dict = field(default_factory=dict)
-    workdir: str = "fresh temporary folder (also HOME)"
-    transport: str = "unix sockets in the temporary folder"
+    workdir: str = f"private tmpfs, HOME={KERNEL_HOME}"
+    transport: str = "unix sockets in the kernel's own folder"
 
     def to_dict(self) -> dict:
         return asdict(self)
 
 
-def _sandbox_uid() -> int:
-    return UID_BASE + os.getpid() % 4000
-
-
-def _kernel_env(home: Path) -> dict:
-    return {
-        "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
-        "HOME": str(home), "USER": "student", "LOGNAME": "student",
+def _kernel_env() -> dict:
+    home = KERNEL_HOME
+    env = {
+        "PATH": "/usr/local/bin:/usr/bin:/bin",
+        "HOME": home, "USER": "student", "LOGNAME": "student", "TMPDIR": "/tmp",
         "LANG": "C.UTF-8", "LC_ALL": "C.UTF-8",
-        "MPLBACKEND": "Agg", "MPLCONFIGDIR": str(home / ".matplotlib"),
-        "IPYTHONDIR": str(home / ".ipython"), "JUPYTER_RUNTIME_DIR": str(home / ".jupyter"),
+        "MPLBACKEND": "Agg", "MPLCONFIGDIR": f"{home}/.matplotlib",
+        "IPYTHONDIR": f"{home}/.ipython", "JUPYTER_RUNTIME_DIR": f"{home}/.jupyter",
         "JUPYTER_PLATFORM_DIRS": "1",
         "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
         "PYTHONDONTWRITEBYTECODE": "1", "PYTHONNOUSERSITE": "1",
         "ARTANIM_GRADING": "1",
     }
+    if os.environ.get("PYTHONPATH"):
+        env["PYTHONPATH"] = os.environ["PYTHONPATH"]
+    return env
 
 
+# -- choosing the mode ------------------------------------------------------
+_probe_cache: dict[tuple, str] = {}
+
+
+def select_mode(limits: Limits) -> str:
+    """The mode a kernel will run in here, or :class:`SandboxUnavailable`.
+
+    Examples
+    --------
+    >>> select_mode(Limits()) in ("root-uid", "user-namespace")  # doctest: +SKIP
+    True
+    """
+    bwrap = shutil.which("bwrap")
+    problem = ""
+    if bwrap is None:
+        problem = "bubblewrap (bwrap) is not installed (Debian/Ubuntu: apt-get install bubblewrap)"
+    else:
+        mode = "root-uid" if os.geteuid() == 0 else "user-namespace"
+        key = (bwrap, mode)
+        if key not in _probe_cache:
+            _probe_cache[key] = _probe(bwrap, mode)
+        problem = _probe_cache[key]
+        if not problem:
+            return mode
+    if limits.unsafe_trusted_no_sandbox:
+        return "unisolated-trusted"
+    raise SandboxUnavailable(
+        f"cannot isolate the students' kernels: {problem}. Grading refuses to run student code "
+        "unisolated. Install bubblewrap and allow user namespaces (sysctl "
+        "kernel.unprivileged_userns_clone=1 / user.max_user_namespaces>0; in a container: "
+        "run it with user namespaces allowed), or run the grader as root; only for notebooks "
+        "you trust, pass --unsafe-trusted-no-sandbox")
+
+
+def _probe(bwrap: str, mode: str) -> str:
+    argv = [bwrap, *_namespace_args(mode), "--ro-bind", "/", "/", "--proc", "/proc",
+            "--dev", "/dev", "true"]
+    try:
+        run = subprocess.run(argv, capture_output=True, text=True, timeout=30)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return f"bwrap could not be run ({exc})"
+    if run.returncode != 0:
+        return f"bwrap fails here ({run.stderr.strip()[:300] or run.returncode})"
+    return ""
+
+
+def _namespace_args(mode: str) -> list[str]:
+    args = ["--die-with-parent", "--new-session", "--unshare-pid", "--unshare-net",
+            "--unshare-ipc", "--unshare-uts", "--unshare-cgroup-try", "--hostname", "sandbox"]
+    if mode == "user-namespace":
+        args += ["--unshare-user", "--disable-userns", "--cap-drop", "ALL"]
+    return args
+
+
+# -- sandbox uids -----------------------------------------------------------
+class UidLease:
+    """An exclusive sandbox uid, held under ``flock`` until :meth:`release`.
+
+    The lock file lives in a root-owned folder (``/run/artanim-sandbox``), so
+    concurrent grader runs never hand the same uid to two kernels; a uid
+    that still has a process (left by a crashed grader) is skipped.
+
+    Examples
+    --------
+    >>> a, b = UidLease(), UidLease()  # doctest: +SKIP
+    >>> a.uid != b.uid                  # doctest: +SKIP
+    True
+    """
+
+    def __init__(self, candidates: range = UID_RANGE):
+        folder = _lock_dir()
+        busy = _uids_with_processes()
+        order = list(candidates)
+        random.shuffle(order)
+        for uid in order:
+            if uid in busy:
+                continue
+            fd = os.open(os.path.join(folder, f"uid-{uid}.lock"),
+                         os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                os.close(fd)
+                continue
+            self.uid, self._fd = uid, fd
+            return
+        raise SandboxUnavailable(f"no free sandbox uid in {candidates.start}-{candidates.stop - 1}")
+
+    def release(self) -> None:
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+
+
+def _lock_dir() -> str:
+    for folder in UID_LOCK_DIRS:
+        try:
+            os.makedirs(folder, mode=0o755, exist_ok=True)
+            st = os.lstat(folder)
+            if st.st_uid == 0 and not st.st_mode & 0o022:
+                return folder
+        except OSError:
+            continue
+    raise SandboxUnavailable("no root-owned folder for the sandbox uid locks "
+                             f"(tried {', '.join(UID_LOCK_DIRS)})")
+
+
+def _uids_with_processes() -> set[int]:
+    uids = set()
+    for entry in os.scandir("/proc"):
+        if entry.name.isdigit():
+            try:
+                uids.add(entry.stat().st_uid)
+            except OSError:
+                pass
+    return uids
+
+
+# -- cgroups ----------------------------------------------------------------
+class KernelCgroup:
+    """One cgroup per kernel (memory, pids, CPU weight), when the system allows it.
+
+    cgroup v2: a child of the grader's own cgroup, which must have the memory
+    and pids controllers delegated. cgroup v1 (as root): a child in each of
+    the memory, pids and cpu hierarchies. ``procs`` lists the files a process
+    writes its pid to in order to join; ``describe`` says what applied.
+    """
+
+    def __init__(self, name: str, limits: Limits):
+        self.dirs: list[str] = []
+        self.procs: list[str] = []
+        self.describe = ""
+        try:
+            self._create(name, limits)
+        except OSError as exc:
+            self.remove()
+            self.describe = f"no cgroup ({exc.strerror or exc})"
+
+    def _create(self, name: str, limits: Limits) -> None:
+        own = {}
+        with open("/proc/self/cgroup") as fh:
+            for line in fh:
+                _, controllers, path = line.rstrip("\n").split(":", 2)
+                for c in controllers.split(","):
+                    own[c] = path
+        unified = "/sys/fs/cgroup"
+        if os.path.exists(f"{unified}/cgroup.controllers") and "" in own:
+            base = unified + own[""]
+            with open(f"{base}/cgroup.subtree_control") as fh:
+                delegated = fh.read().split()
+            if not {"memory", "pids"} <= set(delegated):
+                raise OSError(0, "cgroup v2 without memory and pids delegated here")
+            path = f"{base}/{name}"
+            os.mkdir(path)
+            self.dirs.append(path)
+            _write(f"{path}/memory.max", limits.memory_bytes)
+            _write(f"{path}/memory.swap.max", 0, optional=True)
+            _write(f"{path}/pids.max", limits.processes)
+            self.procs.append(f"{path}/cgroup.procs")
+            self.describe = (f"cgroup v2 per kernel: memory {limits.memory_bytes} bytes, "
+                             f"{limits.processes} processes in all")
+            return
+        if "memory" not in own or "pids" not in own or os.geteuid() != 0:
+            raise OSError(0, "no writable cgroup hierarchy")
+        for controller in ("memory", "pids", "cpu"):
+            if controller not in own:
+                continue
+            path = f"/sys/fs/cgroup/{controller}{own[controller].rstrip('/')}/{name}"
+            os.mkdir(path)
+            self.dirs.append(path)
+            self.procs.append(f"{path}/cgroup.procs")
+        mem, pids = self.dirs[0], self.dirs[1]
+        _write(f"{mem}/memory.limit_in_bytes", limits.memory_bytes)
+        _write(f"{mem}/memory.memsw.limit_in_bytes", limits.memory_bytes, optional=True)
+        _write(f"{pids}/pids.max", limits.processes)
+        self.describe = (f"cgroup v1 per kernel: memory {limits.memory_bytes} bytes, "
+                         f"{limits.processes} processes in all, equal CPU share")
+
+    def kill(self) -> None:
+        for path in self.dirs:
+            if os.path.exists(f"{path}/cgroup.kill"):
+                _write(f"{path}/cgroup.kill", 1, optional=True)
+                continue
+            for _ in range(50):
+                try:
+                    with open(f"{path}/cgroup.procs") as fh:
+                        pids = [int(p) for p in fh.read().split()]
+                except OSError:
+                    break
+                if not pids:
+                    break
+                for pid in pids:
+                    try:
+                        os.kill(pid, signal.SIGKILL)
+                    except OSError:
+                        pass
+                time.sleep(0.02)
+
+    def remove(self) -> None:
+        for path in reversed(self.dirs):
+            for _ in range(50):
+                try:
+                    os.rmdir(path)
+                    break
+                except FileNotFoundError:
+                    break
+                except OSError:
+                    time.sleep(0.02)
+        self.dirs = []
+
+
+def _write(path: str, value, optional: bool = False) -> None:
+    try:
+        with open(path, "w") as fh:
+            fh.write(str(value))
+    except OSError:
+        if not optional:
+            raise
+
+
+# -- what the kernel sees ---------------------------------------------------
+def _package_dir(name: str) -> str | None:
+    import importlib.util
+
+    spec = importlib.util.find_spec(name)
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    return str(Path(list(spec.submodule_search_locations)[0]).resolve())
+
+
+def software_paths() -> list[str]:
+    """Folders the kernel needs, read-only: Python, its site folders, the two packages.
+
+    A ``sys.path`` folder that holds other things than installed packages
+    (the project folder of an editable install, or the current folder) is
+    not shown; ``autograder`` and ``artanim_ref`` are bound on their own.
+    """
+    import sysconfig
+
+    packages = [p for p in (_package_dir("autograder"), _package_dir("artanim_ref")) if p]
+    project_dirs = {str(Path(p).parent) for p in packages}
+    paths = {sys.prefix, sys.base_prefix, sys.exec_prefix, sys.base_exec_prefix,
+             sysconfig.get_paths()["stdlib"], sysconfig.get_paths()["purelib"],
+             sysconfig.get_paths()["platlib"], str(Path(os.path.realpath(sys.executable)).parent)}
+    for entry in sys.path:
+        if entry and os.path.isdir(entry) and ("site-packages" in entry or "dist-packages" in entry
+                                               or entry.startswith(sys.base_prefix)):
+            paths.add(entry)
+    chosen = set()
+    for p in paths:
+        real = os.path.realpath(p)
+        if real in ("/", "/usr") or real in project_dirs or not os.path.isdir(real):
+            continue
+        if any(real == d or d.startswith(real + "/") for d in project_dirs):
+            continue  # a folder that contains the project (e.g. /work): too much
+        chosen.add(real)
+        if p != real:
+            chosen.add(p)
+    for p in list(chosen):
+        if any(p != q and p.startswith(q + "/") for q in chosen):
+            chosen.discard(p)
+    return sorted(chosen) + packages
+
+
+def _system_binds() -> list[str]:
+    args = ["--ro-bind", "/usr", "/usr"]
+    for name in ("bin", "sbin", "lib", "lib32", "lib64", "libx32"):
+        path = f"/{name}"
+        if os.path.islink(path):
+            args += ["--symlink", os.readlink(path), path]
+        elif os.path.isdir(path):
+            args += ["--ro-bind", path, path]
+    return args + ["--ro-bind", "/etc", "/etc"]
+
+
+# -- the kernel -------------------------------------------------------------
 class Kernel:
-    """One sandboxed kernel. Use as a context manager or call :meth:`shutdown`."""
+    """One sandboxed kernel. Use as a context manager or call :meth:`shutdown`.
 
-    def __init__(self, limits: Limits | None = None):
+    Parameters
+    ----------
+    limits : Limits, optional
+        Resource limits and the trusted option (default :class:`Limits`).
+    overlays : sequence of (str, str), optional
+        Read-only overlays: each ``(host_path, path_in_kernel)`` pair is
+        mounted read-only at ``path_in_kernel`` inside the kernel, over
+        whatever the kernel would otherwise see there (``bwrap --ro-bind``,
+        applied after the software binds, in the given order). ``host_path``
+        must exist (file or folder); ``path_in_kernel`` must be absolute.
+        Used to show a sealed copy of a package in place of the real one.
+        In ``unisolated-trusted`` mode overlays cannot be applied and the
+        kernel refuses to start.
+
+    Raises
+    ------
+    ValueError
+        If an overlay is malformed or its host path does not exist.
+
+    Examples
+    --------
+    >>> with Kernel(overlays=[("/tmp/sealed/artanim_ref", "/work/artanim_ref")]) as k:  # doctest: +SKIP
+    ...     k.execute("import artanim_ref", 10).status
+    'ok'
+    """
+
+    def __init__(self, limits: Limits | None = None, overlays=()):
         self.limits = limits or Limits()
+        self.overlays = _check_overlays(overlays)
         self.dir = Path(tempfile.mkdtemp(prefix="artanim-sb-"))
-        self.work = self.dir / "work"
-        self.home = self.work
-        self.uid: int | None = None
         self.isolation = Isolation()
+        self.mode = ""
         self.km = None
         self.kc = None
+        self.lease: UidLease | None = None
+        self.cgroup: KernelCgroup | None = None
         self._counter = 0
 
     # -- life cycle ---------------------------------------------------------
     def start(self) -> Kernel:
+        """Start the kernel; on any failure everything started is cleaned up."""
+        try:
+            return self._start()
+        except BaseException:
+            self.shutdown()
+            raise
+
+    def _start(self) -> Kernel:
         from jupyter_client import KernelManager
         from jupyter_client.kernelspec import KernelSpec
 
-        self.work.mkdir()
-        for sub in (".matplotlib", ".ipython", ".jupyter"):
-            (self.home / sub).mkdir()
-        is_root = os.geteuid() == 0
-        drop_note = ""
-        bridges: list[list[str]] = []
-        if is_root and self.limits.drop_privileges:
-            bridges, problem = _bridges_for(_sandbox_uid())
-            if problem:
-                drop_note = (f"uid 0 (not changed: {problem} is not readable by an unprivileged "
-                             "user)")
-            else:
-                self.uid = _sandbox_uid()
-        if self.uid is not None:
-            for path in [self.dir, *self.dir.rglob("*")]:
-                os.chown(path, self.uid, self.uid)
+        self.mode = select_mode(self.limits)
+        if self.mode == "unisolated-trusted" and self.overlays:
+            raise SandboxUnavailable("read-only overlays need the sandbox (bubblewrap)")
+        uid = None
+        if self.mode == "root-uid":
+            self.lease = UidLease()
+            uid = self.lease.uid
+            os.chown(self.dir, uid, uid)
         os.chmod(self.dir, 0o700)
+        self.cgroup = KernelCgroup(f"artanim-{self.dir.name}", self.limits)
         connection = self.dir / "connection.json"
         report = self.dir / "launch-report.json"
         settings = {
-            "limits": self.limits.rlimits(), "no_network": self.limits.no_network,
-            "uid": self.uid, "gid": self.uid, "cwd": str(self.work),
-            "hide": [str(Path(p).resolve()) for p in self.limits.hide],
-            "readonly": _software_folders(), "bridges": bridges if self.uid is not None else [],
-            "stage": str(self.dir / "bridge"),
-            "env": _kernel_env(self.home), "report": str(report), "log": str(self.dir / "kernel.log"),
+            "mode": self.mode, "limits": self.limits.rlimits(), "uid": uid,
+            "cgroup_procs": self.cgroup.procs, "home": KERNEL_HOME,
+            "env": _kernel_env(), "report": str(report), "log": str(self.dir / "kernel.log"),
+            "needed": [os.path.realpath(sys.executable), *software_paths()],
         }
         settings_file = self.dir / "launch-settings.json"
         settings_file.write_text(json.dumps(settings))
-        argv = [sys.executable, str(LAUNCHER), str(settings_file), "--",
-                sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"]
+        kernel_argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"]
+        inner = [sys.executable, "-I", "-S", str(LAUNCHER), "inner", str(settings_file), "--",
+                 *kernel_argv]
+        if self.mode == "unisolated-trusted":
+            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "trusted", str(settings_file), "--",
+                    *kernel_argv]
+        else:
+            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "outer", str(settings_file), "--",
+                    *self._bwrap_argv(), *inner]
         km = KernelManager(transport="ipc", ip=str(self.dir / "k"),
                            connection_file=str(connection))
-        km._kernel_spec = KernelSpec(argv=argv, display_name="artanim sandbox",
-                                     language="python", interrupt_mode="signal")
+        km._kernel_spec = KernelSpec(argv=argv, display_name="artanim sandbox", language="python",
+                                     interrupt_mode="message")
         km.write_connection_file()
-        if self.uid is not None:
-            os.chown(connection, self.uid, self.uid)
+        if uid is not None:
+            os.chown(connection, uid, uid)
+            os.chown(settings_file, uid, uid)
         self.km = km
         km.start_kernel()
         self.kc = km.client()
@@ -159,36 +523,85 @@ class Kernel:
         try:
             self.kc.wait_for_ready(timeout=self.limits.startup_timeout)
         except RuntimeError as exc:
-            raise RuntimeError(f"the sandboxed kernel did not start: {exc}") from exc
-        self.isolation = self._read_report(report)
-        if drop_note:
-            self.isolation.user = drop_note
+            fatal = self._report(report).get("fatal")
+            if fatal:
+                raise SandboxUnavailable(fatal) from exc
+            raise KernelStartError(f"the sandboxed kernel did not start ({exc}){self._log_tail()}"
+                                   ) from exc
+        data = self._report(report)
+        if data.get("fatal"):
+            raise SandboxUnavailable(data["fatal"])
+        self.isolation = Isolation(
+            mode=self.mode, user=data.get("user", "unknown"), network=data.get("network", "unknown"),
+            files=data.get("files", "unknown"), processes=data.get("processes", "unknown"),
+            resources=self.cgroup.describe if self.cgroup.procs else
+            f"rlimits only ({self.cgroup.describe}): memory and CPU per process, "
+            + ("processes per sandbox uid" if self.mode == "root-uid"
+               else "processes per grader uid (shared)"),
+            limits={k: v for k, v in data.items() if k.startswith("RLIMIT_")})
         return self
 
-    def _read_report(self, report: Path) -> Isolation:
+    def _bwrap_argv(self) -> list[str]:
+        size = str(self.limits.tmpfs_bytes)
+        args = [shutil.which("bwrap") or "bwrap", *_namespace_args(self.mode), *_system_binds(),
+                "--proc", "/proc", "--dev", "/dev"]
+        for tmp in ("/tmp", "/var/tmp", "/dev/shm", "/run"):
+            args += ["--perms", "1777", "--size", size, "--tmpfs", tmp]
+        made = {"/", "/usr", "/etc", "/tmp", "/var/tmp", "/run", "/dev", "/proc"}
+        for host, inside in [(p, p) for p in software_paths()] + self.overlays + [
+                (str(self.dir), str(self.dir))]:
+            for parent in reversed(Path(inside).parents):
+                if str(parent) not in made:
+                    args += ["--perms", "0755", "--dir", str(parent)]
+                    made.add(str(parent))
+            if host == str(self.dir):
+                args += ["--bind", host, inside]
+            else:
+                args += ["--ro-bind", host, inside]
+        return args + ["--remount-ro", "/", "--chdir", "/tmp"]
+
+    @staticmethod
+    def _report(report: Path) -> dict:
         try:
-            data = json.loads(report.read_text())
+            data = json.loads(read_limited(report, 65536).decode())
         except (OSError, ValueError):
-            return Isolation(user="unknown", network="unknown")
-        limits = {k: v for k, v in data.items() if k.startswith("RLIMIT_")}
-        return Isolation(user=data.get("user", ""), network=data.get("network", ""),
-                         files=data.get("files", ""), limits=limits)
+            return {}
+        return data if isinstance(data, dict) else {}
+
+    def _log_tail(self) -> str:
+        try:
+            text = read_limited(self.dir / "kernel.log", 4000).decode("utf-8", "replace").strip()
+        except OSError:
+            return ""
+        return f": {text[-300:]}" if text else ""
 
     @property
     def alive(self) -> bool:
         return self.km is not None and self.km.is_alive()
 
     def shutdown(self) -> None:
-        """Stop the kernel, every process it started, and delete its folder."""
+        """Stop the kernel and every process it started; delete its folder; free its uid."""
         if self.kc is not None:
-            self.kc.stop_channels()
+            try:
+                self.kc.stop_channels()
+            except Exception:
+                pass
         if self.km is not None:
             try:
                 self.km.shutdown_kernel(now=True)
             except Exception:
                 pass
-        if self.uid is not None:
-            _kill_all_processes_of(self.uid)
+            try:
+                self.km.cleanup_resources()
+            except Exception:
+                pass
+        if self.cgroup is not None:
+            self.cgroup.kill()
+            self.cgroup.remove()
+        if self.lease is not None:
+            _kill_all_processes_of(self.lease.uid)  # the uid is ours alone: nobody else's is hit
+            self.lease.release()
+            self.lease = None
         shutil.rmtree(self.dir, ignore_errors=True)
         self.km = self.kc = None
 
@@ -202,19 +615,17 @@ class Kernel:
     def new_file(self, stem: str) -> Path:
         """A fresh path in the kernel's folder that the kernel may write."""
         self._counter += 1
-        path = self.dir / f"{stem}-{self._counter}-{os.urandom(4).hex()}.jsonl"
-        return path
+        return self.dir / f"{stem}-{self._counter}-{os.urandom(4).hex()}.jsonl"
 
-    def execute(self, code: str, timeout: float, silent: bool = False,
-                progress=None) -> ExecOutcome:
-        """Run ``code``; give up after ``timeout`` seconds without progress.
+    def execute(self, code: str, timeout: float, silent: bool = False) -> ExecOutcome:
+        """Run ``code``; interrupt it ``timeout`` seconds (wall clock) after it was sent.
 
-        ``progress()``, when given, is polled; each time it returns true the
-        time limit starts again (used while a batch of calls writes results).
+        The limit is never extended. A kernel that does not answer the
+        interrupt within 3 s is reported ``hung`` (the caller replaces it).
         """
         msg_id = self.kc.execute(code, silent=silent, store_history=not silent,
                                  allow_stdin=False, stop_on_error=False)
-        deadline = time.monotonic() + timeout
+        deadline = time.monotonic() + max(timeout, 0.0)
         chars = 0
         while True:
             chars += self._drain_iopub()
@@ -227,8 +638,6 @@ class Kernel:
             if not self.km.is_alive():
                 return ExecOutcome("died", "the kernel stopped (os._exit, crash or memory limit)",
                                    output_chars=chars)
-            if progress is not None and progress():
-                deadline = time.monotonic() + timeout
             if time.monotonic() > deadline:
                 return self._interrupt(msg_id, timeout, chars)
 
@@ -273,72 +682,22 @@ class Kernel:
         return chars
 
 
-def _software_folders() -> list[str]:
-    """Folders holding the grader and Python (made read-only for a root kernel)."""
-    import sysconfig
-
-    folders = {str(Path(__file__).resolve().parents[1]), sys.prefix, sys.base_prefix,
-               sysconfig.get_paths()["purelib"]}
-    return sorted(f for f in folders if f != "/")
-
-
-_access_cache: dict[int, tuple[list[list[str]], str]] = {}
-
-
-def _bridges_for(uid: int) -> tuple[list[list[str]], str]:
-    """How to make the kernel's software reachable by ``uid``.
-
-    Returns ``(bridges, problem)``. Each bridge ``[blocked, keep]`` names a
-    folder ``uid`` cannot enter (e.g. ``/root``, mode 0700, when Python lives
-    in ``/root/.pyenv``) and the child of it that the kernel needs. The
-    launcher covers ``blocked`` with an empty tmpfs in the kernel's own mount
-    namespace and mounts ``keep`` back, read-only, so the kernel can run
-    Python without seeing anything else there. ``problem`` is non-empty when
-    some needed path is unreadable for another reason (then no uid change).
-    """
-    if uid in _access_cache:
-        return _access_cache[uid]
-    import sysconfig
-
-    needed = [os.path.realpath(sys.executable), sysconfig.get_paths()["stdlib"],
-              sysconfig.get_paths()["purelib"], str(Path(__file__).resolve().parent)]
-    read, write = os.pipe()
-    pid = os.fork()
-    if pid == 0:
-        os.close(read)
-        answer = {"bridges": [], "problem": ""}
-        try:
-            os.setgid(uid)
-            os.setuid(uid)
-            for path in needed:
-                parts = Path(path).parts
-                for depth in range(1, len(parts)):
-                    folder = str(Path(*parts[:depth]))
-                    if not os.access(folder, os.X_OK):
-                        bridge = [folder, str(Path(*parts[:depth + 1]))]
-                        if bridge not in answer["bridges"]:
-                            answer["bridges"].append(bridge)
-                        break
-                else:
-                    if not os.access(path, os.R_OK):
-                        answer["problem"] = path
-        except OSError as exc:
-            answer["problem"] = f"setuid ({exc})"
-        os.write(write, json.dumps(answer).encode())
-        os._exit(0)
-    os.close(write)
-    chunks = []
-    while chunk := os.read(read, 65536):
-        chunks.append(chunk)
-    os.close(read)
-    os.waitpid(pid, 0)
-    answer = json.loads(b"".join(chunks).decode())
-    _access_cache[uid] = (answer["bridges"], answer["problem"])
-    return _access_cache[uid]
+def _check_overlays(overlays) -> list[tuple[str, str]]:
+    checked = []
+    for item in overlays or ():
+        if not isinstance(item, (tuple, list)) or len(item) != 2:
+            raise ValueError(f"an overlay is a (host_path, path_in_kernel) pair, not {item!r}")
+        host, inside = str(item[0]), str(item[1])
+        if not os.path.exists(host):
+            raise ValueError(f"overlay source {host} does not exist")
+        if not inside.startswith("/") or "\0" in inside:
+            raise ValueError(f"overlay target must be an absolute path, not {inside!r}")
+        checked.append((os.path.realpath(host), os.path.normpath(inside)))
+    return checked
 
 
 def _kill_all_processes_of(uid: int) -> None:
-    """Kill every process of the sandbox uid (a forked child does ``kill(-1)`` as that uid)."""
+    """Kill every process of a sandbox uid this grader leased (``kill(-1)`` as that uid)."""
     pid = os.fork()
     if pid == 0:
         try:
@@ -352,12 +711,24 @@ def _kill_all_processes_of(uid: int) -> None:
 
 
 def read_limited(path: Path, max_bytes: int) -> bytes:
-    """Read a file the kernel wrote, refusing symlinks and reading at most ``max_bytes``."""
-    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0))
+    """Read at most ``max_bytes`` of a regular file, refusing symlinks, FIFOs and devices."""
+    fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC)
     try:
-        return os.read(fd, max_bytes + 1)[: max_bytes + 1]
+        import stat
+
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise OSError(0, "not a regular file", str(path))
+        chunks, left = [], max_bytes + 1
+        while left > 0:
+            chunk = os.read(fd, min(left, 1 << 20))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            left -= len(chunk)
+        return b"".join(chunks)
     finally:
         os.close(fd)
 
 
-__all__ = ["ExecOutcome", "Isolation", "Kernel", "Limits", "read_limited", "resource"]
+__all__ = ["MODES", "ExecOutcome", "Isolation", "Kernel", "KernelStartError", "Limits",
+           "SandboxUnavailable", "UidLease", "read_limited", "select_mode", "software_paths"]

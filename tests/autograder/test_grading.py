@@ -116,9 +116,7 @@ def test_overwriting_files_does_not_change_grades(graded):
     _passed_except(result, {"slerp": "failed"})
     gs = json.loads((graded["out"] / "overwrite_files" / "results.json").read_text())
     assert gs["score"] == result["score"] < 12
-    isolation = result["isolation"]
-    if isolation["user"].startswith("uid 0") and "hidden" not in isolation["files"]:
-        pytest.skip(f"no file isolation here: {isolation}")
+    assert result["isolation"]["mode"] in ("root-uid", "user-namespace"), result["isolation"]
     for student, other in graded["results"].items():
         assert other["student"] == student  # no result.json was replaced by the fake one
     for path in graded["subs"].glob("*/*.ipynb"):
@@ -222,6 +220,6 @@ def test_kernel_drops_root(graded):
     if os.geteuid() != 0:
         pytest.skip("the grader is not root here")
     isolation = graded["results"]["solution"]["isolation"]
-    if "hidden" not in isolation["files"]:
-        pytest.skip(f"no mount namespace here: {isolation}")
+    assert isolation["mode"] == "root-uid", isolation
     assert isolation["user"].startswith("uid ") and not isolation["user"].startswith("uid 0"), isolation
+    assert "no capabilities" in isolation["user"], isolation
