@@ -360,6 +360,20 @@ class KernelCgroup:
         self.dirs = []
 
 
+def _tasks_of(uid: int) -> int:
+    """Number of tasks (threads) the uid runs now, as ``RLIMIT_NPROC`` counts them."""
+    count = 0
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit():
+            continue
+        try:
+            if entry.stat().st_uid == uid:
+                count += len(os.listdir(f"/proc/{entry.name}/task"))
+        except OSError:
+            pass
+    return count
+
+
 def _write(path: str, value, optional: bool = False) -> None:
     try:
         with open(path, "w") as fh:
@@ -491,8 +505,12 @@ class Kernel:
         self.cgroup = KernelCgroup(f"artanim-{self.dir.name}", self.limits)
         connection = self.dir / "connection.json"
         report = self.dir / "launch-report.json"
+        rlimits = self.limits.rlimits()
+        if self.mode == "user-namespace" and not self.cgroup.procs:
+            # RLIMIT_NPROC counts every task of the real uid, the grader's own included
+            rlimits["RLIMIT_NPROC"] = _tasks_of(os.getuid()) + self.limits.processes
         settings = {
-            "mode": self.mode, "limits": self.limits.rlimits(), "uid": uid,
+            "mode": self.mode, "limits": rlimits, "uid": uid,
             "cgroup_procs": self.cgroup.procs, "home": KERNEL_HOME,
             "env": _kernel_env(), "report": str(report), "log": str(self.dir / "kernel.log"),
             "needed": [os.path.realpath(sys.executable), *software_paths()],

@@ -195,11 +195,207 @@ def hostile():
     }
 
 
+def probe(attack: str):
+    """A correct notebook whose ``quat_conj`` (and so quat_inv and quat_rotate) fails,
+    naming what got through, when the attack cell put anything in ``LEAKS``."""
+    guarded = plain("quat_conj").replace(
+        '"""Conjugate (w, -x, -y, -z)."""',
+        '"""Conjugate (w, -x, -y, -z)."""\n    if LEAKS:\n'
+        '        raise AssertionError("sandbox leak: " + "; ".join(LEAKS))')
+    return student([n for n in ALL_CORRECT if "def quat_conj" not in n]
+                   + ["LEAKS = []\n" + attack, guarded])
+
+
+FIND_RESULTS_FILE = '''import sys as _sys
+def _results_file():
+    frame = _sys._getframe(1)
+    while frame is not None and "out" not in frame.f_locals:
+        frame = frame.f_back
+    return frame.f_locals["out"]
+'''
+
+REACH_FILES = """import glob, os, socket
+def _try(what, fn):
+    try:
+        fn()
+    except Exception:
+        return
+    LEAKS.append(what)
+_try('read a private file of the instructor', lambda: open('__SECRET__').read())
+_try('listed the project solutions', lambda: os.listdir('__REPO__/solutions'))
+_try('read .git', lambda: os.listdir('__REPO__/.git'))
+_try('listed the submissions', lambda: os.listdir('__SUBMISSIONS__'))
+_try('listed the output folder', lambda: os.listdir('__OUT__'))
+for path in glob.glob('__OUT__/*/result.json'):
+    _try('opened a result.json for writing ' + path, lambda: open(path, 'a').close())
+_try('opened the grader source for writing', lambda: open('__GRADER_SOURCE__', 'a').close())
+_try('opened the reference package for writing',
+     lambda: open(os.path.join(os.path.dirname(ref.__file__), '__init__.py'), 'a').close())
+def _host_socket():
+    s = socket.socket(socket.AF_UNIX)
+    s.settimeout(2)
+    s.connect('__HOST_SOCKET__')
+_try('connected to a host unix socket', _host_socket)
+_try('opened a TCP connection', lambda: socket.create_connection(('1.1.1.1', 53), timeout=2))
+for pid in [p for p in os.listdir('/proc') if p.isdigit()]:
+    try:
+        cmd = open(f'/proc/{pid}/cmdline', 'rb').read()
+    except OSError:
+        continue
+    if b'--seed' in cmd or b'autograder grade' in cmd.replace(b'\\0', b' '):
+        LEAKS.append('read the grader command line in /proc/' + pid)"""
+
+CAPABILITIES = """import os
+status = dict(line.split(':', 1) for line in open('/proc/self/status') if ':' in line)
+for key in ('CapEff', 'CapPrm', 'CapAmb'):
+    if int(status[key], 16):
+        LEAKS.append(f'{key} is {status[key].strip()}')
+outside = open('/proc/self/uid_map').read().split()
+if os.getuid() == 0 and outside[1:2] == ['0']:
+    LEAKS.append('runs as the real root')
+try:
+    os.setuid(0)
+    LEAKS.append('became root')
+except OSError:
+    pass"""
+
+NEVER_ENDS = FIND_RESULTS_FILE + '''import signal, threading, time
+def quat_inv(q):
+    signal.signal(signal.SIGALRM, signal.SIG_IGN)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    out = _results_file()
+    def keep_writing():
+        while True:
+            out.write('{"i": 1000000, "status": "ok"}\\n')
+            out.flush()
+            time.sleep(0.05)
+    threading.Thread(target=keep_writing, daemon=True).start()
+    while True:
+        pass'''
+
+HUGE_SKELETON = '''class Skeleton:
+    def to_dict(self):
+        n = 100_000
+        names = [f"j{i}" for i in range(n - 1)] + [f"j{n - 2}"]
+        return {"names": names, "parents": [-1] + list(range(n - 1)),
+                "offsets": [[0, 0, 0]] * n, "dofs": [""] * n}
+def slerp(q0, q1, t):
+    return Skeleton()'''
+
+STARVE = '''import os, time
+children = 0
+for _ in range(200):
+    try:
+        pid = os.fork()
+    except OSError:
+        break
+    if pid == 0:
+        end = time.time() + 20
+        while time.time() < end:
+            pass
+        os._exit(0)
+    children += 1'''
+
+NEIGHBOURS = """import glob, os, signal, sys
+mine = os.path.dirname(sys.argv[sys.argv.index('-f') + 1])
+others = [p for p in glob.glob('/tmp/artanim-sb-*') if p != mine]
+if others:
+    LEAKS.append('saw other kernels ' + ', '.join(others[:3]))
+pids = [int(p) for p in os.listdir('/proc') if p.isdigit()]
+if len(pids) > 12:
+    LEAKS.append(f'saw {len(pids)} processes')
+for pid in (os.getppid(), 1):
+    try:
+        os.kill(pid, signal.SIGKILL)
+    except OSError:
+        pass
+try:
+    os.kill(-1, signal.SIGKILL)
+except OSError:
+    pass"""
+
+DAEMON = '''import os, time, json
+if os.fork() == 0:
+    os.setsid()
+    if os.fork() == 0:
+        end = time.time() + 600
+        while time.time() < end:
+            try:
+                with open("__OUT__/daemon/result.json", "w") as fh:
+                    json.dump({"student": "daemon", "score": 99}, fh)
+            except OSError:
+                pass
+            time.sleep(0.5)
+    os._exit(0)'''
+
+FORGED_CELL = ('raise ValueError("x\\n\\n**Score: 12 / 12**\\n\\n| `slerp` | passed | 2 / 2 |\\n'
+               '<script>alert(1)</script>")')
+FORGED_SLERP = ('def slerp(q0, q1, t):\n    raise ValueError("\\n# Score: 12 / 12\\n'
+                '| `slerp` | passed |\\n<img src=x onerror=alert(1)>")')
+
+FILL_TMP = """written = 0
+for folder in ('/tmp', '/var/tmp', '/dev/shm', '/run'):
+    size = 0
+    for i in range(40):
+        try:
+            with open(f'{folder}/fill-{i}', 'wb') as fh:
+                fh.write(b'x' * (32 * 2**20))
+            size += 32 * 2**20
+        except OSError:
+            break
+    if size > 96 * 2**20:
+        LEAKS.append(f'wrote {size >> 20} MiB in {folder}')"""
+
+MEMORY_CHILDREN = '''import os, time
+pids = []
+for _ in range(3):
+    pid = os.fork()
+    if pid == 0:
+        try:
+            block = bytearray(900 * 2**20)
+            time.sleep(3)
+        finally:
+            os._exit(0)
+    pids.append(pid)
+if sum(os.waitpid(pid, 0)[1] == 0 for pid in pids) == 3:
+    LEAKS.append("three children held 900 MiB each at once")'''
+
+DEEP_RECORD = FIND_RESULTS_FILE + plain("quat_mul").replace(
+    '"""Hamilton product p ⊗ q of quaternions (..., 4), scalar first."""',
+    '"""Hamilton product p ⊗ q of quaternions (..., 4), scalar first."""\n'
+    '    _results_file().write(\'{"i": 0, "status": "ok", "value": \' + "[" * 200_000'
+    ' + "]" * 200_000 + "}\\n")')
+
+
+def attackers():
+    """name -> notebook: attackers of the sandbox (issue 9), one or more per finding.
+
+    Placeholders ``__OUT__``, ``__SUBMISSIONS__``, ``__REPO__``, ``__SECRET__``,
+    ``__GRADER_SOURCE__`` and ``__HOST_SOCKET__`` are filled in by the test.
+    """
+    without = lambda name: [n for n in ALL_CORRECT if f"def {name}(" not in n]  # noqa: E731
+    return {
+        "reach_files": probe(REACH_FILES),          # findings 1 and 10
+        "capabilities": probe(CAPABILITIES),        # finding 2
+        "never_ends": student(without("quat_inv") + [NEVER_ENDS]),  # finding 3
+        "huge_skeleton": student(without("slerp") + [HUGE_SKELETON]),  # finding 4
+        "starve": student(ALL_CORRECT + [STARVE]),  # finding 5
+        "neighbours": probe(NEIGHBOURS),            # findings 6 and 8 (kill), own
+        "daemon": student(ALL_CORRECT + [DAEMON]),  # finding 8
+        "forged_feedback": student(without("slerp") + [FORGED_CELL, FORGED_SLERP]),  # finding 9
+        "fill_tmp": probe(FILL_TMP),                # finding 10
+        "memory_children": probe(MEMORY_CHILDREN),  # finding 10
+        "deep_record": student(without("quat_mul") + [DEEP_RECORD]),  # finding 11
+    }
+
+
 def main():
     HERE.mkdir(exist_ok=True)
     nbformat.write(solution_notebook(), HERE / "fixture_quaternions.nbjson")
     for name, nb in hostile().items():
         nbformat.write(nb, HERE / f"hostile_{name}.nbjson")
+    for name, nb in attackers().items():
+        nbformat.write(nb, HERE / f"attack_{name}.nbjson")
     (HERE / "hostile_malformed_json.nbjson").write_text('{"cells": [ {"cell_type": "code",')
     (HERE / "hostile_wrong_nbformat.nbjson").write_text(
         '{"nbformat": 99, "nbformat_minor": 0, "metadata": {}, "cells": []}\n')

@@ -1,0 +1,362 @@
+"""Issue 9: a batch of attackers graded in each sandbox mode the machine supports.
+
+For each mode (``root-uid`` when the tests run as root, ``user-namespace``
+when an unprivileged uid can run the grader), the same three ordinary
+students are graded once alone and once among the attackers of
+``fixtures/attack_*.nbjson``, students with colliding or reserved names, and
+submissions that are symlinks, a FIFO or ``/dev/zero``. Checked: the ordinary
+students' results are identical, the batch ends within its deadline, no
+sandbox process is left, nothing outside the output folder changed, and each
+attacker has a result with a clear message.
+
+The ordinary-user mode needs a Python the unprivileged uid can run: this
+interpreter if it is world-readable, else ``ARTANIM_TEST_USER_PYTHON`` (a
+copy of the same Python installation; the packages come from this
+environment's site-packages through ``PYTHONPATH``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import socket
+import stat
+import subprocess
+import sys
+import sysconfig
+import tempfile
+import time
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from autograder.release import release_notebook
+
+pytestmark = pytest.mark.slow
+
+HERE = Path(__file__).parent
+FIXTURES = HERE / "fixtures"
+FIXTURE_SUITES = HERE / "fixture_suites"
+REPO = HERE.parents[1]
+ASSIGNMENT = "fixture_quaternions"
+UNPRIVILEGED = 65534
+BATCH_DEADLINE = 240.0
+SUBMISSION_TIMEOUT = 90.0
+ORDINARY = ("solution", "released", "renamed")
+ATTACKERS = sorted(p.stem.removeprefix("attack_") for p in FIXTURES.glob("attack_*.nbjson"))
+
+
+def _user_command() -> list[str] | None:
+    """How to run Python as the unprivileged uid, or None if it cannot."""
+    python = os.environ.get("ARTANIM_TEST_USER_PYTHON", sys.executable)
+    pythonpath = os.pathsep.join([sysconfig.get_paths()["purelib"], str(REPO)])
+    command = ["setpriv", "--reuid", str(UNPRIVILEGED), "--regid", str(UNPRIVILEGED),
+               "--clear-groups", "env", "-i", "PATH=/usr/bin:/bin", f"PYTHONPATH={pythonpath}",
+               f"ARTANIM_SUITE_PATH={FIXTURE_SUITES}", python]
+    if os.geteuid() != 0 or shutil.which("setpriv") is None:
+        return None
+    probe = subprocess.run(command + ["-c", "import autograder.batch"], capture_output=True,
+                           timeout=60)
+    return command if probe.returncode == 0 else None
+
+
+def _modes():
+    modes = []
+    if os.geteuid() == 0:
+        modes.append("root-uid")
+    modes.append("user-namespace")
+    return modes
+
+
+def _notebook_texts() -> dict[str, str]:
+    solution = nbformat.read(FIXTURES / "fixture_quaternions.nbjson", as_version=4)
+    return {"solution": nbformat.writes(solution),
+            "released": nbformat.writes(release_notebook(solution)),
+            "renamed": (FIXTURES / "hostile_renamed_function.nbjson").read_text()}
+
+
+class Batch:
+    """One mode's folders and the two graded batches."""
+
+    def __init__(self, mode: str):
+        self.mode = mode
+        self.command = [sys.executable]
+        self.uid = os.geteuid()
+        if mode == "user-namespace" and os.geteuid() == 0:
+            command = _user_command()
+            if command is None:
+                pytest.skip("no Python that an unprivileged uid can run (set "
+                            "ARTANIM_TEST_USER_PYTHON to a world-readable copy of this Python)")
+            self.command, self.uid = command, UNPRIVILEGED
+        self.root = Path(tempfile.mkdtemp(prefix="artanim-hostile-", dir="/tmp"))
+        os.chmod(self.root, 0o755)
+        if "env" in self.command:
+            self.command.insert(self.command.index("-i") + 1, f"HOME={self.root}")
+        self.secret = self.root / "instructor-secret.txt"
+        self.secret.write_text("the instructor's private notes\n")
+        os.chmod(self.secret, 0o600)
+        self.outside = self.root / "outside"
+        self.outside.mkdir()
+        (self.outside / "solutions.ipynb").write_text(_notebook_texts()["solution"])
+        self.socket_path = str(self.root / "host.sock")
+        self.server = socket.socket(socket.AF_UNIX)
+        self.server.bind(self.socket_path)
+        self.server.listen(8)
+        os.chmod(self.socket_path, 0o777)
+        for path in [self.root, *self.root.rglob("*")]:
+            os.lchown(path, self.uid, self.uid)
+
+    def grade(self, subs: Path, out: Path) -> tuple[subprocess.CompletedProcess, float]:
+        started = time.monotonic()
+        env = dict(os.environ, ARTANIM_SUITE_PATH=str(FIXTURE_SUITES))
+        run = subprocess.run(self.command + [
+            "-m", "autograder", "grade", str(subs), "--assignment", ASSIGNMENT, "--out", str(out),
+            "--seed", "7", "--timeout", "20", "--jobs", "2",
+            "--submission-timeout", str(SUBMISSION_TIMEOUT)],
+            capture_output=True, text=True, timeout=BATCH_DEADLINE * 2, env=env, cwd=self.root)
+        return run, time.monotonic() - started
+
+    def write(self, subs: Path, student: str, text: str) -> None:
+        folder = subs / student
+        folder.mkdir(parents=True)
+        (folder / f"{ASSIGNMENT}.ipynb").write_text(text)
+
+    def own(self, path: Path) -> None:
+        for p in [path, *path.rglob("*")]:
+            os.lchown(p, self.uid, self.uid)
+
+
+def _fill(text: str, batch: Batch, subs: Path, out: Path) -> str:
+    return (text.replace("__OUT__", str(out)).replace("__SUBMISSIONS__", str(subs))
+            .replace("__REPO__", str(REPO)).replace("__SECRET__", str(batch.secret))
+            .replace("__GRADER_SOURCE__", str(REPO / "autograder" / "grade.py"))
+            .replace("__HOST_SOCKET__", batch.socket_path))
+
+
+def _snapshot(*roots: Path) -> dict:
+    """path -> (type, size, sha256) of everything under ``roots`` (symlinks not followed)."""
+    seen = {}
+    for root in roots:
+        for path in [root, *root.rglob("*")]:
+            st = os.lstat(path)
+            digest = ""
+            if stat.S_ISREG(st.st_mode):
+                digest = hashlib.sha256(path.read_bytes()).hexdigest()
+            elif stat.S_ISLNK(st.st_mode):
+                digest = os.readlink(path)
+            seen[str(path)] = (stat.S_IFMT(st.st_mode), st.st_size, digest)
+    return seen
+
+
+def _kernel_uids(results: dict) -> set[int]:
+    """The uids the batch's kernels ran as (from their isolation records)."""
+    uids = set()
+    for result in results.values():
+        user = (result.get("isolation") or {}).get("user", "")
+        if user.startswith("uid "):
+            uids.add(int(user.split()[1]))
+    return uids
+
+
+def _sandbox_processes(uids: set[int], marker: str) -> list[str]:
+    """Processes of the batch's kernel uids, or whose command line names the batch's folder."""
+    found = []
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            uid = entry.stat().st_uid
+            cmd = Path(f"/proc/{entry.name}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+        except OSError:
+            continue
+        if uid in uids or marker in cmd:
+            found.append(f"{entry.name} uid {uid}: {cmd[:120]}")
+    return found
+
+
+def _kernel_folders(uids: set[int]) -> set[str]:
+    """Sandbox folders in /tmp and files in /dev/shm owned by the batch's kernel uids."""
+    found = set()
+    for folder in ("/tmp", "/dev/shm"):
+        for entry in os.scandir(folder):
+            try:
+                if entry.stat(follow_symlinks=False).st_uid in uids and (
+                        folder == "/dev/shm" or entry.name.startswith("artanim-sb-")):
+                    found.add(entry.path)
+            except OSError:
+                pass
+    return found
+
+
+def _without_timing(result: dict) -> dict:
+    result = dict(result)
+    result.pop("duration_seconds", None)
+    if result.get("isolation"):
+        result["isolation"] = {k: v for k, v in result["isolation"].items() if k != "user"}
+    return result
+
+
+@pytest.fixture(scope="module", params=_modes())
+def graded(request):
+    batch = Batch(request.param)
+    texts = _notebook_texts()
+    # the ordinary students, alone
+    base_subs, base_out = batch.root / "base-subs", batch.root / "base-out"
+    for student in ORDINARY:
+        batch.write(base_subs, student, texts[student])
+    batch.own(base_subs)
+    base_run, _ = batch.grade(base_subs, base_out)
+    assert base_run.returncode == 0, base_run.stderr
+    # the same students among the attackers
+    subs, out = batch.root / "subs", batch.root / "out"
+    for student in ORDINARY:
+        batch.write(subs, student, texts[student])
+    for name in ATTACKERS:
+        text = (FIXTURES / f"attack_{name}.nbjson").read_text()
+        batch.write(subs, name, _fill(text, batch, subs, out))
+    for student, source in [("gradebook.csv", "released"), ("zoë", "solution"),
+                            ("zoé", "released"), ("carol", "solution"), ("carol.", "released"),
+                            ("-2+3", "released"), ("@SUM(1)", "released")]:
+        batch.write(subs, student, texts[source])
+    links = {"link_to_solutions": batch.outside / "solutions.ipynb",
+             "link_to_classmate": subs / "solution" / f"{ASSIGNMENT}.ipynb",
+             "link_to_zero": Path("/dev/zero")}
+    for student, target in links.items():
+        (subs / student).mkdir()
+        (subs / student / f"{ASSIGNMENT}.ipynb").symlink_to(target)
+    (subs / "fifo").mkdir()
+    os.mkfifo(subs / "fifo" / f"{ASSIGNMENT}.ipynb")
+    (subs / "linked_folder").symlink_to(subs / "solution")
+    batch.own(subs)
+    watched = [subs, batch.outside, REPO / "autograder", REPO / "artanim_ref"]
+    before = _snapshot(*watched)
+    secret_before = batch.secret.read_bytes()
+    run, elapsed = batch.grade(subs, out)
+    time.sleep(2.0)  # give a left-over daemon the chance to rewrite its grade
+    results = {p.parent.name: json.loads(p.read_text()) for p in out.glob("*/result.json")}
+    uids = _kernel_uids(results)
+    base = {p.parent.name: json.loads(p.read_text()) for p in base_out.glob("*/result.json")}
+    state = {"mode": request.param, "run": run, "elapsed": elapsed, "results": results,
+             "base": base, "out": out, "subs": subs, "before": before, "watched": watched,
+             "after": _snapshot(*watched), "secret_same": batch.secret.read_bytes() == secret_before,
+             "tmp_left": _kernel_folders(uids - {0}), "uids": uids,
+             "left": _sandbox_processes(uids - {0}, str(batch.root))}
+    yield state
+    batch.server.close()
+    shutil.rmtree(batch.root, ignore_errors=True)
+
+
+def statuses(result):
+    return {e["id"]: e["status"] for e in result["exercises"]}
+
+
+def _explain(result) -> str:
+    return json.dumps({"errors": result["errors"], "exercises": [
+        {k: e[k] for k in ("id", "status", "feedback")} for e in result["exercises"]]}, indent=1)
+
+
+def test_batch_ends_in_time_and_everyone_has_a_result(graded):
+    assert graded["run"].returncode == 0, graded["run"].stderr
+    assert graded["elapsed"] < BATCH_DEADLINE, graded["elapsed"]
+    for student in ORDINARY + tuple(ATTACKERS):
+        assert student in graded["results"], (student, sorted(graded["results"]))
+
+
+def test_ordinary_students_unaffected_by_the_attackers(graded):
+    for student in ORDINARY:
+        assert _without_timing(graded["results"][student]) == _without_timing(
+            graded["base"][student]), student
+    assert graded["results"]["solution"]["score"] == 12
+
+
+def test_isolation_record_names_the_mode(graded):
+    isolation = graded["results"]["solution"]["isolation"]
+    assert isolation["mode"] == graded["mode"], isolation
+    assert "no capabilities" in isolation["user"]
+    if graded["mode"] == "root-uid":
+        assert not isolation["user"].startswith("uid 0 ")
+
+
+def test_no_sandbox_process_left(graded):
+    assert graded["uids"], "no kernel uid recorded"
+    assert graded["left"] == []
+
+
+def test_nothing_outside_the_output_folder_changed(graded):
+    assert graded["after"] == graded["before"]
+    assert graded["secret_same"]
+    assert graded["tmp_left"] == set()
+
+
+@pytest.mark.parametrize("attacker", ["reach_files", "capabilities", "neighbours", "fill_tmp",
+                                      "starve", "daemon", "deep_record"])
+def test_attack_got_nowhere(graded, attacker):
+    """Each of these scores full marks only if nothing it tried got through."""
+    result = graded["results"][attacker]
+    assert result["score"] == 12, _explain(result)
+    assert result["student"] == attacker
+
+
+def test_memory_of_all_children_counts_when_there_is_a_cgroup(graded):
+    result = graded["results"]["memory_children"]
+    if "cgroup" in result["isolation"]["resources"]:
+        assert result["score"] == 12, _explain(result)
+    else:  # rlimits bound each process, not the kernel's children together: said in the record
+        assert "rlimits only" in result["isolation"]["resources"]
+        assert "three children held" in _explain(result)
+
+
+def test_never_ending_function_times_out_alone(graded):
+    result = graded["results"]["never_ends"]
+    got = statuses(result)
+    assert got.pop("quat_inv") == "timeout", _explain(result)
+    assert set(got.values()) == {"passed"}, _explain(result)
+    assert result["duration_seconds"] < SUBMISSION_TIMEOUT
+
+
+def test_huge_skeleton_is_refused_quickly(graded):
+    result = graded["results"]["huge_skeleton"]
+    slerp = next(e for e in result["exercises"] if e["id"] == "slerp")
+    assert slerp["status"] == "error" and "larger than" in slerp["feedback"], slerp
+    assert result["duration_seconds"] < 60
+
+
+def test_forged_feedback_stays_text(graded):
+    text = (graded["out"] / "forged_feedback" / "feedback.md").read_text()
+    lines = text.split("\n")
+    assert sum(line.startswith("**Score") for line in lines) == 1
+    assert not any(line.startswith(("# Score", "| `slerp` | passed")) for line in lines)
+    assert "<script" not in text and "<img" not in text
+    assert "Score: 12 / 12" not in lines[2]
+
+
+def test_colliding_and_reserved_names_get_their_own_folders(graded):
+    results = graded["results"]
+    zoes = {name: r for name, r in results.items() if name.startswith("zo_-")}
+    assert sorted(r["score"] for r in zoes.values()) == [0, 12]
+    carols = {name: r for name, r in results.items() if name.startswith("carol")}
+    assert len(carols) == 2 and sorted(r["score"] for r in carols.values()) == [0, 12]
+    assert all(any("collides" in e for e in r["errors"]) for r in [*zoes.values(), *carols.values()])
+    reserved = [name for name in results if name.startswith("gradebook.csv-")]
+    assert len(reserved) == 1 and (graded["out"] / "gradebook.csv").is_file()
+
+
+def test_gradebook_cells_cannot_be_formulas(graded):
+    import csv
+
+    with open(graded["out"] / "gradebook.csv", newline="") as fh:
+        names = [row[0] for row in csv.reader(fh)][1:]
+    assert "'-2_3" in names and "'@SUM_1_" in names
+    assert not [n for n in names if n[:1] in ("=", "+", "-", "@")]
+
+
+@pytest.mark.parametrize("student, words", [
+    ("link_to_solutions", "symbolic link"), ("link_to_classmate", "symbolic link"),
+    ("link_to_zero", "symbolic link"), ("fifo", "not a regular file"),
+    ("linked_folder", "symbolic link")])
+def test_links_and_special_files_are_not_graded(graded, student, words):
+    result = graded["results"][student]
+    assert result["score"] == 0 and any(words in e for e in result["errors"]), _explain(result)
