@@ -115,7 +115,10 @@ def _trusted(settings, argv):
     report = {}
     _apply_limits(settings["limits"], report)
     _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-    os.setsid()
+    try:
+        os.setsid()
+    except OSError:
+        pass  # already a session leader (jupyter_client starts kernels in a new session)
     report.update({
         "user": f"uid {os.getuid()} (UNISOLATED: the grader's own user, trusted option)",
         "network": "allowed (UNISOLATED)",

@@ -195,7 +195,11 @@ def _without_timing(result: dict) -> dict:
     result = dict(result)
     result.pop("duration_seconds", None)
     if result.get("isolation"):
-        result["isolation"] = {k: v for k, v in result["isolation"].items() if k != "user"}
+        # the uid is leased per kernel; in user-namespace mode RLIMIT_NPROC is the grader
+        # uid's current task count plus the limit
+        isolation = {k: v for k, v in result["isolation"].items() if k != "user"}
+        isolation["limits"] = {k: v for k, v in isolation["limits"].items() if k != "RLIMIT_NPROC"}
+        result["isolation"] = isolation
     return result
 
 
@@ -302,7 +306,7 @@ def test_attack_got_nowhere(graded, attacker):
 
 def test_memory_of_all_children_counts_when_there_is_a_cgroup(graded):
     result = graded["results"]["memory_children"]
-    if "cgroup" in result["isolation"]["resources"]:
+    if result["isolation"]["resources"].startswith("cgroup"):
         assert result["score"] == 12, _explain(result)
     else:  # rlimits bound each process, not the kernel's children together: said in the record
         assert "rlimits only" in result["isolation"]["resources"]

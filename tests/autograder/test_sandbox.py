@@ -1,0 +1,272 @@
+"""The sandbox's parts, one at a time: overlays, uid leases, refusal, cleanup, intake, outputs."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from autograder import codec, sandbox
+from autograder.batch import GraderError, check_folders, find_submissions
+from autograder.feedback import markdown
+from autograder.grade import _read_records
+from autograder.gradebook import neutralise, rows
+from autograder.sandbox import Kernel, Limits, SandboxUnavailable, UidLease, select_mode
+
+HERE = Path(__file__).parent
+FIXTURES = HERE / "fixtures"
+FIXTURE_SUITES = HERE / "fixture_suites"
+
+
+def _isolated() -> bool:
+    try:
+        return select_mode(Limits()) in ("root-uid", "user-namespace")
+    except SandboxUnavailable:
+        return False
+
+
+needs_sandbox = pytest.mark.skipif(not _isolated(), reason="bubblewrap cannot isolate here")
+
+
+def _run(kernel: Kernel, code: str) -> dict:
+    """Run ``code`` that assigns ``answer``; bring ``answer`` back as JSON through a file."""
+    path = kernel.new_file("answer")
+    outcome = kernel.execute(code + f"\nopen({str(path)!r}, 'w').write(__import__('json')"
+                             ".dumps(answer))", 30)
+    assert outcome.status == "ok", outcome
+    return json.loads(path.read_text())
+
+
+@needs_sandbox
+def test_overlay_is_seen_read_only_over_the_real_folder(tmp_path):
+    sealed = tmp_path / "sealed"
+    sealed.mkdir()
+    (sealed / "__init__.py").write_text("SEALED = True\n")
+    os.chmod(sealed / "__init__.py", 0o666)  # writable by anyone: only the mount stops a write
+    os.chmod(tmp_path, 0o755)
+    real = sandbox._package_dir("artanim_ref")
+    with Kernel(overlays=[(str(sealed), real)]) as kernel:
+        answer = _run(kernel, f"""import os
+answer = {{"files": sorted(os.listdir({real!r}))}}
+import artanim_ref
+answer["sealed"] = getattr(artanim_ref, "SEALED", False)
+try:
+    open({real!r} + "/__init__.py", "a").close()
+    answer["writable"] = True
+except OSError as exc:
+    answer["writable"] = exc.strerror""")
+    assert answer == {"files": ["__init__.py"], "sealed": True, "writable": "Read-only file system"}
+
+
+def test_overlay_arguments_are_checked(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        Kernel(overlays=[(str(tmp_path / "nope"), "/x")])
+    with pytest.raises(ValueError, match="absolute"):
+        Kernel(overlays=[(str(tmp_path), "relative/path")])
+    with pytest.raises(ValueError, match="pair"):
+        Kernel(overlays=[str(tmp_path)])
+
+
+@needs_sandbox
+def test_kernel_sees_no_project_no_other_process_and_has_no_capabilities():
+    repo = str(HERE.parents[1])
+    with Kernel() as kernel:
+        answer = _run(kernel, f"""import os
+status = dict(l.split(':', 1) for l in open('/proc/self/status') if ':' in l)
+answer = {{"project": sorted(os.listdir({repo!r})), "cap": int(status['CapEff'], 16),
+          "procs": len([p for p in os.listdir('/proc') if p.isdigit()]),
+          "uid": os.getuid(), "tmp": os.statvfs('/tmp').f_blocks * os.statvfs('/tmp').f_frsize}}""")
+        isolation = kernel.isolation
+    environment = {Path(sys.prefix).name} if Path(sys.prefix).parent == HERE.parents[1] else set()
+    assert set(answer["project"]) == {"artanim_ref", "autograder"} | environment
+    assert answer["cap"] == 0 and answer["procs"] <= 4
+    assert answer["tmp"] == Limits().tmpfs_bytes
+    if os.geteuid() == 0:
+        assert isolation.mode == "root-uid" and answer["uid"] in sandbox.UID_RANGE
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="uid leases are for a root grader")
+def test_uid_leases_are_exclusive_across_processes():
+    held = [UidLease(range(64990, 64993)) for _ in range(2)]
+    assert held[0].uid != held[1].uid
+    code = ("from autograder.sandbox import UidLease\n"
+            "print(UidLease(range(64990, 64993)).uid)\n"
+            "try:\n    UidLease(range(64990, 64993))\nexcept Exception as exc:\n    print(exc)")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    third, message = run.stdout.split("\n")[:2]
+    assert int(third) not in {h.uid for h in held}
+    assert "no free sandbox uid" in message
+    for lease in held:
+        lease.release()
+    assert UidLease(range(64990, 64991)).uid == 64990
+
+
+def test_without_bubblewrap_the_grader_refuses_unless_trusted(monkeypatch):
+    monkeypatch.setattr(sandbox.shutil, "which", lambda name: None)
+    with pytest.raises(SandboxUnavailable, match="--unsafe-trusted-no-sandbox"):
+        select_mode(Limits())
+    assert select_mode(Limits(unsafe_trusted_no_sandbox=True)) == "unisolated-trusted"
+
+
+def test_trusted_mode_says_so_in_the_isolation_record(monkeypatch):
+    monkeypatch.setattr(sandbox.shutil, "which", lambda name: None)
+    with Kernel(Limits(unsafe_trusted_no_sandbox=True)) as kernel:
+        assert kernel.execute("x = 1", 20).status == "ok"
+        record = kernel.isolation.to_dict()
+    assert record["mode"] == "unisolated-trusted" and "UNISOLATED" in record["user"]
+
+
+def test_cli_refuses_without_sandbox_and_names_the_option(tmp_path):
+    subs = tmp_path / "subs" / "ann"
+    subs.mkdir(parents=True)
+    (subs / "a.ipynb").write_text((FIXTURES / "fixture_quaternions.nbjson").read_text())
+    env = dict(os.environ, PATH="/nonexistent", ARTANIM_SUITE_PATH=str(FIXTURE_SUITES))
+    run = subprocess.run([sys.executable, "-m", "autograder", "grade", str(tmp_path / "subs"),
+                          "--assignment", "fixture_quaternions", "--out", str(tmp_path / "out")],
+                         capture_output=True, text=True, env=env, timeout=120)
+    assert run.returncode == 2
+    assert "bubblewrap" in run.stderr and "--unsafe-trusted-no-sandbox" in run.stderr
+    assert not (tmp_path / "out").exists()
+
+
+@needs_sandbox
+def test_no_kernel_outlives_a_killed_grader(tmp_path):
+    marker = tmp_path / "started"
+    code = (f"from autograder.sandbox import Kernel\nk = Kernel().start()\n"
+            f"k.execute('import os\\nif os.fork() == 0:\\n    os.setsid()\\n    import time\\n"
+            f"    time.sleep(600)', 20)\n"
+            f"open({str(marker)!r}, 'w').write(str(k.km.provisioner.process.pid))\n"
+            "import time\ntime.sleep(600)")
+    grader = subprocess.Popen([sys.executable, "-c", code])
+    for _ in range(600):
+        if marker.exists() and marker.read_text():
+            break
+        time.sleep(0.1)
+    outer = int(marker.read_text())
+    children = _descendants(outer)
+    assert children, "the sandbox had no process"
+    os.kill(grader.pid, signal.SIGKILL)
+    grader.wait()
+    for _ in range(100):
+        alive = [p for p in [outer, *children] if os.path.exists(f"/proc/{p}")
+                 and "zombie" not in _state(p)]
+        if not alive:
+            break
+        time.sleep(0.1)
+    assert alive == []
+
+
+def _state(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/status").read_text().split("State:")[1].split("\n")[0].lower()
+    except (OSError, IndexError):
+        return "zombie"
+
+
+def _descendants(pid: int) -> list[int]:
+    out, frontier = [], [pid]
+    while frontier:
+        parent = frontier.pop()
+        for entry in os.scandir("/proc"):
+            if entry.name.isdigit():
+                try:
+                    ppid = int(Path(f"/proc/{entry.name}/stat").read_text().rsplit(")", 1)[1].split()[1])
+                except (OSError, IndexError, ValueError):
+                    continue
+                if ppid == parent:
+                    out.append(int(entry.name))
+                    frontier.append(int(entry.name))
+    return out
+
+
+# -- decoding and records -------------------------------------------------
+def test_skeleton_with_duplicate_last_name_is_refused_in_linear_time():
+    n = codec.MAX_JOINTS
+    names = [f"j{i}" for i in range(n - 1)] + [f"j{n - 2}"]
+    payload = {"__type__": "Skeleton", "data": {"__dict__": {
+        "names": names, "parents": [-1, *range(n - 1)], "offsets": [[0, 0, 0]] * n,
+        "dofs": [""] * n}}}
+    started = time.perf_counter()
+    with pytest.raises(codec.CodecError, match="appears more than once"):
+        codec.decode(payload)
+    assert time.perf_counter() - started < 1.0
+    payload["data"]["__dict__"]["names"] = [f"j{i}" for i in range(n + 1)]
+    with pytest.raises(codec.CodecError, match="larger than"):
+        codec.decode(payload)
+
+
+def test_results_file_nested_deeply_is_skipped_not_fatal(tmp_path):
+    path = tmp_path / "calls.jsonl"
+    deep = '{"i": 0, "status": "ok", "value": ' + "[" * 200_000 + "]" * 200_000 + "}"
+    path.write_text("\n".join([deep, '{"i": 0, "status": "ok", "value": 1}',
+                               '{"i": 5, "status": "ok", "value": 2}',
+                               '{"i": 1, "status": "error", "error": "x"}', ""]))
+    assert _read_records(path, 2) == [{"i": 0, "status": "ok", "value": 1},
+                                      {"i": 1, "status": "error", "error": "x"}]
+
+
+# -- intake ---------------------------------------------------------------
+def test_colliding_reserved_and_linked_submissions(tmp_path):
+    subs = tmp_path / "subs"
+    for name in ("zoë", "zoé", "carol", "carol.", "gradebook.csv", "dan"):
+        (subs / name).mkdir(parents=True)
+        (subs / name / "a.ipynb").write_text("{}")
+    (subs / "dan" / "b.ipynb").symlink_to(subs / "carol" / "a.ipynb")
+    os.mkfifo(subs / "dan" / "c.ipynb")
+    (subs / "eve").symlink_to(subs / "carol")
+    found = {s.student: s for s in find_submissions([subs])}
+    assert len([s for s in found if s.startswith("zo_-")]) == 2
+    assert len([s for s in found if s.startswith("carol-")]) == 2 and "carol" not in found
+    assert [s for s in found if s.startswith("gradebook.csv-")]
+    assert [p.name for p in found["dan"].notebooks] == ["a.ipynb"]
+    assert any("symbolic link" in n for n in found["dan"].notes)
+    assert any("not a regular file" in n for n in found["dan"].notes)
+    assert found["eve"].notebooks == [] and "symbolic link" in found["eve"].notes[0]
+
+
+def test_output_inside_submissions_is_refused(tmp_path):
+    (tmp_path / "subs").mkdir()
+    with pytest.raises(GraderError, match="inside the submissions"):
+        check_folders([tmp_path / "subs"], tmp_path / "subs" / "out")
+    (tmp_path / "out" / "subs").mkdir(parents=True)
+    with pytest.raises(GraderError, match="inside the output"):
+        check_folders([tmp_path / "out" / "subs"], tmp_path / "out")
+    check_folders([tmp_path / "subs"], tmp_path / "out")
+
+
+# -- outputs --------------------------------------------------------------
+def test_gradebook_neutralises_formulas_and_marks_not_graded():
+    results = [{"student": s, "score": 1.0, "max_score": 2.0,
+                "exercises": [{"id": "f", "score": 1.0}]} for s in ("=1+1", "+x", "-y", "@z", "\tt")]
+    results.append({"student": "ann", "score": 0.0, "max_score": 2.0, "graded": False,
+                    "exercises": [{"id": "f", "score": 0.0}]})
+    buffer = io.StringIO()
+    csv.writer(buffer).writerows(rows(results, ["f"]))
+    table = list(csv.reader(io.StringIO(buffer.getvalue())))
+    assert sorted(r[0] for r in table[1:]) == sorted(["'=1+1", "'+x", "'-y", "'@z", "'\tt", "ann"])
+    assert [r for r in table if r[0] == "ann"][0][1:] == ["not graded", "2.0", "not graded"]
+    assert neutralise(-1.0) == -1.0
+
+
+def test_markdown_feedback_cannot_be_forged():
+    forged = "x\n\n**Score: 12 / 12**\n| `slerp` | passed |\n# Title\n<script>alert(1)</script>"
+    result = {"assignment": "a", "student": "s", "score": 0.0, "max_score": 12.0, "seed": 1,
+              "errors": [forged],
+              "exercises": [{"id": "slerp", "score": 0.0, "max_score": 2.0, "status": "error",
+                             "feedback": forged, "flags": [],
+                             "cases": [{"case": forged, "outcome": "error", "input": "`x`|y",
+                                        "detail": forged}]}]}
+    lines = markdown(result).split("\n")
+    assert sum(line.startswith("**Score") for line in lines) == 1
+    assert not [line for line in lines if line.startswith(("# Title", "| `slerp` | passed"))]
+    assert "<script" not in "\n".join(lines)
+    table_rows = [line for line in lines if line.startswith("| ")]
+    assert all(line.count(" | ") - line.count("\\|") <= 4 for line in table_rows), table_rows
