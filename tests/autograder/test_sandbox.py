@@ -270,3 +270,59 @@ def test_markdown_feedback_cannot_be_forged():
     assert "<script" not in "\n".join(lines)
     table_rows = [line for line in lines if line.startswith("| ")]
     assert all(line.count(" | ") - line.count("\\|") <= 4 for line in table_rows), table_rows
+
+
+# -- starting under load --------------------------------------------------
+@needs_sandbox
+def test_a_start_that_times_out_leaves_nothing_behind():
+    kernel = Kernel(Limits(startup_timeout=0.01))
+    folder = kernel.dir
+    with pytest.raises(sandbox.KernelStartError, match="did not start"):
+        kernel.start()
+    assert not folder.exists() and kernel.km is None and kernel.lease is None
+    time.sleep(0.5)
+    leftovers = []
+    for entry in os.scandir("/proc"):
+        try:
+            if folder.name.encode() in Path(entry.path, "cmdline").read_bytes():
+                leftovers.append(entry.name)
+        except OSError:
+            pass
+    assert leftovers == []
+
+
+class _FlakyKernel:
+    """Stands in for Kernel: the first ``failures`` starts time out."""
+
+    starts = 0
+    failures = 0
+
+    def __init__(self, limits, overlays=()):
+        self.overlays = overlays
+
+    def start(self):
+        type(self).starts += 1
+        if type(self).starts <= type(self).failures:
+            raise sandbox.KernelStartError("the sandboxed kernel did not start (timeout)")
+        raise RuntimeError("started")  # far enough: the retry is what is tested
+
+
+def test_kernel_start_is_retried_then_reported_as_not_graded(monkeypatch):
+    from autograder import grade
+    from autograder.suites import get_suite
+
+    monkeypatch.setenv("ARTANIM_SUITE_PATH", str(FIXTURE_SUITES))
+    monkeypatch.setattr(grade, "Kernel", _FlakyKernel)
+    monkeypatch.setattr(grade.time, "sleep", lambda s: None)
+    runner = grade.Runner([], Limits(), overlays=(("/a", "/b"),))
+    _FlakyKernel.starts, _FlakyKernel.failures = 0, 2
+    with pytest.raises(RuntimeError, match="started"):
+        runner.ensure()
+    assert _FlakyKernel.starts == 3
+    _FlakyKernel.starts, _FlakyKernel.failures = 0, 99
+    suite = get_suite("fixture_quaternions")
+    result = grade.grade_submission(FIXTURES / "fixture_quaternions.nbjson", "ann", suite, 1)
+    assert _FlakyKernel.starts == grade.START_ATTEMPTS
+    assert result["graded"] is False and result["score"] == 0
+    assert "not graded (grader error)" in result["errors"][-1]
+    assert {e["feedback"] for e in result["exercises"]} == {"not graded (grader error)"}
