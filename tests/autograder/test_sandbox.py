@@ -297,8 +297,10 @@ class _FlakyKernel:
     starts = 0
     failures = 0
 
+    overlays = None
+
     def __init__(self, limits, overlays=()):
-        self.overlays = overlays
+        type(self).overlays = overlays
 
     def start(self):
         type(self).starts += 1
@@ -318,7 +320,7 @@ def test_kernel_start_is_retried_then_reported_as_not_graded(monkeypatch):
     _FlakyKernel.starts, _FlakyKernel.failures = 0, 2
     with pytest.raises(RuntimeError, match="started"):
         runner.ensure()
-    assert _FlakyKernel.starts == 3
+    assert _FlakyKernel.starts == 3 and _FlakyKernel.overlays == (("/a", "/b"),)
     _FlakyKernel.starts, _FlakyKernel.failures = 0, 99
     suite = get_suite("fixture_quaternions")
     result = grade.grade_submission(FIXTURES / "fixture_quaternions.nbjson", "ann", suite, 1)
@@ -326,3 +328,37 @@ def test_kernel_start_is_retried_then_reported_as_not_graded(monkeypatch):
     assert result["graded"] is False and result["score"] == 0
     assert "not graded (grader error)" in result["errors"][-1]
     assert {e["feedback"] for e in result["exercises"]} == {"not graded (grader error)"}
+
+
+def _grade_or_kill_the_worker(sub, assignment, out_dir, seed, limits, overlays=()):
+    """Stands in for batch._grade_one: the student "killer" takes its worker down."""
+    from autograder.batch import write_student
+    from autograder.grade import not_graded_result
+    from autograder.suites import get_suite
+
+    if sub.student == "killer":
+        os._exit(1)
+    result = not_graded_result(sub.student, get_suite(assignment), seed, "x")
+    result.update(graded=True, score=1.0, errors=[])
+    write_student(out_dir, result)
+    return {"student": sub.student, "score": 1.0, "max_score": result["max_score"], "graded": True}
+
+
+def test_a_dead_worker_costs_only_its_own_student(tmp_path, monkeypatch):
+    from autograder import batch
+
+    monkeypatch.setenv("ARTANIM_SUITE_PATH", str(FIXTURE_SUITES))
+    monkeypatch.setattr(batch, "_grade_one", _grade_or_kill_the_worker)
+    monkeypatch.setattr(batch, "select_mode", lambda limits: "root-uid")
+    for name in ("ann", "bob", "killer", "zed"):
+        (tmp_path / "subs" / name).mkdir(parents=True)
+        (tmp_path / "subs" / name / "a.ipynb").write_text("{}")
+    summary = batch.grade_batch([tmp_path / "subs"], "fixture_quaternions", tmp_path / "out", jobs=2)
+    results = {p.parent.name: json.loads(p.read_text()) for p in (tmp_path / "out").glob("*/result.json")}
+    assert sorted(results) == ["ann", "bob", "killer", "zed"]
+    assert [results[s]["score"] for s in ("ann", "bob", "zed")] == [1.0, 1.0, 1.0]
+    assert results["killer"]["graded"] is False
+    assert "not graded (grader error)" in results["killer"]["errors"][-1]
+    assert "NOT graded because of a grader error: killer" in summary
+    with open(tmp_path / "out" / "gradebook.csv") as fh:
+        assert "killer,not graded" in fh.read()
