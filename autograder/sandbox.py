@@ -87,6 +87,8 @@ class Limits:
     file_bytes: int = 64 * 2**20
     processes: int = 64
     tmpfs_bytes: int = 64 * 2**20
+    folder_bytes: int = 256 * 2**20
+    """Most bytes the kernel may keep in its own (host) folder; past it the kernel is killed."""
     cell_timeout: float = 60.0
     startup_timeout: float = 60.0
     submission_timeout: float = 1800.0
@@ -645,7 +647,15 @@ class Kernel:
                                  allow_stdin=False, stop_on_error=False)
         deadline = time.monotonic() + max(timeout, 0.0)
         chars = 0
+        next_check = 0.0
         while True:
+            if time.monotonic() >= next_check:
+                next_check = time.monotonic() + 0.5
+                if _folder_bytes(self.dir, self.limits.folder_bytes) > self.limits.folder_bytes:
+                    self.km.shutdown_kernel(now=True)
+                    return ExecOutcome("died", "the kernel was stopped: it wrote more than "
+                                       f"{self.limits.folder_bytes >> 20} MiB in its folder",
+                                       output_chars=chars)
             chars += self._drain_iopub()
             try:
                 msg = self.kc.get_shell_msg(timeout=0.02)
@@ -698,6 +708,20 @@ class Kernel:
             content = msg.get("content", {})
             chars += len(content.get("text", "")) if isinstance(content.get("text"), str) else 0
         return chars
+
+
+def _folder_bytes(folder: Path, stop_after: int) -> int:
+    """Bytes used under ``folder`` (symlinks not followed); stops counting past ``stop_after``."""
+    total = 0
+    for top, dirs, files in os.walk(folder):
+        for name in files + dirs:
+            try:
+                total += os.lstat(os.path.join(top, name)).st_blocks * 512
+            except OSError:
+                pass
+            if total > stop_after:
+                return total
+    return total
 
 
 def _check_overlays(overlays) -> list[tuple[str, str]]:

@@ -362,3 +362,17 @@ def test_a_dead_worker_costs_only_its_own_student(tmp_path, monkeypatch):
     assert "NOT graded because of a grader error: killer" in summary
     with open(tmp_path / "out" / "gradebook.csv") as fh:
         assert "killer,not graded" in fh.read()
+
+
+@needs_sandbox
+def test_filling_the_kernels_own_folder_stops_the_kernel():
+    limits = Limits(folder_bytes=64 * 2**20)
+    with Kernel(limits) as kernel:
+        folder = str(kernel.dir)
+        outcome = kernel.execute(f"""import time
+for i in range(200):
+    with open({folder!r} + f'/fill-{{i}}', 'wb') as fh:
+        fh.write(b'x' * 2**20)
+time.sleep(30)""", 20)
+        assert outcome.status == "died" and "more than 64 MiB" in outcome.error, outcome
+        assert not kernel.alive
