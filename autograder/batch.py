@@ -26,7 +26,7 @@ from autograder import feedback
 from autograder.files import write_atomic, write_json
 from autograder.gradebook import write_gradebook
 from autograder.gradescope import results_json
-from autograder.sandbox import Limits, SandboxUnavailable, select_mode
+from autograder.sandbox import Limits, SandboxUnavailable, select_mode, sweep_stale_folders
 from autograder.suites import get_suite
 
 
@@ -249,6 +249,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
     except OSError as exc:
         raise GraderError(f"cannot create {out_dir}: {exc}") from exc
     seed = secrets.randbelow(2**31) if seed is None else seed
+    sweep_stale_folders()
     todo = [s for s in submissions if force or not _already_done(out_dir, s.student, assignment)]
     started = time.monotonic()
     done, failed = [], []

@@ -473,7 +473,8 @@ class Kernel:
     def __init__(self, limits: Limits | None = None, overlays=()):
         self.limits = limits or Limits()
         self.overlays = _check_overlays(overlays)
-        self.dir = Path(tempfile.mkdtemp(prefix="artanim-sb-"))
+        self._lock_fd = None
+        self._lock_fd, self.dir = _locked_folder()
         self.isolation = Isolation()
         self.mode = ""
         self.km = None
@@ -623,6 +624,10 @@ class Kernel:
             self.lease.release()
             self.lease = None
         shutil.rmtree(self.dir, ignore_errors=True)
+        if self._lock_fd is not None:
+            Path(f"{self.dir}.lock").unlink(missing_ok=True)
+            os.close(self._lock_fd)
+            self._lock_fd = None
         self.km = self.kc = None
 
     def __enter__(self) -> Kernel:
@@ -722,6 +727,49 @@ def _folder_bytes(folder: Path, stop_after: int) -> int:
             if total > stop_after:
                 return total
     return total
+
+
+FOLDER_PREFIX = "artanim-sb-"
+
+
+def _locked_folder() -> tuple[int, Path]:
+    """A fresh kernel folder and the lock that marks it in use (``<folder>.lock``, kernel-invisible)."""
+    fd, lock = tempfile.mkstemp(prefix=FOLDER_PREFIX, suffix=".lock")
+    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    folder = Path(lock[: -len(".lock")])
+    os.mkdir(folder, 0o700)
+    return fd, folder
+
+
+def sweep_stale_folders(tmp: str | None = None) -> list[str]:
+    """Delete kernel folders left by a grader that was killed (their lock is free).
+
+    Only folders of this user's locks are touched; a folder whose lock is
+    held belongs to a running kernel. Returns the folders removed.
+    """
+    tmp = tmp or tempfile.gettempdir()
+    removed = []
+    for entry in os.scandir(tmp):
+        if not (entry.name.startswith(FOLDER_PREFIX) and entry.name.endswith(".lock")):
+            continue
+        try:
+            fd = os.open(entry.path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
+        except OSError:
+            continue
+        try:
+            if os.fstat(fd).st_uid != os.geteuid():
+                continue
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                continue
+            folder = entry.path[: -len(".lock")]
+            shutil.rmtree(folder, ignore_errors=True)
+            os.unlink(entry.path)
+            removed.append(folder)
+        finally:
+            os.close(fd)
+    return removed
 
 
 def _check_overlays(overlays) -> list[tuple[str, str]]:

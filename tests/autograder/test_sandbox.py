@@ -274,12 +274,17 @@ def test_markdown_feedback_cannot_be_forged():
 
 # -- starting under load --------------------------------------------------
 @needs_sandbox
-def test_a_start_that_times_out_leaves_nothing_behind():
-    kernel = Kernel(Limits(startup_timeout=0.01))
+def test_a_start_that_fails_leaves_nothing_behind(tmp_path):
+    import sysconfig
+
+    os.chmod(tmp_path, 0o755)  # an empty folder over the standard library: Python cannot start
+    kernel = Kernel(Limits(startup_timeout=30), overlays=[(str(tmp_path),
+                                                           sysconfig.get_paths()["stdlib"])])
     folder = kernel.dir
     with pytest.raises(sandbox.KernelStartError, match="did not start"):
         kernel.start()
     assert not folder.exists() and kernel.km is None and kernel.lease is None
+    assert not Path(f"{folder}.lock").exists()
     time.sleep(0.5)
     leftovers = []
     for entry in os.scandir("/proc"):
@@ -376,3 +381,52 @@ for i in range(200):
 time.sleep(30)""", 20)
         assert outcome.status == "died" and "more than 64 MiB" in outcome.error, outcome
         assert not kernel.alive
+
+
+@needs_sandbox
+def test_no_kernel_outlives_a_killed_batch(tmp_path):
+    """Kill -9 the grader while two workers each run a kernel: nothing of the batch stays."""
+    for name in ("ann", "bob"):
+        (tmp_path / "subs" / name).mkdir(parents=True)
+        (tmp_path / "subs" / name / "a.ipynb").write_text(
+            (FIXTURES / "attack_never_ends.nbjson").read_text())
+    env = dict(os.environ, ARTANIM_SUITE_PATH=str(FIXTURE_SUITES))
+    grader = subprocess.Popen([sys.executable, "-m", "autograder", "grade", str(tmp_path / "subs"),
+                               "--assignment", "fixture_quaternions", "--out", str(tmp_path / "out"),
+                               "--jobs", "2", "--quiet"], env=env)
+    tree: list[int] = []
+    for _ in range(300):
+        tree = _descendants(grader.pid)
+        if sum("ipykernel" in _cmdline(p) for p in tree) >= 2:
+            break
+        time.sleep(0.1)
+    assert sum("ipykernel" in _cmdline(p) for p in tree) >= 2, [_cmdline(p) for p in tree]
+    os.kill(grader.pid, signal.SIGKILL)
+    grader.wait()
+    for _ in range(100):
+        alive = [p for p in tree if os.path.exists(f"/proc/{p}") and "zombie" not in _state(p)]
+        if not alive:
+            break
+        time.sleep(0.1)
+    assert alive == [], [_cmdline(p) for p in alive]
+
+
+def _cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+    except OSError:
+        return ""
+
+
+def test_stale_kernel_folders_are_swept_live_ones_kept():
+    live = Kernel()
+    stale = Kernel()
+    (stale.dir / "left.txt").write_text("x")
+    os.close(stale._lock_fd)  # as if its grader had been killed
+    stale._lock_fd = None
+    removed = sandbox.sweep_stale_folders()
+    assert str(stale.dir) in removed and not stale.dir.exists()
+    assert not Path(f"{stale.dir}.lock").exists()
+    assert live.dir.exists() and str(live.dir) not in removed
+    live.shutdown()
+    assert not live.dir.exists() and not Path(f"{live.dir}.lock").exists()
