@@ -12,7 +12,12 @@ attacker has a result with a clear message.
 The ordinary-user mode needs a Python the unprivileged uid can run: this
 interpreter if it is world-readable, else ``ARTANIM_TEST_USER_PYTHON`` (a
 copy of the same Python installation; the packages come from this
-environment's site-packages through ``PYTHONPATH``).
+environment's site-packages through ``PYTHONPATH``), e.g.::
+
+    cp -a "$(python -c 'import sys; print(sys.base_prefix)')" /tmp/artanim-user-python
+    chmod -R a+rX /tmp/artanim-user-python
+    ARTANIM_TEST_USER_PYTHON=/tmp/artanim-user-python/bin/python3.11 \
+        python -m pytest tests/autograder/test_sandbox_hostile.py
 """
 
 from __future__ import annotations
