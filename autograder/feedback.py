@@ -14,6 +14,7 @@ import ast
 import functools
 import html
 import json
+import re
 from pathlib import Path
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
@@ -72,38 +73,62 @@ def in_notebook_order(result: dict) -> list[dict]:
     return sorted(exercises, key=lambda ex: (position.get(ex["id"], len(order)), exercises.index(ex)))
 
 
+_MARKDOWN_SPECIAL = re.compile(r"([\\`*_\[\]#|~>]|^[-+=]|(?<=^\d)[.)]|(?<=^\d\d)[.)])")
+
+
+def md_text(text) -> str:
+    r"""Student-controlled text as inert Markdown: one line, HTML escaped, markup escaped.
+
+    Newlines become spaces (no new heading, table row or list item can
+    start), ``<``/``>``/``&`` become entities, and every Markdown
+    punctuation character is backslash-escaped.
+
+    Examples
+    --------
+    >>> md_text("x\n# Score: 18 | <b>")
+    'x \\# Score: 18 \\| &lt;b&gt;'
+    """
+    one_line = " ".join(str(text).split())
+    return _MARKDOWN_SPECIAL.sub(r"\\\1", html.escape(one_line, quote=False))
+
+
+def md_code(text) -> str:
+    """Student-controlled text as an inline code span that cannot be closed early."""
+    one_line = " ".join(str(text).split()).replace("|", "\u2502")
+    return f"<code>{html.escape(one_line)}</code>"
+
+
 def markdown(result: dict) -> str:
-    lines = [f"# Feedback: {result['assignment']}, {result['student']}", "",
+    lines = [f"# Feedback: {md_text(result['assignment'])}, {md_text(result['student'])}", "",
              f"**Score: {_fmt(result['score'])} / {_fmt(result['max_score'])}**"
              f" (random cases from seed {result['seed']})", ""]
     if result.get("notes"):
         lines += ["## Notes", ""]
-        lines += [f"- {n}" for n in result["notes"][:20]] + [""]
+        lines += [f"- {md_text(n)}" for n in result["notes"][:20]] + [""]
     if result.get("errors"):
         lines += ["## Problems with the notebook", ""]
-        lines += [f"- {e}" for e in result["errors"][:20]] + [""]
+        lines += [f"- {md_text(e)}" for e in result["errors"][:20]] + [""]
     exercises = in_notebook_order(result)
     lines += ["## Exercises", "", "| exercise | status | score | |", "| --- | --- | --- | --- |"]
     for ex in exercises:
-        summary = ex["feedback"].replace("|", "\\|").replace("\n", " ")
-        lines.append(f"| `{ex['id']}` | {_ICON.get(ex['status'], '')} {ex['status']} | "
-                     f"{_fmt(ex['score'])} / {_fmt(ex['max_score'])} | {summary} |")
+        lines.append(f"| {md_code(ex['id'])} | {_ICON.get(ex['status'], '')} {md_text(ex['status'])} | "
+                     f"{_fmt(ex['score'])} / {_fmt(ex['max_score'])} | {md_text(ex['feedback'])} |")
     for ex in exercises:
         if not ex.get("cases"):
             continue
-        lines += ["", f"### `{ex['id']}`: failing cases", ""]
+        lines += ["", f"### {md_code(ex['id'])}: failing cases", ""]
         if ex.get("follow_on"):
-            lines += [f"Fix {', '.join(f'`{n}`' for n in ex['follow_on'])} first: `{ex['id']}` uses "
-                      f"{'it' if len(ex['follow_on']) == 1 else 'them'}, so these cases may fail because of "
-                      f"{'it' if len(ex['follow_on']) == 1 else 'them'}.", ""]
+            them = "it" if len(ex["follow_on"]) == 1 else "them"
+            lines += [f"Fix {', '.join(md_code(n) for n in ex['follow_on'])} first: {md_code(ex['id'])} uses "
+                      f"{them}, so these cases may fail because of {them}.", ""]
         for case in ex["cases"]:
-            lines.append(f"- **{case['case']}** ({case['outcome']})")
-            lines.append(f"  - input: `{case['input']}`")
+            lines.append(f"- **{md_text(case['case'])}** ({md_text(case['outcome'])})")
+            lines.append(f"  - input: {md_code(case['input'])}")
             for key in ("expected", "received", "detail"):
                 if key in case:
-                    lines.append(f"  - {key}: `{case[key]}`")
+                    lines.append(f"  - {key}: {md_code(case[key])}")
             if "hint" in case:
-                lines.append(f"  - hint: {case['hint']}")
+                lines.append(f"  - hint: {md_text(case['hint'])}")
     return _cap("\n".join(lines) + "\n")
 
 
