@@ -263,7 +263,7 @@ def statuses(result):
 
 
 def _explain(result) -> str:
-    return json.dumps({"errors": result["errors"], "exercises": [
+    return json.dumps({"errors": result["errors"], "notes": result.get("notes", []), "exercises": [
         {k: e[k] for k in ("id", "status", "feedback")} for e in result["exercises"]]}, indent=1)
 
 
@@ -348,7 +348,7 @@ def test_colliding_and_reserved_names_get_their_own_folders(graded):
     assert sorted(r["score"] for r in zoes.values()) == [0, 12]
     carols = {name: r for name, r in results.items() if name.startswith("carol")}
     assert len(carols) == 2 and sorted(r["score"] for r in carols.values()) == [0, 12]
-    assert all(any("collides" in e for e in r["errors"]) for r in [*zoes.values(), *carols.values()])
+    assert all(any("collides" in e for e in r["errors"] + r["notes"]) for r in [*zoes.values(), *carols.values()])
     reserved = [name for name in results if name.startswith("gradebook.csv-")]
     assert len(reserved) == 1 and (graded["out"] / "gradebook.csv").is_file()
 
@@ -368,4 +368,5 @@ def test_gradebook_cells_cannot_be_formulas(graded):
     ("linked_folder", "symbolic link")])
 def test_links_and_special_files_are_not_graded(graded, student, words):
     result = graded["results"][student]
-    assert result["score"] == 0 and any(words in e for e in result["errors"]), _explain(result)
+    messages = result["errors"] + result["notes"]  # intake remarks are notes; "no notebook" is the error
+    assert result["score"] == 0 and any(words in e for e in messages), _explain(result)
