@@ -262,6 +262,15 @@ def ball_chain_jacobian(quats, bones, base=None) -> np.ndarray:
 
     Columns ``3i, 3i+1, 3i+2`` are turns of joint ``i`` about world x, y, z:
     :math:`\\hat{\\mathbf e}_k \\times (\\mathbf{p}_n - \\mathbf{p}_i)` (:func:`positional_jacobian`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> J = ball_chain_jacobian(np.tile([1.0, 0, 0, 0], (2, 1)), [[1, 0, 0], [1, 0, 0]])   # straight along x
+    >>> np.round(J, 12) + 0.0        # about x: nothing moves; about y: -z; about z: +y, times the lever arm
+    array([[ 0.,  0.,  0.,  0.,  0.,  0.],
+           [ 0.,  0.,  2.,  0.,  0.,  1.],
+           [ 0., -2.,  0.,  0., -1.,  0.]])
     """
     P, _ = _chain_matrices(*_chain(quats, bones, base))
     n = P.shape[-2] - 1
@@ -345,6 +354,18 @@ def dls_step(quats, bones, target, damping: float = 0.1, max_swing=None, twist_r
     -------
     ndarray, shape (..., n, 4)
         The new unit quaternions, within the limits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = dls_step([[1.0, 0, 0, 0]], [[1, 0, 0]], [1.0, 0.01, 0.0], damping=1e-9)
+    >>> round(float(2 * np.arctan2(q[0, 3], q[0, 0])), 9)   # λ ≈ 0: 0.01 along y, arm 1: 0.01 rad about z
+    0.01
+    >>> bones = [[0, 1, 0]] * 3
+    >>> rest = np.tile([1.0, 0, 0, 0], (3, 1))
+    >>> miss = lambda q: np.linalg.norm(ball_chain_fk(q, bones)[0][-1] - [1.0, 1.5, 0.5])
+    >>> bool(miss(dls_step(rest, bones, [1.0, 1.5, 0.5])) < miss(rest))   # one step: closer
+    True
     """
     quats, bones, target, base, _, _ = _solver_inputs(quats, bones, target, base, 0, 0.0)
     lam = float(as_float_array(damping, "damping", ()))
@@ -478,6 +499,16 @@ def ccd_ik_3d(quats, bones, target, iterations: int = 100, tol: float = 1e-6, ma
     Returns
     -------
     ndarray, shape (..., n, 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(ccd_ik_3d([[1.0, 0, 0, 0]], [[1, 0, 0]], [0, 3, 0], iterations=1), 6)   # one bone: 90° about z
+    array([[0.707107, 0.      , 0.      , 0.707107]])
+    >>> bones = [[0, 1, 0]] * 3
+    >>> q = ccd_ik_3d(np.tile([1.0, 0, 0, 0], (3, 1)), bones, [1.0, 1.5, 0.5])
+    >>> bool(np.linalg.norm(ball_chain_fk(q, bones)[0][-1] - [1.0, 1.5, 0.5]) < 1e-6)
+    True
     """
     quats, bones, target, base, iterations, tol = _solver_inputs(quats, bones, target, base, iterations, tol)
     limits = _limits(bones, max_swing, twist_range)
@@ -618,6 +649,24 @@ def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end
     -------
     ndarray, shape (F, J, 4, 4)
         The new world transforms.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from artanim_ref import Skeleton, forward_kinematics
+    >>> leg = Skeleton(["hip", "knee", "ankle", "toe"], [-1, 0, 1, 2],
+    ...                [[0, 0, 0], [0, -1, 0], [0, -1, 0], [0, 0, 0.3]], ["x", "x", "x", ""])
+    >>> world = forward_kinematics(leg, np.zeros((1, 3)))          # one frame, the leg straight down
+    >>> posed = apply_two_bone_ik(leg, world, "hip", "knee", "ankle", target=[0, -np.sqrt(2), 0], pole=[0, -1, 5])
+    >>> np.round(posed[0, :, :3, 3], 6) + 0.0       # a right angle at the knee, towards the pole; the toe follows
+    array([[ 0.      ,  0.      ,  0.      ],
+           [ 0.      , -0.707107,  0.707107],
+           [ 0.      , -1.414214,  0.      ],
+           [ 0.      , -1.414214,  0.3     ]])
+    >>> np.round(np.linalg.norm(np.diff(posed[0, :, :3, 3], axis=0), axis=-1), 12)   # bone lengths unchanged
+    array([1. , 1. , 0.3])
+    >>> bool(np.allclose(posed[0, 2, :3, :3], world[0, 2, :3, :3]))   # the foot keeps its world orientation
+    True
     """
     a, b, c = skeleton.index(upper), skeleton.index(lower), skeleton.index(end)
     if skeleton.parents[b] != a or skeleton.parents[c] != b:
@@ -711,6 +760,14 @@ def foot_contacts(positions, frame_time: float, floor: float = 0.0, height_tol: 
     Returns
     -------
     ndarray of bool, shape (F,)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> toe = np.zeros((6, 3))
+    >>> toe[:, 1] = [0, 0, 0, 0, 3, 6]                    # on the floor, then lifted 3 units a frame
+    >>> foot_contacts(toe, frame_time=1 / 30)             # frame 3 is low but already moving at 45 units/s
+    array([ True,  True,  True, False, False, False])
     """
     P = _vec(positions, "positions")
     if P.ndim != 2:
@@ -736,6 +793,14 @@ def plant_targets(positions, contacts) -> np.ndarray:
     Returns
     -------
     ndarray, shape (F, 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> sliding = np.zeros((5, 3))
+    >>> sliding[:, 0] = [0, 1, 2, 3, 4]
+    >>> plant_targets(sliding, [False, True, True, False, True])[:, 0]   # held at frame 1 while planted
+    array([0., 1., 1., 3., 4.])
     """
     P = _vec(positions, "positions")
     c = np.asarray(contacts, dtype=bool)

@@ -143,6 +143,35 @@ def play_motion(motion, compose: Callable | None = None, **kwargs) -> MocapPlaye
 
     ``compose(parents, local) -> world`` composes the local transforms (the
     student's ``world_transforms`` from notebook 01, or the reference).
+
+    Parameters
+    ----------
+    motion : Motion
+    compose : callable, optional
+        ``compose(parents, local (F, J, 4, 4)) -> world (F, J, 4, 4)``; the
+        reference by default (see :meth:`artanim_ref.Motion.world_transforms`).
+    **kwargs
+        Passed to :class:`MocapPlayer` (``ghost``, ``markers``, ``floor``, ``title``, ...).
+
+    Returns
+    -------
+    MocapPlayer
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import Motion, Skeleton, world_transforms
+    >>> sk = Skeleton(["hip", "hip_end"], [-1, 0], [[0, 0, 0], [0, 1, 0]], ["z", ""])
+    >>> clip = Motion(sk, (("Xposition", "Yposition", "Zposition", "Zrotation"), ()),
+    ...               np.array([[0, 0, 0, 0.0], [1, 0, 0, 90.0]]), 0.5, (False, True))
+    >>> player = play_motion(clip, compose=world_transforms, frame=1)
+    >>> np.round(player.positions[1], 12) + 0.0     # moved 1 along x, then Rz(90°) turns the end's +y into -x
+    array([[1., 0., 0.],
+           [0., 0., 0.]])
+    >>> player.slider.max, player.ax.get_title()
+    (1, 'frame 1, t = 0.50 s')
+    >>> plt.close(player.fig)
     """
     world = motion.world_transforms(compose)
     return MocapPlayer(motion.skeleton, world[..., :3, 3], motion.frame_time, **kwargs)

@@ -340,6 +340,26 @@ def plot_blend_comparison(skeleton: Skeleton, pose0, pose1, violation, n: int = 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import Skeleton
+    >>> from artanim_ref.skeleton import bone_length_violation
+    >>> arm = Skeleton(["base", "elbow", "tip"], [-1, 0, 1], [[0, 0, 0], [1, 0, 0], [1, 0, 0]], ["z", "z", ""])
+    >>> fig = plot_blend_comparison(arm, [0.0, 0.0], [np.pi / 2, 0.0], bone_length_violation)
+    >>> errors, poses = fig.axes
+    >>> [line.get_label() for line in errors.lines]
+    ['blend positions', 'blend angles']
+    >>> s, error = errors.lines[0].get_xydata()[20]    # half-way, both bones shrink from 1 to 1/√2
+    >>> float(s), round(float(error), 6), round(float(1 - 1 / np.sqrt(2)), 6)
+    (0.5, 0.292893, 0.292893)
+    >>> bool(np.allclose(errors.lines[1].get_ydata(), 0.0))   # blending angles keeps every bone's length
+    True
+    >>> len(poses.lines)                                # both poses and the two half-way poses
+    4
+    >>> plt.close(fig)
     """
     pose0, pose1 = np.asarray(pose0, dtype=float), np.asarray(pose1, dtype=float)
     s = np.linspace(0, 1, n)[:, None]
@@ -387,6 +407,21 @@ def plot_joint_reach(rotation, joints, bone=(0.0, -1.0, 0.0), n: int = 400, limi
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref.skeleton import joint_rotation
+    >>> fig = plot_joint_reach(joint_rotation, [("hinge", "x"), ("ball", "zxy")], n=50)
+    >>> [ax.get_title() for ax in fig.axes], [len(ax.lines) for ax in fig.axes]   # six frames of 3 axes + the bone
+    (['hinge', 'ball'], [19, 19])
+    >>> hinge = fig.axes[0]
+    >>> tips = np.array([[c[0] for c in line.get_data_3d()] for line in hinge.lines[:-1]])   # where the frames sit
+    >>> # turning keeps the bone's length; a hinge about x keeps the tip in the yz plane
+    >>> bool(np.allclose(np.linalg.norm(tips, axis=-1), 1.0)), bool(np.allclose(tips[:, 0], 0.0))
+    (True, True)
+    >>> plt.close(fig)
     """
     rng = np.random.default_rng(seed)
     bone = np.asarray(bone, dtype=float)
