@@ -16,7 +16,7 @@ NOTEBOOK = ROOT / "solutions" / "08_motion_capture_ik.ipynb"
 def _mistakes_table() -> list[tuple[str, str]]:
     nb = nbformat.read(NOTEBOOK, as_version=4)
     cell = next(c for c in nb.cells if c.cell_type == "markdown" and "## 9. Common mistakes" in c.source)
-    rows = re.findall(r"^\| `([^`]+)` \| `([^`]+)` \|", cell.source, flags=re.MULTILINE)
+    rows = re.findall(r"^\| ([^|`]+?) \| `([^`]+)` \|", cell.source, flags=re.MULTILINE)  # mistake, exercise
     assert rows, "no rows found in the common mistakes table"
     return rows
 
