@@ -124,6 +124,14 @@ def boundary_phases(base, center, radius, r) -> np.ndarray:
     :math:`|\\mathbf{c} - \\mathbf{b} + \\rho(\\cos\\varphi, \\sin\\varphi)|^2 = r^2` is
     :math:`\\mathbf{d}\\cdot(\\cos\\varphi, \\sin\\varphi) = (r^2 - |\\mathbf{d}|^2 - \\rho^2)/(2\\rho)`
     with :math:`\\mathbf{d} = \\mathbf{c} - \\mathbf{b}`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(boundary_phases((0, 0), (2, 0), 1.0, 2.0), 6)   # 4 + 4 cos φ + 1 = 4: cos φ = -1/4
+    array([-1.823477,  1.823477])
+    >>> boundary_phases((0, 0), (2, 0), 1.0, 3.0), boundary_phases((0, 0), (2, 0), 1.0, 0.5)   # once; none
+    (array([0.]), array([], dtype=float64))
     """
     d = np.asarray(center, dtype=float) - np.asarray(base, dtype=float)
     c = (r * r - d @ d - radius * radius) / (2.0 * radius * np.linalg.norm(d))
@@ -142,6 +150,18 @@ def plot_wheel_reach(l1, l2, center, radius, base=(0.0, 0.0), solver=two_link_ik
     Returns
     -------
     matplotlib Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_wheel_reach(1.0, 1.0, center=(1.5, 0.0), radius=1.0)
+    >>> distance, shoulder = fig.axes
+    >>> [line.get_label() for line in shoulder.lines]
+    ['θ1, elbow "up"', 'θ1, elbow "down"', 'boundary: one solution']
+    >>> np.round(shoulder.lines[2].get_xdata(), 4)       # |w| = 2 where 3.25 + 3 cos φ = 4: cos φ = 1/4
+    array([-75.5225,  75.5225])
+    >>> plt.close(fig)
     """
     r_min, r_max = reach_annulus([l1, l2])
     edges = np.concatenate([boundary_phases(base, center, radius, r) for r in (r_min, r_max) if r > 0])
@@ -182,6 +202,19 @@ def plot_loop_closure(lengths, fk_only, closed, anchor, frames, shown=(0, 15, 45
     Returns
     -------
     matplotlib Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> frozen, solved = np.zeros((4, 2)), np.tile([0.0, np.pi / 2], (4, 1))   # hand at (2, 0); at (1, 1)
+    >>> fig = plot_loop_closure([1.0, 1.0], frozen, solved, anchor=(1.0, 1.0), frames=np.arange(4), shown=(0,))
+    >>> poses, error = fig.axes
+    >>> [line.get_label() for line in error.lines]
+    ['FK only', 'IK every frame']
+    >>> np.round(error.lines[0].get_ydata(), 6), np.round(error.lines[1].get_ydata(), 12) + 0.0   # √2, then 0
+    (array([1.414214, 1.414214, 1.414214, 1.414214]), array([0., 0., 0., 0.]))
+    >>> plt.close(fig)
     """
     anchor = np.asarray(anchor, dtype=float)
     fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.8))
@@ -211,6 +244,20 @@ def plot_convergence(steps: dict, lengths, start, target, iterations: int = 40):
     Returns
     -------
     matplotlib Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import dls_ik
+    >>> step = lambda a: dls_ik([1.0, 1.0], a, (1.0, 1.0), iterations=1)
+    >>> fig = plot_convergence({"DLS": step}, [1.0, 1.0], [0.0, np.pi / 4], (1.0, 1.0), iterations=20)
+    >>> error = fig.axes[0].lines[0].get_ydata()
+    >>> len(error), round(float(error[0]), 6), round(float(np.sqrt(2 - np.sqrt(2))), 6)   # tip (1 + 1/√2, 1/√2)
+    (20, 0.765367, 0.765367)
+    >>> bool(error[-1] < 1e-6)
+    True
+    >>> plt.close(fig)
     """
     target = np.asarray(target, dtype=float)
     fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.6))
@@ -232,7 +279,14 @@ def plot_convergence(steps: dict, lengths, start, target, iterations: int = 40):
 
 
 def joint_steps(lengths, start, target, iterations: int, **dls_options) -> np.ndarray:
-    """The largest joint change (radians, on the circle) of each of ``iterations`` single :func:`dls_ik` steps."""
+    """The largest joint change (radians, on the circle) of each of ``iterations`` single :func:`dls_ik` steps.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> joint_steps([1.0, 1.0], [0.0, np.pi / 2], (1.0, 1.0), 3) + 0.0   # already on the target: nothing moves
+    array([0., 0., 0.])
+    """
     a, steps = np.array(start, dtype=float), []
     for _ in range(iterations):
         b = dls_ik(lengths, a, target, iterations=1, tol=0.0, **dls_options)
@@ -248,6 +302,19 @@ def plot_straight_arm_steps(lengths, target, dampings=(1e-4, 0.05), start_bend: 
     Returns
     -------
     matplotlib Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_straight_arm_steps([1.0, 1.0, 1.0], (2.0, 1.0))
+    >>> steps, singular = fig.axes
+    >>> [line.get_label() for line in steps.lines]
+    ['λ = 0.0001', 'λ = 0.05']
+    >>> bend, sigma = singular.lines[0].get_xydata()[90]
+    >>> float(bend), round(float(sigma), 12) + 0.0                  # straight: J loses a direction
+    (0.0, 0.0)
+    >>> plt.close(fig)
     """
     n = len(lengths)
     fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.4))
@@ -277,6 +344,19 @@ def plot_unreachable_dls(lengths, start, target, damping: float = 0.05, iteratio
     Returns
     -------
     matplotlib Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_unreachable_dls([1.0, 1.0], [0.3, 0.3], (3.0, 0.0))
+    >>> steps, arms = fig.axes
+    >>> settled = next(line for line in arms.lines if line.get_label() == "settled")
+    >>> np.round(settled.get_xydata(), 6) + 0.0    # stretched straight towards the target, 2 short of it
+    array([[0., 0.],
+           [1., 0.],
+           [2., 0.]])
+    >>> plt.close(fig)
     """
     target = np.asarray(target, dtype=float)
     fig, (a0, a1) = plt.subplots(1, 2, figsize=(9.5, 3.8))

@@ -325,6 +325,20 @@ def plot_limited_channel(times, values, t, curve, limited, lo, hi, ax=None):
     Returns
     -------
     matplotlib Axes
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> times, values = np.array([0.0, 1.0, 2.0]), np.radians([0.0, 150.0, 20.0])
+    >>> t = np.linspace(0, 2, 41)
+    >>> curve = np.interp(t, times, values)
+    >>> ax = plot_limited_channel(times, values, t, curve, np.clip(curve, 0, np.radians(120)), 0, np.radians(120))
+    >>> [line.get_label() for line in ax.lines]
+    ['Catmull-Rom curve', 'after the joint limit', 'keys']
+    >>> round(float(ax.lines[0].get_ydata().max()), 6), round(float(ax.lines[1].get_ydata().max()), 6)   # degrees
+    (150.0, 120.0)
+    >>> plt.close(ax.figure)
     """
     if ax is None:
         _, ax = plt.subplots(figsize=(6.5, 3.0))

@@ -405,6 +405,17 @@ def plot_hand_turns(seconds, angles):
     Returns
     -------
     matplotlib Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import clock_angles
+    >>> seconds = np.linspace(0, 12 * 3600, 145)
+    >>> fig = plot_hand_turns(seconds, clock_angles(seconds))
+    >>> [(line.get_label(), round(float(line.get_ydata()[-1]), 9)) for line in fig.axes[0].lines]   # after 12 h
+    [('minute hand', 12.0), ('hour hand', 1.0)]
+    >>> plt.close(fig)
     """
     s, a = np.asarray(seconds, dtype=float), np.asarray(angles, dtype=float)
     fig, ax = plt.subplots(figsize=(6.5, 2.8))
@@ -431,6 +442,19 @@ def plot_gait_and_swing(angles_fn: Callable | None = None, cycles: float = 2.0, 
     Returns
     -------
     matplotlib Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_gait_and_swing(cycles=2.0)
+    >>> gait, angles = fig.axes
+    >>> [line.get_label() for line in angles.lines]
+    ['left front: swing ψ', 'left front: knee |θ2|', 'right front: swing ψ', 'right front: knee |θ2|']
+    >>> phase, swing = angles.lines[0].get_xdata(), angles.lines[0].get_ydata()
+    >>> float(phase[360]), bool(np.isclose(swing[0], swing[360]))   # one cycle later: the same swing
+    (360.0, True)
+    >>> plt.close(fig)
     """
     angles_fn = ref.bug_leg_angles if angles_fn is None else angles_fn
     phi = np.linspace(0, cycles * 2 * np.pi, int(360 * cycles) + 1)
@@ -465,6 +489,28 @@ def plot_hour_hand_mistakes(hours_only_angles: Callable, hours_only_tips: Callab
     Returns
     -------
     (Figure, Figure)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> import artanim_ref as ref
+    >>> def whole_hours(s):
+    ...     a = np.array(ref.clock_angles(s))
+    ...     a[..., 2] = -2 * np.pi * np.floor(np.asarray(s) / 3600) / 12
+    ...     return a
+    >>> def whole_hour_tips(s, lengths):
+    ...     a = whole_hours(s)
+    ...     return np.stack([-np.asarray(lengths) * np.sin(a), np.asarray(lengths) * np.cos(a)], axis=-1)
+    >>> mirrored = lambda s, lengths: ref.clock_hand_tips(s, lengths) * [-1.0, 1.0]
+    >>> fig, clocks = plot_hour_hand_mistakes(whole_hours, whole_hour_tips, mirrored)
+    >>> hour = fig.axes[0].lines
+    >>> float(hour[0].get_xdata()[300]), [round(float(line.get_ydata()[300]), 9) for line in hour]   # 2:30
+    (2.5, [75.0, 60.0])
+    >>> [ax.get_title() for ax in clocks.axes]
+    ['2:30, right', 'whole hours', 'counterclockwise']
+    >>> plt.close(fig)
+    >>> plt.close(clocks)
     """
     s = np.linspace(0, 4 * 3600, 481)
     fig, ax = plt.subplots(figsize=(6, 2.8))
@@ -500,6 +546,19 @@ def plot_leg_mistake(right, wrong, name: str, segment2_start=None):
     Returns
     -------
     matplotlib Axes
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import bug_leg_points
+    >>> ax = plot_leg_mistake(bug_leg_points(0.0, 0.0, (1.0, 2.0)), [[0, 0, 0], [1, 0, 0], [1, 2, 0]], "knee at 90°")
+    >>> ax.get_title(), [line.get_label() for line in ax.lines[:2]]
+    ('knee at 90°', ['right', 'knee at 90°'])
+    >>> ax.lines[0].get_xydata()                  # the right leg, straight: hip, knee at L1, foot at L1 + L2
+    array([[0., 0.],
+           [1., 0.],
+           [3., 0.]])
+    >>> plt.close(ax.figure)
     """
     right, wrong = np.asarray(right, dtype=float), np.asarray(wrong, dtype=float)
     start2 = wrong[1] if segment2_start is None else np.asarray(segment2_start, dtype=float)
@@ -521,6 +580,20 @@ def plot_leg_poses(points_fn: Callable, lengths, poses_deg=((0, 0), (30, -45), (
     Returns
     -------
     matplotlib Axes
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import matplotlib.pyplot as plt
+    >>> from artanim_ref import bug_leg_points
+    >>> ax = plot_leg_poses(bug_leg_points, (1.0, 2.0))
+    >>> [line.get_label() for line in ax.lines]
+    ['θ1 = 0°, θ2 = 0°', 'θ1 = 30°, θ2 = -45°', 'θ1 = 60°, θ2 = -90°', 'θ1 = 90°, θ2 = 45°']
+    >>> np.round(ax.lines[2].get_xydata(), 6)     # knee at (cos 60°, sin 60°); foot 2 further along -30°
+    array([[ 0.      ,  0.      ],
+           [ 0.5     ,  0.866025],
+           [ 2.232051, -0.133975]])
+    >>> plt.close(ax.figure)
     """
     fig, ax = plt.subplots(figsize=(6, 3.2))
     for t1, t2 in np.radians(np.asarray(poses_deg, dtype=float)):
