@@ -32,12 +32,17 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from artanim_ref.skeleton import Skeleton, _levels, forward_kinematics, local_rotations
 
-__all__ = ["Motion", "read_bvh", "write_bvh", "channel_rotation"]
+__all__ = ["Motion", "read_bvh", "write_bvh", "channel_rotation", "SAMPLE_CAPTURE"]
+
+SAMPLE_CAPTURE = Path(__file__).resolve().parent / "data" / "mocapbank_kneel.bvh"
+"""A real capture shipped with the package (a person kneeling down and getting up; 24 joints, 455 frames
+at 30 fps, centimetres, y up). Its source and licence are in ``artanim_ref/data/README.md``."""
 
 ROTATION_CHANNELS = ("Xrotation", "Yrotation", "Zrotation")
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
@@ -370,7 +375,7 @@ def read_bvh(path: str | os.PathLike) -> Motion:
     --------
     >>> from pathlib import Path
     >>> import artanim_ref as ref
-    >>> clip = ref.read_bvh(Path(ref.__file__).parent.parent / "data" / "mocapbank_kneel.bvh")
+    >>> clip = ref.read_bvh(ref.SAMPLE_CAPTURE)
     >>> clip.skeleton.n_joints, clip.n_frames, clip.frame_time
     (24, 455, 0.033333)
     """

@@ -1,7 +1,7 @@
 """Whole-clip forward kinematics of the shipped motion capture: batched vs a per-frame loop vs a peer library.
 
 Three ways to get every joint's world position on every frame of
-``data/mocapbank_kneel.bvh`` (24 joints, 455 frames):
+``artanim_ref/data/mocapbank_kneel.bvh`` (24 joints, 455 frames):
 
 * **batched** -- ``read_bvh(...).joint_positions()``: every joint's local
   transform for all frames at once, then one batched matrix product per depth
@@ -23,13 +23,12 @@ from __future__ import annotations
 import argparse
 import math
 import time
-from pathlib import Path
 
 import numpy as np
 
-from artanim_ref.bvh import ROTATION_CHANNELS, read_bvh
+from artanim_ref.bvh import ROTATION_CHANNELS, SAMPLE_CAPTURE, read_bvh
 
-CLIP = Path(__file__).resolve().parents[1] / "data" / "mocapbank_kneel.bvh"
+CLIP = SAMPLE_CAPTURE
 
 
 def _elemental(axis: str, a: float) -> np.ndarray:

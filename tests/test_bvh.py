@@ -21,7 +21,7 @@ import artanim_ref as ref
 from artanim_ref.bvh import Motion, channel_rotation
 
 ROOT = Path(__file__).resolve().parents[1]
-CLIP = ROOT / "data" / "mocapbank_kneel.bvh"
+CLIP = ref.SAMPLE_CAPTURE
 
 
 def write(tmp_path, text, name="t.bvh"):

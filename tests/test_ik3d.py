@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -13,7 +11,7 @@ from artanim_ref import ik3d
 
 RNG = np.random.default_rng(11)
 BONES = np.array([[0.0, 0.3, 0.0], [0.0, 0.25, 0.0], [0.0, 0.2, 0.0], [0.0, 0.1, 0.0]])
-CLIP = Path(__file__).resolve().parents[1] / "data" / "mocapbank_kneel.bvh"
+CLIP = ref.SAMPLE_CAPTURE
 
 
 def random_quats(shape):

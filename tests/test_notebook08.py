@@ -31,6 +31,6 @@ def test_notebook_reads_the_shipped_clip_and_the_clip_is_documented():
     nb = nbformat.read(NOTEBOOK, as_version=4)
     source = "\n".join(c.source for c in nb.cells)
     assert "mocapbank_kneel.bvh" in source
-    readme = (ROOT / "data" / "README.md").read_text()
+    readme = (ROOT / "artanim_ref" / "data" / "README.md").read_text()
     assert "mocapbank_kneel.bvh" in readme and "MIT" in readme
     assert "data/" in (ROOT / "README.md").read_text()

@@ -6,7 +6,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from pathlib import Path  # noqa: E402
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
@@ -16,7 +15,7 @@ import artanim_ref as ref  # noqa: E402
 from artanim_ref.viz import mocap as vmo  # noqa: E402
 from artanim_ref.viz.skeleton import bone_polyline  # noqa: E402
 
-CLIP = Path(__file__).resolve().parents[1] / "data" / "mocapbank_kneel.bvh"
+CLIP = ref.SAMPLE_CAPTURE
 
 
 @pytest.fixture(autouse=True)
