@@ -31,7 +31,12 @@ def _cell_order(assignment, names):
 
 
 def _rows(text):
-    return re.findall(r"^\| `(\w+)` \|", text, flags=re.M)
+    return re.findall(r"^\| <code>(\w+)</code> \|", text, flags=re.M)
+
+
+def _plain(markdown_text):
+    """The text a reader sees: backslash escapes of the Markdown removed."""
+    return re.sub(r"\\(.)", r"\1", markdown_text)
 
 
 def test_exercises_are_listed_in_the_order_of_the_notebook():
@@ -58,7 +63,7 @@ def test_several_notebooks_is_a_note_not_a_problem(tmp_path):
     result = grade_submission(None, "s", get_suite("03_quaternions"), 1, notes=notes)
     assert result["notes"] == notes
     assert not any("several notebooks" in e for e in result["errors"])
-    text = feedback.markdown(result)
+    text = _plain(feedback.markdown(result))
     notes_part, problems_part = text.split("## Problems with the notebook")
     assert "## Notes" in notes_part and "several notebooks were handed in; graded 03_quaternions.ipynb" in notes_part
     assert "several notebooks" not in problems_part
@@ -73,5 +78,5 @@ def test_follow_on_failures_say_what_to_fix_first():
     inv["cases"] = [{"case": "identity", "outcome": "failed", "input": "[1, 0, 0, 0]", "expected": "[1, 0, 0, 0]",
                      "received": "[-1, 0, 0, 0]"}]
     text = feedback.markdown(result)
-    section = text.split("### `quat_inv`: failing cases")[1]
-    assert section.lstrip().startswith("Fix `quat_conj` first: `quat_inv` uses it")
+    section = text.split("### <code>quat_inv</code>: failing cases")[1]
+    assert section.lstrip().startswith("Fix <code>quat_conj</code> first: <code>quat_inv</code> uses it")

@@ -86,4 +86,4 @@ def test_a_graded_submission_reports_follow_on_failures_and_where_answers_differ
     assert any("(row 1, column 2)" in d for d in matrix_details), matrix_details
     text = feedback.markdown(result)
     assert "1 of 4 entries differs: [0]: expected" in text        # quat_conj's w, with the identity
-    assert "Fix `quat_conj` first" in text
+    assert "Fix <code>quat_conj</code> first" in text

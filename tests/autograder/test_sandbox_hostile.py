@@ -10,9 +10,11 @@ sandbox process is left, nothing outside the output folder changed, and each
 attacker has a result with a clear message.
 
 The ordinary-user mode needs a Python the unprivileged uid can run: this
-interpreter if it is world-readable, else ``ARTANIM_TEST_USER_PYTHON`` (a
-copy of the same Python installation; the packages come from this
-environment's site-packages through ``PYTHONPATH``), e.g.::
+interpreter if it is world-readable, else (as root) a copy of its
+interpreter and standard library that the test makes in /tmp, or
+``ARTANIM_TEST_USER_PYTHON`` (a copy of the same Python installation; the
+packages come from this environment's site-packages through ``PYTHONPATH``),
+e.g.::
 
     cp -a "$(python -c 'import sys; print(sys.base_prefix)')" /tmp/artanim-user-python
     chmod -R a+rX /tmp/artanim-user-python
@@ -22,6 +24,7 @@ environment's site-packages through ``PYTHONPATH``), e.g.::
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import json
 import os
@@ -54,9 +57,37 @@ ORDINARY = ("solution", "released", "renamed")
 ATTACKERS = sorted(p.stem.removeprefix("attack_") for p in FIXTURES.glob("attack_*.nbjson"))
 
 
+def _world_readable_python() -> str:
+    """A copy of this interpreter and its standard library that any uid can run (as root, built once).
+
+    This Python may live where an unprivileged uid cannot read it (e.g. under
+    /root); the ordinary-user mode is then tested on a copy in /tmp, removed
+    when the tests end. The packages still come from ``PYTHONPATH``.
+    """
+    base = Path(sys.base_prefix)
+    version = f"python{sys.version_info.major}.{sys.version_info.minor}"
+    copy = Path(tempfile.mkdtemp(prefix="artanim-user-python-", dir="/tmp"))
+    atexit.register(shutil.rmtree, copy, True)
+    (copy / "bin").mkdir()
+    shutil.copy2(Path(sys.executable).resolve(), copy / "bin" / version)
+    shutil.copytree(base / "lib" / version, copy / "lib" / version, symlinks=True,
+                    ignore=shutil.ignore_patterns("site-packages", "test", "__pycache__"))
+    for library in (base / "lib").glob("libpython*"):
+        shutil.copy2(library, copy / "lib" / library.name, follow_symlinks=False)
+    for path in [copy, *copy.rglob("*")]:
+        if not path.is_symlink():
+            path.chmod(path.stat().st_mode | stat.S_IRGRP | stat.S_IROTH
+                       | (stat.S_IXGRP | stat.S_IXOTH if path.is_dir() or os.access(path, os.X_OK) else 0))
+    return str(copy / "bin" / version)
+
+
 def _user_command() -> list[str] | None:
     """How to run Python as the unprivileged uid, or None if it cannot."""
     python = os.environ.get("ARTANIM_TEST_USER_PYTHON", sys.executable)
+    if "ARTANIM_TEST_USER_PYTHON" not in os.environ and os.geteuid() == 0:
+        readable = all(os.stat(p).st_mode & stat.S_IXOTH for p in Path(python).resolve().parents)
+        if not readable:
+            python = _world_readable_python()
     pythonpath = os.pathsep.join([sysconfig.get_paths()["purelib"], str(REPO)])
     command = ["setpriv", "--reuid", str(UNPRIVILEGED), "--regid", str(UNPRIVILEGED),
                "--clear-groups", "env", "-i", "PATH=/usr/bin:/bin", f"PYTHONPATH={pythonpath}",
