@@ -98,6 +98,14 @@ class Exercise:
         Known wrong variants, tried in order when a case fails.
     timeout : float
         Seconds allowed for one call of the student's function.
+    allowed_reference : tuple of str
+        ``artanim_ref`` functions the notebook text lets the student call in
+        this exercise (e.g. ``("slerp",)`` for "You may use ``ref.slerp``").
+        They stay usable while the assignment is graded; every other exercise
+        function of the assignment is sealed (see :mod:`autograder.seal`).
+    visibility : str
+        Gradescope visibility of this exercise's test: ``"visible"``,
+        ``"hidden"``, ``"after_due_date"`` or ``"after_published"``.
     """
 
     name: str
@@ -107,6 +115,8 @@ class Exercise:
     compare: Comparator
     misconceptions: tuple[Misconception, ...] = ()
     timeout: float = 5.0
+    allowed_reference: tuple[str, ...] = ()
+    visibility: str = "visible"
 
     def make_cases(self, seed: int) -> list[Case]:
         """The exercise's cases for ``seed``, as a list."""

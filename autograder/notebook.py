@@ -3,23 +3,53 @@
 Both run in the student's own kernel, on the public cases
 (:data:`autograder.exercise.PUBLIC_SEED`). They are feedback only: the grade
 comes from the grader, which runs its own cases in a separate process.
+
+``check(fn)`` also gives the grader's verdict on reference use: a function
+that reaches a reference implementation the grader seals (its own, or
+another exercise's of the same assignment that the notebook does not allow)
+is reported as "calls artanim_ref.<name>: this scores 0 when graded",
+whatever route the call takes (see :mod:`autograder.reference_use`).
+
+Under nbgrader (``NBGRADER_EXECUTION`` is ``autograde`` or ``validate``) a
+check cell is nbgrader's test: it raises :class:`CheckFailed` (nbgrader: 0
+points) when the function is missing, not written, passes no case or uses
+the reference; with some cases passed its value is the points earned (nbgrader
+reads a number as partial credit); all passed, full marks. Outside nbgrader a
+check never raises, so "Run All" always runs to the end.
 """
 
 from __future__ import annotations
 
 import contextlib
 import html
+import io
 import os
 import signal
 import threading
+import warnings
 from dataclasses import dataclass, field
 
 from autograder.exercise import PUBLIC_SEED, Exercise
 from autograder.formatting import short, short_args, short_text
 from autograder.judge import CaseResult, call_with, judge
+from autograder.reference_use import ReferenceWatch, install_audit_hook
 
 GRADING_ENV = "ARTANIM_GRADING"
 """Set to ``1`` in a grading kernel: checks are skipped there (the grader runs its own)."""
+
+NBGRADER_ENV = "NBGRADER_EXECUTION"
+"""Set by nbgrader to ``autograde`` or ``validate`` while it runs a notebook."""
+
+install_audit_hook()  # from the notebook's first cell on, exec-ed copies of the reference are seen
+
+
+class CheckFailed(AssertionError):
+    """Raised by ``check(fn)`` under nbgrader when the exercise earns no points."""
+
+
+def under_nbgrader() -> bool:
+    """True while nbgrader autogrades or validates the notebook."""
+    return os.environ.get(NBGRADER_ENV) in ("autograde", "validate")
 
 
 class _CallTimeout(BaseException):
@@ -51,7 +81,9 @@ class CheckResult:
     """Summary of ``check(fn)``.
 
     ``status`` is ``"passed"``, ``"failed"``, ``"not implemented"``,
-    ``"skipped"`` (inside a grading run) or ``"unknown"`` (no such exercise).
+    ``"calls reference"`` (it would score 0 when graded), ``"skipped"``
+    (inside a grading run) or ``"unknown"`` (no such exercise). ``points`` and
+    ``max_points`` are what the grader would give on these cases.
     """
 
     name: str
@@ -60,6 +92,8 @@ class CheckResult:
     total: int = 0
     failure: CaseResult | None = None
     message: str = ""
+    points: float = 0.0
+    max_points: float = 0.0
     _shown: bool = field(default=False, repr=False, compare=False)
 
     def __bool__(self) -> bool:
@@ -114,6 +148,15 @@ class CheckResult:
             self.show()
 
 
+class _NbgraderPartialCredit(CheckResult):
+    """A check result whose value, as nbgrader reads it, is the points earned."""
+
+    _ipython_display_ = None  # IPython then shows repr() as the cell's result: nbgrader's partial credit
+
+    def __repr__(self) -> str:
+        return repr(float(self.points))
+
+
 def _failure_rows(result: CaseResult) -> list[tuple[str, str]]:
     case = result.case
     rows = [("case", case.name), ("input", short_args(case.args, case.kwargs))]
@@ -134,10 +177,23 @@ def _exercise(name: str, assignment: str | None) -> Exercise | None:
         return None
 
 
-def _run_case(exercise: Exercise, fn, case) -> CaseResult:
+def _run_case(exercise: Exercise, fn, case, forbidden: list[str] | None = None,
+              found: list[str] | None = None) -> CaseResult:
+    quiet = under_nbgrader()  # nbgrader gives 0 to a test cell that writes to stderr
     try:
-        with _time_limit(max(exercise.timeout, 1.0) * 4):
-            received = call_with(fn, case)
+        with contextlib.ExitStack() as stack:
+            if quiet:
+                stack.enter_context(warnings.catch_warnings())
+                warnings.simplefilter("ignore")
+                stack.enter_context(contextlib.redirect_stderr(io.StringIO()))
+            stack.enter_context(_time_limit(max(exercise.timeout, 1.0) * 4))
+            watch = stack.enter_context(ReferenceWatch(forbidden)) if forbidden else None
+            try:
+                received = call_with(fn, case)
+            finally:
+                if watch is not None:
+                    watch.scan(fn)
+                    found.extend(f for f in watch.found if f not in found)
     except NotImplementedError as exc:
         return CaseResult(case, "not_implemented", detail=str(exc))
     except _CallTimeout:
@@ -147,12 +203,24 @@ def _run_case(exercise: Exercise, fn, case) -> CaseResult:
     return judge(exercise, case, received)
 
 
+def _forbidden(exercise: Exercise, assignment: str | None) -> list[str]:
+    from autograder.seal import forbidden_names
+    from autograder.suites import all_suites
+
+    for suite in all_suites().values():
+        if (assignment is None or suite.assignment == assignment) and exercise in suite.exercises:
+            return forbidden_names(exercise, suite)
+    return [exercise.name]
+
+
 def check(fn, assignment: str | None = None) -> CheckResult:
     """Run the public cases of the exercise named ``fn.__name__`` and show a table.
 
-    Never raises because of the student's function: a function that raises
-    ``NotImplementedError`` is reported as "not implemented yet", any other
-    exception as a failed case.
+    Outside nbgrader it never raises because of the student's function: a
+    function that raises ``NotImplementedError`` is reported as "not
+    implemented yet", any other exception as a failed case, a function that
+    reaches a sealed reference function as "calls reference". Under nbgrader
+    it raises :class:`CheckFailed` when the exercise would earn no points.
 
     Parameters
     ----------
@@ -164,7 +232,17 @@ def check(fn, assignment: str | None = None) -> CheckResult:
     Returns
     -------
     CheckResult
-        Status, number of cases passed, and the first failing case.
+        Status, number of cases passed, the first failing case, and the
+        points the grader would give on these cases.
+
+    Examples
+    --------
+    >>> import artanim_ref as ref
+    >>> def quat_conj(q):
+    ...     return ref.quat_conj(q)
+    >>> check(quat_conj).status  # doctest: +ELLIPSIS
+    quat_conj: calls reference...
+    'calls reference'
     """
     name = getattr(fn, "__name__", repr(fn))
     if os.environ.get(GRADING_ENV) == "1":
@@ -173,20 +251,39 @@ def check(fn, assignment: str | None = None) -> CheckResult:
     if exercise is None:
         result = CheckResult(name, "unknown", message=f"there is no exercise called {name!r}")
         result.show()
-        return result
-    results = []
+        return _for_nbgrader(result)
+    results: list[CaseResult] = []
+    found: list[str] = []
+    forbidden = _forbidden(exercise, assignment)
     for case in exercise.make_cases(PUBLIC_SEED):
-        outcome = _run_case(exercise, fn, case)
+        outcome = _run_case(exercise, fn, case, forbidden, found)
         if outcome.outcome == "not_implemented" and not results:
             print(f"{name}: not implemented yet")
-            return CheckResult(name, "not implemented", 0, 0, _shown=True)
+            return _for_nbgrader(CheckResult(name, "not implemented", 0, 0, max_points=exercise.points,
+                                             _shown=True))
         results.append(outcome)
     passed = sum(r.passed for r in results)
     failure = next((r for r in results if not r.passed), None)
-    status = "passed" if failure is None else "failed"
-    result = CheckResult(name, status, passed, len(results), failure)
+    points = round(float(exercise.points) * passed / len(results), 6) if results else 0.0
+    if found:
+        result = CheckResult(name, "calls reference", passed, len(results), None,
+                             "; ".join(found) + ": this scores 0 when graded",
+                             points=0.0, max_points=exercise.points)
+    else:
+        result = CheckResult(name, "passed" if failure is None else "failed", passed, len(results),
+                             failure, points=points, max_points=exercise.points)
     result.show()
-    return result
+    return _for_nbgrader(result)
+
+
+def _for_nbgrader(result: CheckResult) -> CheckResult:
+    """Outside nbgrader: ``result``. Under nbgrader: raise, or a value nbgrader reads as the points."""
+    if not under_nbgrader() or result.status == "passed":
+        return result
+    if result.status == "failed" and result.points > 0:
+        partial = _NbgraderPartialCredit(**{k: v for k, v in vars(result).items()})
+        return partial
+    raise CheckFailed(result.text())
 
 
 def student_or_reference(fn, assignment: str | None = None):

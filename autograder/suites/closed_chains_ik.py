@@ -344,6 +344,7 @@ def _dls_cases(rng):
 
 DLS_IK = Exercise(
     name="dls_ik",
+    allowed_reference=("planar_jacobian",),
     points=2,
     oracle=ref.dls_ik,
     cases=_dls_cases,

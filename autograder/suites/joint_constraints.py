@@ -293,6 +293,7 @@ def _twist_clamp_about_x(q, axis, lo, hi):
 
 CLAMP_TWIST = Exercise(
     name="clamp_twist",
+    allowed_reference=("twist_angle", "swing_twist", "axis_angle_to_quat", "quat_mul"),
     points=3,
     oracle=ref.clamp_twist,
     cases=_twist_cases,

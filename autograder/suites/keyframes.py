@@ -211,6 +211,7 @@ def _keys_nearest_step(times, values, t, method="linear"):
 
 INTERPOLATE_KEYS = Exercise(
     name="interpolate_keys",
+    allowed_reference=("catmull_rom_tangents", "hermite"),
     points=3,
     oracle=ref.interpolate_keys,
     cases=_keys_cases,
@@ -303,6 +304,7 @@ def _slerp_keys_nlerp(times, quats, t):
 
 SLERP_KEYS = Exercise(
     name="slerp_keys",
+    allowed_reference=("slerp",),
     points=2,
     oracle=ref.slerp_keys,
     cases=_slerp_keys_cases,
@@ -355,6 +357,7 @@ def _squad_swapped(q0, q1, s0, s1, h):
 
 SQUAD = Exercise(
     name="squad",
+    allowed_reference=("slerp",),
     points=1,
     oracle=ref.squad,
     cases=_squad_cases,

@@ -110,6 +110,7 @@ def _tips_from(theta, lengths, start):
 
 CLOCK_HAND_TIPS = Exercise(
     name="clock_hand_tips",
+    allowed_reference=("clock_angles",),
     points=2,
     oracle=clock_hand_tips,
     cases=_tips_cases,

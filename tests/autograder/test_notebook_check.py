@@ -6,14 +6,25 @@ import artanim_ref as ref
 from autograder import check, student_or_reference
 
 
-def test_reference_passes():
+def test_reference_passes_its_cases_but_is_reported_as_the_reference():
     result = check(ref.quat_mul)
-    assert result.status == "passed" and result.passed == result.total > 0
+    assert result.passed == result.total > 0
+    assert result.status == "calls reference" and not result
+
+
+def test_independent_solution_passes():
+    def quat_conj(q):
+        return np.asarray(q, dtype=float) * np.array([1.0, -1.0, -1.0, -1.0])
+
+    result = check(quat_conj)
+    assert result.status == "passed" and result.points == result.max_points == 1
 
 
 def test_wrong_function_shows_first_failure_and_hint(capsys):
-    def quat_mul(p, q):
-        return ref.quat_mul(q, p)
+    def quat_mul(p, q):  # q ⊗ p, written out
+        (w1, x1, y1, z1), (w2, x2, y2, z2) = np.asarray(q, float), np.asarray(p, float)
+        return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
 
     result = check(quat_mul)
     out = capsys.readouterr().out
