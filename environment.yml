@@ -14,6 +14,7 @@ dependencies:
   - jupyterlab>=4.0
   - nbformat>=5.9
   - nbclient>=0.8
+  - copydetect>=0.5
   # development and tests
   - pytest>=7.4
   - nbval>=0.11
@@ -21,5 +22,6 @@ dependencies:
   - scipy>=1.14
   - ruff>=0.4
   - playwright>=1.40
+  - nbgrader>=0.9.6
   - pip:
       - -e .
