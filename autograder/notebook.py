@@ -192,7 +192,6 @@ def _run_case(exercise: Exercise, fn, case, forbidden: list[str] | None = None,
                 received = call_with(fn, case)
             finally:
                 if watch is not None:
-                    watch.scan(fn)
                     found.extend(f for f in watch.found if f not in found)
     except NotImplementedError as exc:
         return CaseResult(case, "not_implemented", detail=str(exc))
@@ -262,6 +261,9 @@ def check(fn, assignment: str | None = None) -> CheckResult:
             return _for_nbgrader(CheckResult(name, "not implemented", 0, 0, max_points=exercise.points,
                                              _shown=True))
         results.append(outcome)
+    scan = ReferenceWatch(forbidden)
+    scan.scan(fn)  # copies of reference code the function reaches, even those it did not run
+    found.extend(f for f in scan.found if f not in found)
     passed = sum(r.passed for r in results)
     failure = next((r for r in results if not r.passed), None)
     points = round(float(exercise.points) * passed / len(results), 6) if results else 0.0

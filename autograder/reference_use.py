@@ -27,6 +27,7 @@ equals the reference: that is a *copy*, flagged by the grader
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import sys
 import tempfile
@@ -141,6 +142,7 @@ def _original_code(fn: types.FunctionType) -> types.CodeType:
     return getattr(fn, "__artanim_original_code__", fn.__code__)
 
 
+@functools.lru_cache(maxsize=512)
 def _trampoline_code(index: int, freevars: tuple[str, ...]) -> types.CodeType:
     # A function's __code__ can only be swapped for code with the same free
     # variables, so the trampoline names them (and never uses them).
@@ -290,6 +292,8 @@ class ReferenceWatch:
                 name = copies.get(id(code))
                 if name in wanted:
                     self._record(f"runs a copy of artanim_ref.{name}")
+            if depth == _MAX_DEPTH:
+                continue
             names = {n for c in _nested_codes(obj.__code__) for n in c.co_names}
             values = [obj.__globals__.get(n) for n in names]
             for cell in obj.__closure__ or ():

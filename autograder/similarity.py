@@ -240,8 +240,14 @@ def write_similarity_report(out_dir: Path, submissions_by_student: dict[str, Pat
     from autograder.suites import get_suite
 
     exercises = [e.name for e in get_suite(assignment).exercises]
-    functions = {student: functions_in(Path(path), set(exercises))
-                 for student, path in submissions_by_student.items() if path is not None}
+    functions = {}
+    for student, path in submissions_by_student.items():
+        if path is None:
+            continue
+        try:
+            functions[student] = functions_in(Path(path), set(exercises))
+        except Exception:  # one odd notebook must not cost the batch its report
+            functions[student] = {}
     pairs = similar_pairs(functions, exercises)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
