@@ -22,6 +22,7 @@ from autograder.files import write_atomic, write_json
 from autograder.gradebook import write_gradebook
 from autograder.gradescope import results_json
 from autograder.sandbox import Limits
+from autograder.similarity import write_similarity_report
 from autograder.suites import get_suite
 
 
@@ -165,6 +166,8 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
                 if progress:
                     print(f"  {done[-1]['student']}: {done[-1]['score']:g}/{done[-1]['max_score']:g}")
     write_gradebook(out_dir, [e.name for e in suite.exercises], assignment)
+    write_similarity_report(out_dir, {s.student: choose_notebook(s, assignment)[0] for s in submissions},
+                            assignment)
     if failed:
         raise GraderError("could not write the results of: " + "; ".join(failed))
     elapsed = time.monotonic() - started
