@@ -10,11 +10,14 @@ copy keeps the implementations under names only the package itself uses.
 
 from __future__ import annotations
 
+import ast
+import hashlib
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
 from autograder.exercise import Exercise
-
-
-class SealedReferenceError(RuntimeError):
-    """Raised by a sealed reference function while its assignment is graded."""
 
 
 def sealed_names(suite) -> list[str]:
@@ -46,3 +49,193 @@ def forbidden_names(exercise: Exercise, suite) -> list[str]:
     """
     names = dict.fromkeys([exercise.name, *sealed_names(suite)])
     return [n for n in names if n == exercise.name or n not in exercise.allowed_reference]
+
+
+# -- the sealed copy ------------------------------------------------------------
+_ERROR_MODULE = '''"""The error a sealed reference function raises while its assignment is graded."""
+
+
+class SealedReferenceError(RuntimeError):
+    """This reference function is sealed while its assignment is graded."""
+'''
+
+SEALED_ERROR_NAME = "SealedReferenceError"
+"""How the error appears in a kernel's error text (``SealedReferenceError: artanim_ref.X is sealed ...``)."""
+
+
+def _package_dir() -> Path:
+    import artanim_ref
+    return Path(artanim_ref.__file__).parent
+
+
+def _definitions(package: Path) -> dict[str, tuple[Path, set[str]]]:
+    """Every top-level function or class of the package: name -> (file, names its body uses)."""
+    found = {}
+    for path in sorted(package.glob("*.py")):
+        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                used = {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+                used |= {n.attr for n in ast.walk(node) if isinstance(n, ast.Attribute)}
+                found[node.name] = (path, used - {node.name})
+    return found
+
+
+def _reach(name: str, defs: dict) -> set[str]:
+    seen: set[str] = set()
+    todo = [name]
+    while todo:
+        for used in defs.get(todo.pop(), (None, set()))[1]:
+            if used in defs and used not in seen:
+                seen.add(used)
+                todo.append(used)
+    return seen
+
+
+def seal_plan(suite, package: Path | None = None) -> dict[str, list[str]]:
+    """What the sealed copy for ``suite`` changes: ``{"stubs": [...], "removed": [...]}``.
+
+    ``stubs`` are the sealed public functions (their body becomes a
+    ``raise``); ``removed`` the private helpers (``_name``) that only sealed
+    functions use, whose code then appears nowhere in the copy.
+
+    Raises
+    ------
+    ValueError
+        When a function some exercise allows uses a sealed one internally: it
+        could not work in the sealed copy (allow the sealed one too, or write
+        the allowed one without it).
+    """
+    package = package or _package_dir()
+    defs = _definitions(package)
+    stubs = [n for n in sealed_names(suite) if n in defs]
+    allowed = {n for ex in suite.exercises for n in ex.allowed_reference}
+    for name in sorted(allowed):
+        blocked = sorted(_reach(name, defs) & set(stubs))
+        if blocked:
+            raise ValueError(f"{suite.assignment}: artanim_ref.{name} is allowed but uses the sealed "
+                             f"{', '.join(blocked)}; allow those too, or write {name} without them")
+    keep = {n for n in defs if n not in stubs}
+    users: dict[str, set[str]] = {n: set() for n in defs}
+    for name, (_, used) in defs.items():
+        for u in used & set(defs):
+            users[u].add(name)
+    removed: set[str] = set()
+    changed = True
+    while changed:  # a private helper goes when every user of it is sealed or removed
+        changed = False
+        for name in sorted(keep - removed):
+            if name.startswith("_") and users[name] and users[name] <= set(stubs) | removed:
+                removed.add(name)
+                changed = True
+    return {"stubs": stubs, "removed": sorted(removed)}
+
+
+class _Sealer(ast.NodeTransformer):
+    def __init__(self, stubs: set[str], removed: set[str], assignment: str):
+        self.stubs, self.removed, self.assignment = stubs, removed, assignment
+        self.depth = 0
+
+    def visit_Module(self, node):
+        body = []
+        for child in node.body:
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                if child.name in self.removed:
+                    continue
+                if child.name in self.stubs and not isinstance(child, ast.ClassDef):
+                    child = self._stub(child)
+            body.append(child)
+        node.body = body
+        return node
+
+    def _stub(self, fn):
+        doc = fn.body[0] if ast.get_docstring(fn, clean=False) is not None else None
+        message = f"artanim_ref.{fn.name} is sealed while {self.assignment} is graded"
+        raise_stmt = ast.parse(
+            f"from artanim_ref._sealed import SealedReferenceError as _E\nraise _E({message!r})").body
+        fn.body = ([doc] if doc is not None else []) + raise_stmt
+        fn.decorator_list = []
+        fn.returns = None
+        fn.args = ast.arguments(posonlyargs=[], args=[], vararg=ast.arg("args"), kwonlyargs=[],
+                                kw_defaults=[], kwarg=ast.arg("kwargs"), defaults=[])
+        return fn
+
+
+def write_sealed_reference(assignment: str, dest: Path) -> Path:
+    """Write a copy of ``artanim_ref`` for grading ``assignment``; returns ``dest/artanim_ref``.
+
+    In the copy, the assignment's exercise functions (less those the suite
+    allows) raise ``SealedReferenceError("artanim_ref.<name> is sealed while
+    <assignment> is graded")``, their implementation and the private helpers
+    only they use are gone from every file, and no ``.pyc`` is written; the
+    rest of the package (and ``artanim_ref.viz``) is unchanged.
+
+    Examples
+    --------
+    >>> import subprocess, sys, tempfile
+    >>> folder = tempfile.mkdtemp()
+    >>> _ = write_sealed_reference("03_quaternions", Path(folder))
+    >>> code = "import artanim_ref as r; r.quat_mul([1., 0, 0, 0], [1., 0, 0, 0])"
+    >>> out = subprocess.run([sys.executable, "-c", code], env={"PYTHONPATH": folder},
+    ...                      cwd=folder, capture_output=True, text=True)
+    >>> out.stderr.strip().splitlines()[-1]
+    'artanim_ref._sealed.SealedReferenceError: artanim_ref.quat_mul is sealed while 03_quaternions is graded'
+    """
+    from autograder.suites import get_suite
+
+    suite = get_suite(assignment)
+    package = _package_dir()
+    plan = seal_plan(suite, package)
+    stubs, removed = set(plan["stubs"]), set(plan["removed"])
+    target = Path(dest) / "artanim_ref"
+    if target.exists():
+        shutil.rmtree(target)
+    shutil.copytree(package, target, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    for path in sorted(target.glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        names = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))}
+        if names & (stubs | removed):
+            tree = _Sealer(stubs, removed, assignment).visit(tree)
+            path.write_text(ast.unparse(ast.fix_missing_locations(tree)) + "\n", encoding="utf-8")
+    (target / "_sealed.py").write_text(_ERROR_MODULE, encoding="utf-8")
+    for path in [target, *target.rglob("*")]:
+        os.chmod(path, 0o755 if path.is_dir() else 0o644)
+    return target
+
+
+def sealed_overlays(assignment: str, cache: Path | None = None) -> list[tuple[Path, Path]]:
+    """Read-only mounts that seal the reference in a grading kernel: ``[(sealed copy, real package)]``.
+
+    The sealed copy is written once per assignment and package version under
+    ``cache`` (default: a folder in the system's temporary directory, private
+    to the grader's uid except for reading), and mounted over the real
+    ``artanim_ref`` folder, so every import path, ``__file__`` and file read
+    in the kernel reaches the sealed copy only.
+    """
+    package = _package_dir()
+    digest = hashlib.sha256()
+    for path in sorted(package.rglob("*.py")):
+        digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes())
+    from autograder.suites import get_suite
+    suite = get_suite(assignment)
+    digest.update(repr([(e.name, e.allowed_reference) for e in suite.exercises]).encode())
+    root = Path(cache) if cache else Path(tempfile.gettempdir()) / f"artanim-sealed-{os.getuid()}"
+    folder = root / f"{assignment}-{digest.hexdigest()[:16]}"
+    if not (folder / "artanim_ref" / "_sealed.py").is_file():
+        root.mkdir(mode=0o755, parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(dir=root))
+        write_sealed_reference(assignment, staging)
+        os.chmod(staging, 0o755)
+        try:
+            os.rename(staging, folder)
+        except OSError:  # another grader wrote it meanwhile
+            shutil.rmtree(staging, ignore_errors=True)
+    return [(folder / "artanim_ref", package)]
+
+
+def sealed_call(records: list[dict]) -> str | None:
+    """The first ``SealedReferenceError`` message in a kernel's call records, if any."""
+    for record in records:
+        error = str(record.get("error", ""))
+        if SEALED_ERROR_NAME in error:
+            return error[error.index(SEALED_ERROR_NAME):][:300]
+    return None

@@ -1,0 +1,173 @@
+"""The sealed reference: a copy of artanim_ref in which an assignment's exercises are stubs,
+imported in a separate Python with PYTHONPATH pointing at it (as a grading kernel would)."""
+
+import ast
+import json
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+import artanim_ref
+from autograder.reference_use import code_fingerprint, reference_function
+from autograder.seal import (
+    forbidden_names,
+    seal_plan,
+    sealed_call,
+    sealed_names,
+    sealed_overlays,
+    write_sealed_reference,
+)
+from autograder.suites import Suite, all_suites, get_suite
+
+ASSIGNMENTS = sorted(all_suites())
+COURSE = [a for a in ASSIGNMENTS if a[:2].isdigit()]
+
+
+def in_sealed_kernel(folder: Path, code: str) -> dict:
+    """Run ``code`` (which sets ``out``) in a fresh Python that sees only the sealed copy."""
+    script = "import json\nout = {}\n" + code + "\nprint(json.dumps(out))\n"
+    env = {"PYTHONPATH": str(folder), "PYTHONDONTWRITEBYTECODE": "1"}
+    done = subprocess.run([sys.executable, "-c", script], cwd=folder, env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+@pytest.fixture(scope="module", params=COURSE)
+def sealed(request, tmp_path_factory):
+    folder = tmp_path_factory.mktemp(f"sealed_{request.param}")
+    write_sealed_reference(request.param, folder)
+    return request.param, folder
+
+
+def test_every_sealed_name_raises_by_every_route(sealed):
+    assignment, folder = sealed
+    names = sealed_names(get_suite(assignment))
+    out = in_sealed_kernel(folder, f"""
+import importlib, inspect, sys
+import artanim_ref
+names = {names!r}
+for name in names:
+    fn = getattr(artanim_ref, name)
+    routes = [fn, sys.modules["artanim_ref"].__dict__[name], getattr(importlib.import_module(fn.__module__), name),
+              vars(sys.modules[fn.__module__])[name], getattr(fn, "__wrapped__", fn)]
+    for route in routes:
+        try:
+            route()
+        except Exception as exc:
+            out.setdefault(name, []).append(type(exc).__name__ + ": " + str(exc))
+    out[name + " source"] = inspect.getsource(fn)
+""")
+    for name in names:
+        message = f"SealedReferenceError: artanim_ref.{name} is sealed while {assignment} is graded"
+        assert out[name] == [message] * 5, out[name]
+        assert "sealed while" in out[name + " source"]
+
+
+def _codes(code):
+    yield code
+    for const in code.co_consts:
+        if hasattr(const, "co_code"):
+            yield from _codes(const)
+
+
+def test_no_file_of_the_copy_holds_a_sealed_implementation(sealed):
+    # the sealed functions' code (as compiled, whatever its name) appears in no file of the copy
+    assignment, folder = sealed
+    plan = seal_plan(get_suite(assignment))
+    assert not list((folder / "artanim_ref").rglob("*.pyc"))
+    in_copy = {code_fingerprint(c) for p in (folder / "artanim_ref").rglob("*.py")
+               for c in _codes(compile(p.read_text(), str(p), "exec"))}
+    real = {code_fingerprint(c) for p in Path(artanim_ref.__file__).parent.rglob("*.py")
+            for c in _codes(compile(p.read_text(), str(p), "exec"))}
+    for name in plan["stubs"]:
+        fingerprint = code_fingerprint(compile_like_the_package(name))
+        assert fingerprint in real  # the comparison can see it
+        assert fingerprint not in in_copy, f"the code of {name} is still in the sealed copy"
+    defined = {n.name for p in (folder / "artanim_ref").rglob("*.py") for n in ast.parse(p.read_text()).body
+               if hasattr(n, "name")}
+    assert not set(plan["removed"]) & defined
+
+
+def compile_like_the_package(name):
+    """The code object of artanim_ref.<name> as compiling its file gives it."""
+    fn = reference_function(name)
+    path = fn.__code__.co_filename
+    module = compile(Path(path).read_text(), path, "exec")
+    line = fn.__code__.co_firstlineno
+    return next(c for c in _codes(module) if c.co_name == fn.__name__ and c.co_firstlineno == line)
+
+
+def test_what_is_not_sealed_still_works(sealed):
+    assignment, folder = sealed
+    suite = get_suite(assignment)
+    allowed = sorted({n for e in suite.exercises for n in e.allowed_reference})
+    other = "euler_to_matrix" if assignment != "02_euler_angles" else "quat_mul"
+    out = in_sealed_kernel(folder, f"""
+import numpy as np, artanim_ref as ref
+out["other"] = ref.{other}(*{_args(other)!r}).tolist()
+out["allowed"] = sorted(n for n in {allowed!r} if callable(getattr(ref, n)))
+import artanim_ref.viz
+""")
+    real = getattr(artanim_ref, other)(*_args(other))
+    assert out["other"] == real.tolist()
+    assert out["allowed"] == allowed
+
+
+def _args(name):
+    return {"euler_to_matrix": ([0.1, 0.2, 0.3], "xyz"), "quat_mul": ([1.0, 2, 3, 4], [0.5, -1, 2, 0])}[name]
+
+
+def test_allowed_functions_give_the_real_results(tmp_path):
+    write_sealed_reference("04_keyframes", tmp_path)
+    out = in_sealed_kernel(tmp_path, """
+import artanim_ref as ref
+out["slerp"] = ref.slerp([1.0, 0, 0, 0], [0.0, 0, 0, 1], 0.3).tolist()
+out["hermite"] = ref.hermite(0.0, 1.0, 2.0, 0.0, 0.25).tolist()
+""")
+    assert out["slerp"] == artanim_ref.slerp([1.0, 0, 0, 0], [0.0, 0, 0, 1], 0.3).tolist()
+    assert out["hermite"] == artanim_ref.hermite(0.0, 1.0, 2.0, 0.0, 0.25).tolist()
+
+
+def test_private_helper_used_only_by_sealed_functions_is_removed():
+    # _limit_swing is used by clamp_cone only, _twist_bounds by clamp_twist only (sealed in 05)
+    assert {"_limit_swing", "_twist_bounds"} <= set(seal_plan(get_suite("05_joint_constraints"))["removed"])
+    # quaternion.py's _dot serves unsealed functions too: it stays
+    assert "_dot" not in seal_plan(get_suite("03_quaternions"))["removed"]
+
+
+def test_an_allowed_function_that_needs_a_sealed_one_is_refused():
+    suite = get_suite("03_quaternions")
+    # quat_angle uses quat_mul and quat_conj internally, both sealed in 03
+    exercises = tuple(replace(e, allowed_reference=("quat_angle",)) if e.name == "slerp" else e
+                      for e in suite.exercises)
+    with pytest.raises(ValueError, match="quat_angle is allowed but uses the sealed"):
+        seal_plan(Suite(suite.assignment, exercises, suite.source))
+
+
+def test_allowed_by_one_exercise_is_not_sealed_but_still_forbidden_to_itself():
+    suite = get_suite("04_keyframes")
+    assert "hermite" not in sealed_names(suite)  # interpolate_keys may use ref.hermite
+    assert "hermite" in forbidden_names(suite.exercise("hermite"), suite)
+    assert "hermite" not in forbidden_names(suite.exercise("interpolate_keys"), suite)
+
+
+def test_sealed_overlays_is_cached_and_readable(tmp_path):
+    first = sealed_overlays("03_quaternions", cache=tmp_path)
+    second = sealed_overlays("03_quaternions", cache=tmp_path)
+    assert first == second
+    [(host, in_kernel)] = first
+    assert in_kernel == Path(artanim_ref.__file__).parent
+    assert (host / "_sealed.py").is_file() and (host / "__init__.py").stat().st_mode & 0o777 == 0o644
+    assert len(list(tmp_path.iterdir())) == 1
+
+
+def test_sealed_call_finds_the_error_in_call_records():
+    records = [{"status": "ok", "value": 1},
+               {"status": "error", "error": "SealedReferenceError: artanim_ref.quat_mul is sealed while "
+                                            "03_quaternions is graded"}]
+    assert sealed_call(records).startswith("SealedReferenceError: artanim_ref.quat_mul")
+    assert sealed_call(records[:1]) is None
