@@ -23,6 +23,8 @@ from autograder.exercise import Case, Exercise
 from autograder.formatting import short, short_args, short_text
 from autograder.judge import CaseResult, expected_for, judge
 from autograder.sandbox import Kernel, Limits, read_limited
+from autograder.seal import sealed_call
+from autograder.similarity import mark_copies
 from autograder.suites import Suite, all_suites
 
 MAX_FAILING_CASES_SHOWN = 3
@@ -331,6 +333,7 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                 f"this notebook looks like assignment {other}, not {suite.assignment}: "
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
         result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result)
+        mark_copies(result, path)  # flag only: "copied from reference"
         graded = True
     except SubmissionError as exc:
         result["errors"].append(str(exc))
@@ -358,7 +361,7 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
             judged = judge_records(exercise, cases, records)
             static = (definition is not None
                       and calls_own_reference(definition, analysis.reference_aliases))
-            runtime = any(r.get("called_reference") for r in records)
+            runtime = any(r.get("called_reference") for r in records) or sealed_call(records) is not None
             entries.append(exercise_result(exercise, judged, static or runtime, True))
     finally:
         if runner.kernel is not None and result["isolation"] is None:
