@@ -1,19 +1,35 @@
 """Gradescope: ``results.json`` in Gradescope's format, and the autograder bundle.
 
 Format (Gradescope autograder specification): top-level ``score``,
-``output``, ``visibility``, ``stdout_visibility``, ``extra_data`` and
-``tests``, each test with ``name``, ``score``, ``max_score``, ``status``
-(``"passed"``/``"failed"``) and ``output``.
+``execution_time``, ``output`` (``output_format`` ``"md"``), ``visibility``,
+``stdout_visibility``, ``extra_data`` and ``tests``; each test has ``name``,
+``score``, ``max_score``, ``status`` (``"passed"``/``"failed"``), ``output``
+(Markdown), ``output_format``, ``tags`` (the exercise's flags, e.g. ``calls
+reference``) and ``visibility`` (the exercise's, set in its suite, e.g.
+``"after_due_date"``). A run that could not grade adds a visible failing
+test that says why, so a student never sees a bare 0.
 
 The bundle (``autograder.zip``) holds this project's source, ``setup.sh``
-(installs it) and ``run_autograder`` (grades ``/autograder/submission`` into
-``/autograder/results/results.json``). The root ``/autograder`` can be moved
-with ``ARTANIM_AUTOGRADER_ROOT`` and the interpreter chosen with
-``ARTANIM_PYTHON``, so the bundle can be tried in a temporary folder.
+and ``run_autograder``. ``setup.sh`` works on a bare image with only
+``python3``: it installs ``python3-venv`` and ``python3-pip`` with apt when
+they are missing (as Gradescope's own samples do), installs the project into
+a virtual environment ``/autograder/venv`` (no system-wide pip, which newer
+Ubuntu images refuse), then moves the real reference package to
+``/autograder/grader-lib`` (readable by root only) and puts the sealed copy
+of the assignment (:mod:`autograder.seal`) where the kernel imports it.
+``run_autograder`` grades ``/autograder/submission`` as root; the grader
+starts the student's kernel as an unprivileged uid without capabilities
+(one student per container), and ``/autograder/results``, the submission
+copy, the source and the real reference are root-only (mode 700), so the
+kernel cannot read the reference nor write ``results.json``. The root
+``/autograder`` can be moved with ``ARTANIM_AUTOGRADER_ROOT`` and the
+interpreter chosen with ``ARTANIM_PYTHON``, so the bundle can be tried in a
+temporary folder.
 """
 
 from __future__ import annotations
 
+import re
 import shlex
 import zipfile
 from pathlib import Path
@@ -21,54 +37,143 @@ from pathlib import Path
 from autograder.feedback import markdown
 
 ROOT_ENV = "ARTANIM_AUTOGRADER_ROOT"
+VISIBILITIES = ("hidden", "after_due_date", "after_published", "visible")
+
+
+def _md_text(text: str) -> str:
+    """Student-controlled text as Markdown that renders literally (no headings, tables, HTML)."""
+    text = str(text).replace("\r", " ")
+    return re.sub(r"([\\`*_{}\[\]()#+\-.!|<>~])", r"\\\1", text).replace("\n", "  \n")
+
+
+def _md_code(text: str) -> str:
+    """``text`` in a fenced code block longer than any backtick run in it."""
+    longest = max((len(m) for m in re.findall(r"`+", str(text))), default=0)
+    fence = "`" * max(3, longest + 1)
+    return f"{fence}\n{text}\n{fence}"
+
+
+def _visibility(assignment: str, exercise: str) -> str:
+    try:
+        from autograder.suites import get_suite
+        value = get_suite(assignment).exercise(exercise).visibility
+    except (KeyError, AttributeError):
+        return "visible"
+    return value if value in VISIBILITIES else "visible"
+
+
+def _test_output(ex: dict) -> str:
+    lines = [_md_text(ex.get("feedback", ""))]
+    for case in ex.get("cases", []):
+        parts = [f"input {case['input']}"]
+        if "expected" in case:
+            parts += [f"expected {case['expected']}", f"received {case['received']}"]
+        if "detail" in case:
+            parts.append(str(case["detail"]))
+        lines.append(f"**case {_md_text(case['case'])}** ({_md_text(case['outcome'])})\n\n"
+                     + _md_code("\n".join(parts)))
+        if "hint" in case:
+            lines.append(f"Hint: {_md_text(case['hint'])}")
+    return "\n\n".join(lines)[:8000]
 
 
 def results_json(result: dict) -> dict:
     """Gradescope's results.json for one result.json dictionary."""
     tests = []
     for ex in result["exercises"]:
-        lines = [ex["feedback"]]
-        for case in ex.get("cases", []):
-            text = f"case {case['case']} ({case['outcome']}): input {case['input']}"
-            if "expected" in case:
-                text += f"; expected {case['expected']}; received {case['received']}"
-            if "detail" in case:
-                text += f"; {case['detail']}"
-            if "hint" in case:
-                text += f". Hint: {case['hint']}"
-            lines.append(text)
         tests.append({"name": ex["id"], "score": ex["score"], "max_score": ex["max_score"],
                       "status": "passed" if ex["status"] == "passed" else "failed",
-                      "output": "\n".join(lines)[:5000], "visibility": "visible"})
-    output = "\n".join(result.get("errors", [])[:20])
-    return {"score": result["score"], "output": output or f"Score {result['score']:g} / "
-            f"{result['max_score']:g}", "visibility": "visible", "stdout_visibility": "hidden",
-            "extra_data": {"seed": result["seed"], "assignment": result["assignment"]},
+                      "output": _test_output(ex), "output_format": "md",
+                      "tags": list(ex.get("flags", [])),
+                      "visibility": _visibility(result["assignment"], ex["id"])})
+    errors = list(result.get("errors", []))[:20]
+    graded = any(ex.get("cases_total") for ex in result["exercises"])
+    if errors and not graded:
+        tests.insert(0, {"name": "Grading problem", "score": 0.0, "max_score": 0.0, "status": "failed",
+                         "output": "Your notebook could not be graded:\n\n" + _md_code("\n".join(errors)),
+                         "output_format": "md", "tags": ["not graded"], "visibility": "visible"})
+    output = "\n\n".join(_md_text(e) for e in errors)
+    return {"score": result["score"],
+            "execution_time": int(round(float(result.get("duration_seconds", 0) or 0))),
+            "output": output or f"Score {result['score']:g} / {result['max_score']:g}",
+            "output_format": "md", "visibility": "visible", "stdout_visibility": "hidden",
+            "extra_data": {"seed": result["seed"], "assignment": result["assignment"],
+                           "isolation": result.get("isolation")},
             "tests": tests}
 
 
 SETUP_SH = """#!/usr/bin/env bash
 # Gradescope runs this once, as root, when it builds the autograder image.
+# It needs only python3: apt installs venv and pip when they are missing.
 set -euo pipefail
-ROOT="${ARTANIM_AUTOGRADER_ROOT:-/autograder}"
-PYTHON="${ARTANIM_PYTHON:-python3}"
-"$PYTHON" -m pip install --quiet "$ROOT/source"
+ROOT="${{ARTANIM_AUTOGRADER_ROOT:-/autograder}}"
+ASSIGNMENT={assignment}
+if ! python3 -c "import ensurepip, venv" >/dev/null 2>&1; then
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -q
+    apt-get install -y -q --no-install-recommends python3-venv python3-pip
+fi
+python3 -m venv "$ROOT/venv"
+"$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check "$ROOT/source"
+SITE="$("$ROOT/venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+# the real reference goes where only root can read it; the kernel imports the sealed copy
+rm -rf "$ROOT/grader-lib" "$ROOT/sealed"
+mkdir -p "$ROOT/grader-lib" "$ROOT/sealed"
+"$ROOT/venv/bin/python" - "$ASSIGNMENT" "$ROOT/sealed" <<'PY'
+import sys
+from pathlib import Path
+
+from autograder.seal import write_sealed_reference
+
+write_sealed_reference(sys.argv[1], Path(sys.argv[2]))
+PY
+mv "$SITE/artanim_ref" "$ROOT/grader-lib/artanim_ref"
+mv "$ROOT/sealed/artanim_ref" "$SITE/artanim_ref"
+rmdir "$ROOT/sealed"
+find "$SITE" -name __pycache__ -path '*autograder*' -prune -exec rm -rf {{}} +
+chmod 700 "$ROOT/grader-lib" "$ROOT/source"
+chmod -R a+rX "$ROOT/venv"
+chmod 755 "$ROOT"
 """
 
 RUN_AUTOGRADER = """#!/usr/bin/env bash
 # Gradescope runs this for every submission; it must leave results/results.json.
 set -uo pipefail
+umask 077
 ROOT="${{ARTANIM_AUTOGRADER_ROOT:-/autograder}}"
-PYTHON="${{ARTANIM_PYTHON:-python3}}"
-OUT="$ROOT/results/artanim"
+PYTHON="${{ARTANIM_PYTHON:-$ROOT/venv/bin/python}}"
+if [ -d "$ROOT/grader-lib" ]; then export PYTHONPATH="$ROOT/grader-lib"; fi
 mkdir -p "$ROOT/results"
-"$PYTHON" -m autograder grade "$ROOT/submission" --assignment {assignment} --out "$OUT" --force --quiet
+chmod 700 "$ROOT/results"
+OUT="$ROOT/results/artanim"
+WORK="$(mktemp -d "$ROOT/results/submission.XXXXXX")"
+cp -R "$ROOT/submission" "$WORK/submission" 2>/dev/null || mkdir -p "$WORK/submission"
+"$PYTHON" -m autograder grade "$WORK/submission" --assignment {assignment} --out "$OUT" --force --quiet \\
+    2> "$ROOT/results/grader.log"
+STATUS=$?
 if [ -f "$OUT/submission/results.json" ]; then
     cp "$OUT/submission/results.json" "$ROOT/results/results.json"
 else
-    printf '%s\\n' '{{"score": 0, "output": "The autograder could not run; please tell your instructor."}}' \\
-        > "$ROOT/results/results.json"
+    FALLBACK='{{"score": 0, "output": "The autograder could not run; please tell your instructor.",'
+    FALLBACK="$FALLBACK"' "tests": [{{"name": "Grading problem", "score": 0, "max_score": 0,'
+    FALLBACK="$FALLBACK"' "status": "failed", "output": "The autograder could not run.", "visibility": "visible"}}]}}'
+    "$PYTHON" - "$ROOT/results/results.json" "$STATUS" "$ROOT/results/grader.log" <<'PY' || \\
+        printf '%s\\n' "$FALLBACK" > "$ROOT/results/results.json"
+import json, sys
+path, status, log = sys.argv[1], sys.argv[2], sys.argv[3]
+try:
+    reason = open(log, errors="replace").read().strip().splitlines()[-1][-500:]
+except (OSError, IndexError):
+    reason = "no message"
+text = (f"The autograder could not grade this submission (exit status {{status}}): {{reason}}. "
+        "Please tell your instructor.")
+json.dump({{"score": 0, "output": text, "visibility": "visible", "stdout_visibility": "hidden",
+           "tests": [{{"name": "Grading problem", "score": 0, "max_score": 0, "status": "failed",
+                      "output": text, "visibility": "visible"}}]}}, open(path, "w"))
+PY
 fi
+rm -rf "$WORK"
+exit 0
 """
 
 
@@ -76,7 +181,7 @@ def build_bundle(assignment: str, output: Path, project_root: Path) -> Path:
     """Write the Gradescope zip for ``assignment``; returns its path."""
     output.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(output, "w", zipfile.ZIP_DEFLATED) as zf:
-        _add_script(zf, "setup.sh", SETUP_SH)
+        _add_script(zf, "setup.sh", SETUP_SH.format(assignment=shlex.quote(assignment)))
         _add_script(zf, "run_autograder", RUN_AUTOGRADER.format(assignment=shlex.quote(assignment)))
         for name in ("pyproject.toml", "README.md"):
             if (project_root / name).is_file():
