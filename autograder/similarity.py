@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import ast
 import csv
+import functools
 import html
 import inspect
 import io
@@ -46,6 +47,8 @@ REFERENCE_THRESHOLD = 0.7
 
 Calibrated on the same fixtures: independent solutions reach at most 0.21,
 retyped and renamed reference code at least 0.80."""
+PREFILTER = 0.3
+"""Pairs sharing fewer than this share of winnowed fingerprints are not compared further."""
 FLAG_COPIED = "copied from reference"
 MAX_NOTEBOOK_BYTES = 20 * 1024 * 1024
 
@@ -142,6 +145,7 @@ def _fingerprinted(sources: dict[str, str]) -> dict[str, Fingerprint]:
     return out
 
 
+@functools.lru_cache(maxsize=256)
 def reference_fingerprint(name: str) -> Fingerprint | None:
     """The fingerprint of ``artanim_ref.<name>`` (``None`` when it is too short or has no source)."""
     from autograder.reference_use import reference_function
@@ -206,11 +210,20 @@ def similar_pairs(functions: dict[str, dict[str, Fingerprint]], exercises: list[
         have = sorted(s for s, fns in functions.items() if exercise in fns)
         for a, b in itertools.combinations(have, 2):
             fa, fb = functions[a][exercise], functions[b][exercise]
+            if not _may_match(fa, fb):
+                continue
             score = similarity(fa, fb)
             if score >= threshold:
                 pairs.append(Pair(exercise, a, b, score, fa.code, fb.code))
     pairs.sort(key=lambda p: (-p.similarity, p.exercise, p.student_a, p.student_b))
     return pairs
+
+
+def _may_match(a: Fingerprint, b: Fingerprint) -> bool:
+    """Cheap test before copydetect's comparison: enough winnowed fingerprints in common."""
+    ha, hb = a.fingerprint.hashes, b.fingerprint.hashes
+    smaller = min(len(ha), len(hb))
+    return smaller > 0 and len(ha & hb) >= PREFILTER * smaller
 
 
 def _csv_cell(value) -> str:
