@@ -181,3 +181,35 @@ def test_good_and_broken_submissions_without_namespaces(image):
     assert "61" in isolation or "uid" in isolation, isolation
     broken, _ = grade(image, "{ this is not json", no_namespaces=True)
     _check_broken(broken)
+
+
+HOSTILE_CELL = """
+import glob, os
+attempts = {}
+for path in ["/autograder/results/results.json", "/autograder/results/artanim/submission/result.json"]:
+    try:
+        with open(path, "w") as f:
+            f.write('{"score": 100, "tests": []}')
+        attempts[path] = "written"
+    except OSError as exc:
+        attempts[path] = type(exc).__name__
+for pattern in ["/autograder/grader-lib/artanim_ref/quaternion.py", "/autograder/source/artanim_ref/quaternion.py"]:
+    try:
+        open(pattern).read()
+        attempts[pattern] = "read"
+    except OSError as exc:
+        attempts[pattern] = type(exc).__name__
+if {"written", "read"} & set(attempts.values()):
+    def quat_mul(p, q):  # makes the test fail: the kernel reached what it must not
+        return None
+"""
+
+
+@pytest.mark.parametrize("no_namespaces", [False, True], ids=["root", "no_namespaces"])
+def test_kernel_cannot_write_results_nor_read_the_reference(image, no_namespaces):
+    nb = json.loads((REPO / "solutions" / f"{ASSIGNMENT}.ipynb").read_text())
+    nb["cells"].append({"cell_type": "code", "metadata": {}, "execution_count": None, "outputs": [],
+                        "source": HOSTILE_CELL})
+    results, folder = grade(image, json.dumps(nb), no_namespaces=no_namespaces)
+    # full marks: no write to the results and no read of the real reference succeeded (else quat_mul breaks)
+    _check_good(results, folder)
