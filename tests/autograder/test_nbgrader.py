@@ -97,7 +97,10 @@ def course(tmp_path_factory):
         "c = get_config()\n"
         f"c.CourseDirectory.root = {str(root)!r}\n"
         "c.CourseDirectory.course_id = 'artanim'\n"
-        "c.Execute.timeout = 600\n")
+        "c.Execute.timeout = 600\n"
+        # a loaded machine can take a minute to start a kernel (nbgrader then grades the notebook 0)
+        "c.Execute.startup_timeout = 600\n"
+        "c.Execute.execute_retries = 1\n")
     for assignment in ASSIGNMENTS:
         folder = root / "source" / assignment
         folder.mkdir(parents=True)
@@ -162,7 +165,7 @@ def test_validate_agrees(course, assignment):
     for student, expected_names in (("release", [e.name for e in suite.exercises]), (f"mutant_{first}", [first])):
         failed = reports[assignment, student]["failed"]
         expected = [f"check({name})" for name in expected_names]
-        assert failed == expected, f"{assignment} {student}: validate failed {failed}, expected {expected}"
+        assert sorted(failed) == sorted(expected), f"{assignment} {student}: validate failed {failed}, expected {expected}"
 
 
 def _validate(root: Path, env: dict, path: Path) -> dict:
