@@ -165,7 +165,8 @@ def test_validate_agrees(course, assignment):
     for student, expected_names in (("release", [e.name for e in suite.exercises]), (f"mutant_{first}", [first])):
         failed = reports[assignment, student]["failed"]
         expected = [f"check({name})" for name in expected_names]
-        assert sorted(failed) == sorted(expected), f"{assignment} {student}: validate failed {failed}, expected {expected}"
+        assert sorted(failed) == sorted(expected), (
+            f"{assignment} {student}: validate failed {failed}, expected {expected}")
 
 
 def _validate(root: Path, env: dict, path: Path) -> dict:
