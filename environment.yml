@@ -17,6 +17,7 @@ dependencies:
   - jupyterlab>=4.0
   - nbformat>=5.9
   - nbclient>=0.8
+  - copydetect>=0.5
   # test
   - pytest>=7.4
   - nbval>=0.11
@@ -24,6 +25,7 @@ dependencies:
   - scipy>=1.14
   - playwright>=1.40
   - pytransform3d>=3.6
+  - nbgrader>=0.9.6
   # lint
   - ruff>=0.4
   - pip:

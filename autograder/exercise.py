@@ -108,6 +108,14 @@ class Exercise:
         ``"function"`` (an implementation, judged against ``oracle``) or
         ``"prediction"`` (a zero-argument function returning the student's
         answer to a question; see :func:`prediction`).
+    allowed_reference : tuple of str
+        ``artanim_ref`` functions the notebook text lets the student call in
+        this exercise (e.g. ``("slerp",)`` for "You may use ``ref.slerp``").
+        They stay usable while the assignment is graded; every other exercise
+        function of the assignment is sealed (see :mod:`autograder.seal`).
+    visibility : str
+        Gradescope visibility of this exercise's test: ``"visible"``,
+        ``"hidden"``, ``"after_due_date"`` or ``"after_published"``.
     """
 
     name: str
@@ -117,6 +125,8 @@ class Exercise:
     compare: Comparator
     misconceptions: tuple[Misconception, ...] = ()
     timeout: float = 5.0
+    allowed_reference: tuple[str, ...] = ()
+    visibility: str = "visible"
     hint: str = ""
     kind: str = "function"
 

@@ -231,6 +231,7 @@ def _keys_nearest_step(times, values, t, method="linear"):
 
 INTERPOLATE_KEYS = Exercise(
     name="interpolate_keys",
+    allowed_reference=("catmull_rom_tangents", "hermite"),
     points=3,
     oracle=ref.interpolate_keys,
     cases=_keys_cases,
@@ -323,6 +324,7 @@ def _slerp_keys_nlerp(times, quats, t):
 
 SLERP_KEYS = Exercise(
     name="slerp_keys",
+    allowed_reference=("slerp",),
     points=2,
     oracle=ref.slerp_keys,
     cases=_slerp_keys_cases,
@@ -483,6 +485,7 @@ every slerp with `short_way=False` (Shoemake 1987)."""
 
 SQUAD = Exercise(
     name="squad",
+    allowed_reference=("slerp",),
     points=1,
     hint=SQUAD_HINT,
     oracle=ref.squad,
