@@ -85,10 +85,11 @@ def test_uses_inside_nested_code_and_through_own_helpers_are_found():
 
 def test_several_broken_functions_are_named_together():
     nb = _notebook(FORGOT_TO_NEGATE, '''
-        import artanim_ref as ref
-
-        def quat_mul(p, q):
-            return ref.quat_mul(q, p)          # reversed
+        def quat_mul(p, q):                    # the cross product reversed: q ⊗ p
+            p, q = np.asarray(p, float), np.asarray(q, float)
+            w = p[..., :1] * q[..., :1] - np.sum(p[..., 1:] * q[..., 1:], axis=-1, keepdims=True)
+            v = p[..., :1] * q[..., 1:] + q[..., :1] * p[..., 1:] - np.cross(p[..., 1:], q[..., 1:])
+            return np.concatenate([w, v], axis=-1)
 
         def quat_rotate(q, v):
             v = np.asarray(v, float)
