@@ -27,6 +27,7 @@ from autograder.files import write_atomic, write_json
 from autograder.gradebook import write_gradebook
 from autograder.gradescope import results_json
 from autograder.sandbox import Limits, SandboxUnavailable, select_mode, sweep_stale_folders
+from autograder.seal import seal_plan, sealed_overlays
 from autograder.similarity import write_similarity_report
 from autograder.suites import get_suite
 
@@ -155,7 +156,7 @@ def write_student(out_dir: Path, result: dict) -> None:
 
 
 def _grade_one(sub: Submission, assignment: str, out_dir: Path, seed: int, limits: Limits,
-               overlays=()) -> dict:
+               overlays=(), reference: str = "") -> dict:
     from autograder.grade import grade_submission, not_graded_result
 
     suite = get_suite(assignment)
@@ -163,6 +164,8 @@ def _grade_one(sub: Submission, assignment: str, out_dir: Path, seed: int, limit
     try:
         result = grade_submission(path, sub.student, suite, seed, limits, sub.notes + notes,
                                   overlays=overlays)
+        if reference and result.get("isolation") is not None:
+            result["isolation"]["reference"] = reference
     except Exception as exc:  # a grader bug must not cost the other students their grade
         result = not_graded_result(sub.student, suite, seed,
                                    f"not graded (grader error: {type(exc).__name__}: {exc}); "
@@ -215,6 +218,22 @@ def check_folders(paths: list[Path], out_dir: Path) -> None:
                               "choose an output folder outside them")
 
 
+def seal_for(assignment: str, mode: str) -> tuple[list, str]:
+    """The overlays that seal ``assignment``'s reference in ``mode``, and how result.json says so.
+
+    In the namespace modes the sealed copy (:func:`autograder.seal.sealed_overlays`)
+    is mounted over the real ``artanim_ref``; in ``unisolated-trusted`` mode nothing
+    can be mounted and the reference is not sealed.
+    """
+    if mode == "unisolated-trusted":
+        return [], "not sealed (trusted mode)"
+    stubs = seal_plan(get_suite(assignment))["stubs"]
+    if mode == "single-student-uid":
+        return [], (f"sealed ({len(stubs)} functions) by file permissions: the kernel's uid "
+                    "cannot read the real package")
+    return sealed_overlays(assignment), f"sealed ({len(stubs)} functions)"
+
+
 def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1,
                 seed: int | None = None, cell_timeout: float = 60.0, force: bool = False,
                 progress: bool = False, submission_timeout: float = 1800.0,
@@ -240,6 +259,8 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
         mode = select_mode(limits)
     except SandboxUnavailable as exc:
         raise GraderError(str(exc)) from exc
+    seal, reference = seal_for(assignment, mode)
+    overlays = [*overlays, *seal]
     submissions = find_submissions(paths)
     if not submissions:
         raise GraderError("no submissions found")
@@ -264,7 +285,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
     if jobs == 1 or len(todo) <= 1:
         for sub in todo:
             try:
-                report(_grade_one(sub, assignment, out_dir, seed, limits, overlays))
+                report(_grade_one(sub, assignment, out_dir, seed, limits, overlays, reference))
             except Exception as exc:
                 failed.append(f"{sub.student}: {type(exc).__name__}: {exc}")
     else:
@@ -272,7 +293,8 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
         while pending:
             broken = []
             with ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent) as pool:
-                futures = [pool.submit(_grade_one, s, assignment, out_dir, seed, limits, overlays)
+                futures = [pool.submit(_grade_one, s, assignment, out_dir, seed, limits, overlays,
+                                       reference)
                            for s in pending]
                 for sub, future in zip(pending, futures, strict=True):
                     try:
@@ -287,7 +309,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
                     with ProcessPoolExecutor(max_workers=1, initializer=_die_with_parent) as alone:
                         try:
                             report(alone.submit(_grade_one, sub, assignment, out_dir, seed,
-                                                limits, overlays).result())
+                                                limits, overlays, reference).result())
                         except Exception as exc:
                             report(_write_not_graded(sub, assignment, out_dir, seed,
                                                      f"the grading process died ({exc})"))

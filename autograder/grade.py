@@ -25,7 +25,7 @@ from autograder.exercise import Case, Exercise
 from autograder.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
 from autograder.judge import CaseResult, expected_for, judge
 from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
-from autograder.seal import sealed_call
+from autograder.seal import sealed_call, sealed_name
 from autograder.similarity import mark_copies
 from autograder.suites import Suite, all_suites
 
@@ -300,8 +300,12 @@ def judge_records(exercise: Exercise, cases: list[Case], records) -> list[CaseRe
 
 
 def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
-                    uses_reference: bool, defined: bool) -> dict:
-    """The ``exercises[]`` entry of result.json for one exercise."""
+                    uses_reference: bool, defined: bool, reference_name: str | None = None) -> dict:
+    """The ``exercises[]`` entry of result.json for one exercise.
+
+    ``reference_name`` is the reference function the exercise reached (its own
+    when not given), named in the feedback when ``uses_reference``.
+    """
     entry = {"id": exercise.name, "score": 0.0, "max_score": float(exercise.points),
              "status": "missing", "feedback": "", "flags": [],
              "cases_passed": 0, "cases_total": 0, "cases": []}
@@ -332,7 +336,8 @@ def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
         entry["status"] = "failed"
         flags.insert(0, "calls reference")
     entry["flags"] = flags
-    entry["feedback"] = _summary(exercise, entry, failing, uses_reference)
+    entry["feedback"] = _summary(exercise, entry, failing, uses_reference,
+                                 reference_name or exercise.name)
     return entry
 
 
@@ -349,10 +354,14 @@ def _case_entry(r: CaseResult) -> dict:
     return entry
 
 
-def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_reference: bool) -> str:
-    if uses_reference:
+def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_reference: bool,
+             reference_name: str) -> str:
+    if uses_reference and reference_name == exercise.name:
         return (f"{exercise.name} calls artanim_ref.{exercise.name} itself, so it scores 0: "
                 "write it without the reference implementation")
+    if uses_reference:
+        return (f"{exercise.name} calls artanim_ref.{reference_name}, which is sealed while this "
+                "assignment is graded, so it scores 0: write it without the reference implementation")
     count = f"{entry['cases_passed']}/{entry['cases_total']} cases passed"
     if not failing:
         return count
@@ -475,8 +484,10 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
             judged = judge_records(exercise, cases, records)
             static = (definition is not None
                       and calls_own_reference(definition, analysis.reference_aliases))
-            runtime = any(r.get("called_reference") for r in records) or sealed_call(records) is not None
-            entries.append(exercise_result(exercise, judged, static or runtime, True))
+            own = any(r.get("called_reference") for r in records)
+            sealed = sealed_name(sealed_call(records))
+            entries.append(exercise_result(exercise, judged, static or own or sealed is not None, True,
+                                           None if static or own else sealed))
     finally:
         result["isolation"] = runner.isolation
         runner.close()

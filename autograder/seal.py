@@ -13,6 +13,7 @@ from __future__ import annotations
 import ast
 import hashlib
 import os
+import re
 import shutil
 import tempfile
 from pathlib import Path
@@ -239,3 +240,15 @@ def sealed_call(records: list[dict]) -> str | None:
         if SEALED_ERROR_NAME in error:
             return error[error.index(SEALED_ERROR_NAME):][:300]
     return None
+
+
+def sealed_name(message: str | None) -> str | None:
+    """The function a :func:`sealed_call` message names (``"quat_mul"``), or ``None``.
+
+    Examples
+    --------
+    >>> sealed_name("SealedReferenceError: artanim_ref.quat_mul is sealed while 03_quaternions is graded")
+    'quat_mul'
+    """
+    found = re.search(r"artanim_ref\.(\w+) is sealed", message or "")
+    return found.group(1) if found else None

@@ -187,6 +187,8 @@ def _cls(mistake):
 
 CLOSE_CHAIN = Exercise(
     name="close_chain",
+    # the notebook re-solves the last two links "with two_link_ik"; its solution calls the reference
+    allowed_reference=("two_link_ik",),
     points=3,
     oracle=ref.close_chain,
     cases=_close_cases,

@@ -195,6 +195,10 @@ def _dls(mistake):
 
 DLS_STEP = Exercise(
     name="dls_step",
+    # "You may use ref.ball_chain_fk, ref.ball_chain_jacobian, ..., ref.quat_exp and ref.clamp_joint";
+    # ref.ball_chain_jacobian is built on ref.positional_jacobian, which must then work too
+    allowed_reference=("ball_chain_fk", "ball_chain_jacobian", "positional_jacobian", "quat_exp",
+                       "clamp_joint"),
     points=3,
     oracle=ref.dls_step,
     cases=_dls_cases,

@@ -145,7 +145,10 @@ def test_gradescope_fields(graded):
     _same("Gradescope results.json", results, documented("gradescope"))
     _same("Gradescope tests[]", set().union(*(t.keys() for t in results["tests"])),
           documented("gradescope tests[]"))
-    assert results["extra_data"] == {"seed": 7, "assignment": ASSIGNMENT}
+    assert results["extra_data"] == {"seed": 7, "assignment": ASSIGNMENT,
+                                     "isolation": graded["result"]["isolation"]}
+    assert results["output_format"] == "md"
+    assert results["execution_time"] == round(graded["result"]["duration_seconds"])
     assert [t["status"] for t in results["tests"]].count("passed") == 1   # only slerp passed
 
 

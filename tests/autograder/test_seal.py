@@ -45,7 +45,9 @@ def sealed(request, tmp_path_factory):
 
 def test_every_sealed_name_raises_by_every_route(sealed):
     assignment, folder = sealed
-    names = sealed_names(get_suite(assignment))
+    # prediction exercises (e.g. predict_leg_constraints) have no reference function to seal
+    names = [n for n in sealed_names(get_suite(assignment)) if hasattr(artanim_ref, n)]
+    assert names
     out = in_sealed_kernel(folder, f"""
 import importlib, inspect, sys
 import artanim_ref
