@@ -76,9 +76,10 @@ def _outer(settings, argv):
 def _inner(settings, argv):
     report = {}
     uid = settings.get("uid")
-    if settings["mode"] == "root-uid":
+    single = settings["mode"] == "single-student-uid"
+    if settings["mode"] == "root-uid" or single:
         if os.geteuid() != 0 or uid is None:
-            _fatal(settings, "the root-uid sandbox did not start as root")
+            _fatal(settings, f"the {settings['mode']} sandbox did not start as root")
         for cap in range(64):
             _prctl(PR_CAPBSET_DROP, cap)
         os.setgroups([])
@@ -90,13 +91,29 @@ def _inner(settings, argv):
     caps = _capabilities()
     if caps.get("CapEff") or caps.get("CapPrm") or caps.get("CapAmb"):
         _fatal(settings, f"the kernel still has capabilities ({caps}); refusing to grade")
-    if settings["mode"] == "root-uid" and os.getuid() == 0:
+    if (settings["mode"] == "root-uid" or single) and os.getuid() == 0:
         _fatal(settings, "the kernel is still root; refusing to grade")
+    for path in settings.get("unreachable", []):
+        if os.access(path, os.R_OK) or os.access(os.path.join(path, "__init__.py"), os.R_OK):
+            _fatal(settings, f"the kernel's uid {os.getuid()} can read {path} (the real reference): "
+                   "without namespaces it must be readable by root only (chmod 700 a folder above it)")
     for path in settings.get("needed", []):
         if not os.access(path, os.R_OK | os.X_OK):
             _fatal(settings, f"the sandbox uid {os.getuid()} cannot read {path}: install Python "
                    "and the course where every user can read them (e.g. chmod -R a+rX), or run "
                    "the grader as an ordinary user (user-namespace mode)")
+    if single:
+        report.update({
+            "user": f"uid {os.getuid()} (leased for this kernel), no capabilities, no_new_privs",
+            "network": "NOT isolated (single-student-uid: no network namespace)",
+            "files": ("no mount namespace: only what the kernel's uid may read or write by file "
+                      "permissions; the real reference and the grader's folders are root-only"),
+            "processes": ("no pid namespace: other processes are visible, but other uids' cannot be "
+                          "signalled; the kernel's uid is killed as a whole"),
+        })
+        os.makedirs(settings["home"], mode=0o700, exist_ok=True)
+        _start_kernel(settings, argv, report)
+        return
     names = sorted(name for _, name in socket.if_nameindex())
     namespace = "user namespace, " if settings["mode"] == "user-namespace" else ""
     report.update({

@@ -237,13 +237,16 @@ def seal_for(assignment: str, mode: str) -> tuple[list, str]:
 def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1,
                 seed: int | None = None, cell_timeout: float = 60.0, force: bool = False,
                 progress: bool = False, submission_timeout: float = 1800.0,
-                unsafe_trusted_no_sandbox: bool = False, overlays=()) -> str:
+                unsafe_trusted_no_sandbox: bool = False, overlays=(),
+                single_student_uid: bool = False) -> str:
     """Grade every submission; returns a one-line summary.
 
     ``submission_timeout`` is the wall-clock deadline of one submission;
     ``overlays`` are read-only ``(host_path, path_in_kernel)`` mounts given to
     every kernel. Without ``unsafe_trusted_no_sandbox`` the batch is refused
     (:class:`GraderError`) when the kernels cannot be isolated here.
+    ``single_student_uid`` allows the ``single-student-uid`` mode where no
+    namespace mode can run (one student per container, as on Gradescope).
     """
     try:
         suite = get_suite(assignment)
@@ -254,7 +257,8 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
     if not submission_timeout > 0:
         raise GraderError("--submission-timeout must be positive")
     limits = Limits(cell_timeout=cell_timeout, submission_timeout=submission_timeout,
-                    unsafe_trusted_no_sandbox=unsafe_trusted_no_sandbox)
+                    unsafe_trusted_no_sandbox=unsafe_trusted_no_sandbox,
+                    single_student_uid=single_student_uid)
     try:
         mode = select_mode(limits)
     except SandboxUnavailable as exc:

@@ -4,7 +4,8 @@ Subcommands::
 
     release [--check]
     grade SUBMISSIONS... --assignment NAME --out DIR [--jobs N] [--seed S] [--timeout SECONDS]
-          [--submission-timeout SECONDS] [--force] [--unsafe-trusted-no-sandbox]
+          [--submission-timeout SECONDS] [--force] [--single-student-uid]
+          [--unsafe-trusted-no-sandbox]
     gradescope --assignment NAME -o autograder.zip
 
 Exit status 0 means every submission got a result (whatever its score);
@@ -68,7 +69,8 @@ def _grade(args) -> int:
             [Path(p) for p in args.submissions], args.assignment, Path(args.out),
             jobs=args.jobs, seed=args.seed, cell_timeout=args.timeout, force=args.force,
             progress=not args.quiet, submission_timeout=args.submission_timeout,
-            unsafe_trusted_no_sandbox=args.unsafe_trusted_no_sandbox)
+            unsafe_trusted_no_sandbox=args.unsafe_trusted_no_sandbox,
+            single_student_uid=args.single_student_uid)
     except GraderError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_GRADER_ERROR
@@ -118,6 +120,11 @@ def build_parser() -> argparse.ArgumentParser:
                          "namespaces), run them anyway as your own user with resource limits "
                          "only. The students' code can then read, change and delete whatever "
                          "you can. Only for notebooks you trust")
+    gr.add_argument("--single-student-uid", action="store_true",
+                    help="where bubblewrap cannot create namespaces (an unprivileged container), "
+                         "let root run the kernel as an unprivileged uid without capabilities and "
+                         "without namespaces: no network or mount isolation, so only for one "
+                         "student per container (Gradescope); the real reference must be root-only")
     gr.add_argument("--force", action="store_true", help="re-grade students already graded")
     gr.add_argument("--quiet", action="store_true", help="print nothing on success")
     gr.set_defaults(run=_grade)

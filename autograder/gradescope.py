@@ -18,8 +18,10 @@ Ubuntu images refuse), then moves the real reference package to
 ``/autograder/grader-lib`` (readable by root only) and puts the sealed copy
 of the assignment (:mod:`autograder.seal`) where the kernel imports it.
 ``run_autograder`` grades ``/autograder/submission`` as root; the grader
-starts the student's kernel as an unprivileged uid without capabilities
-(one student per container), and ``/autograder/results``, the submission
+starts the student's kernel under bubblewrap (mode ``root-uid``) where the
+container allows namespaces, and otherwise (``--single-student-uid``) as an
+unprivileged uid without capabilities and without namespaces (one student
+per container); in both, ``/autograder/results``, the submission
 copy, the source and the real reference are root-only (mode 700), so the
 kernel cannot read the reference nor write ``results.json``. The root
 ``/autograder`` can be moved with ``ARTANIM_AUTOGRADER_ROOT`` and the
@@ -108,10 +110,14 @@ SETUP_SH = """#!/usr/bin/env bash
 set -euo pipefail
 ROOT="${{ARTANIM_AUTOGRADER_ROOT:-/autograder}}"
 ASSIGNMENT={assignment}
-if ! python3 -c "import ensurepip, venv" >/dev/null 2>&1; then
+NEEDED=""
+python3 -c "import ensurepip, venv" >/dev/null 2>&1 || NEEDED="python3-venv python3-pip"
+# bubblewrap gives the kernel namespaces where the container allows them (harmless where not)
+command -v bwrap >/dev/null 2>&1 || NEEDED="$NEEDED bubblewrap"
+if [ -n "$NEEDED" ]; then
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -q
-    apt-get install -y -q --no-install-recommends python3-venv python3-pip
+    apt-get install -y -q --no-install-recommends $NEEDED
 fi
 python3 -m venv "$ROOT/venv"
 "$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check "$ROOT/source"
@@ -149,6 +155,7 @@ OUT="$ROOT/results/artanim"
 WORK="$(mktemp -d "$ROOT/results/submission.XXXXXX")"
 cp -R "$ROOT/submission" "$WORK/submission" 2>/dev/null || mkdir -p "$WORK/submission"
 "$PYTHON" -m autograder grade "$WORK/submission" --assignment {assignment} --out "$OUT" --force --quiet \\
+    --single-student-uid \\
     2> "$ROOT/results/grader.log"
 STATUS=$?
 if [ -f "$OUT/submission/results.json" ]; then

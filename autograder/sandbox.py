@@ -13,6 +13,16 @@
     The grader is an ordinary user. ``bubblewrap`` builds the same
     namespaces inside a new user namespace, with every capability dropped
     and no further user namespaces.
+``single-student-uid``
+    Only when asked for by name (``Limits(single_student_uid=True)``,
+    ``--single-student-uid``, which the Gradescope ``run_autograder``
+    passes) and only where neither mode above can run (a container that
+    refuses namespaces): the grader is root and the kernel drops to a leased
+    uid with an empty capability bounding set and ``no_new_privs``, without
+    namespaces. File permissions alone keep the grader's folders and the
+    real reference (checked: the kernel refuses to start if its uid can
+    read the real ``artanim_ref``) out of its reach; it has the network and
+    sees other processes, so this is for one student per container only.
 ``unisolated-trusted``
     Only when asked for by name (``Limits(unsafe_trusted_no_sandbox=True)``,
     ``--unsafe-trusted-no-sandbox``): the kernel runs as the grader's own
@@ -60,7 +70,7 @@ LAUNCHER = Path(__file__).with_name("_launcher.py")
 UID_RANGE = range(61000, 65000)
 """Sandbox uids for kernels started by root; each kernel leases one under a lock."""
 UID_LOCK_DIRS = ("/run/artanim-sandbox", "/var/lock/artanim-sandbox")
-MODES = ("root-uid", "user-namespace", "unisolated-trusted")
+MODES = ("root-uid", "user-namespace", "single-student-uid", "unisolated-trusted")
 KERNEL_HOME = "/tmp/home"
 
 
@@ -94,6 +104,8 @@ class Limits:
     submission_timeout: float = 1800.0
     no_network: bool = True
     unsafe_trusted_no_sandbox: bool = False
+    single_student_uid: bool = False
+    """Allow the ``single-student-uid`` mode where no namespace mode can run (one student per machine)."""
 
     def rlimits(self) -> dict:
         return {"RLIMIT_AS": self.memory_bytes, "RLIMIT_CPU": self.cpu_seconds,
@@ -133,11 +145,10 @@ class Isolation:
         return asdict(self)
 
 
-def _kernel_env() -> dict:
-    home = KERNEL_HOME
+def _kernel_env(home: str = KERNEL_HOME, tmp: str = "/tmp") -> dict:
     env = {
         "PATH": "/usr/local/bin:/usr/bin:/bin",
-        "HOME": home, "USER": "student", "LOGNAME": "student", "TMPDIR": "/tmp",
+        "HOME": home, "USER": "student", "LOGNAME": "student", "TMPDIR": tmp,
         "LANG": "C.UTF-8", "LC_ALL": "C.UTF-8",
         "MPLBACKEND": "Agg", "MPLCONFIGDIR": f"{home}/.matplotlib",
         "IPYTHONDIR": f"{home}/.ipython", "JUPYTER_RUNTIME_DIR": f"{home}/.jupyter",
@@ -175,6 +186,10 @@ def select_mode(limits: Limits) -> str:
         problem = _probe_cache[key]
         if not problem:
             return mode
+    if limits.single_student_uid:
+        if os.geteuid() == 0:
+            return "single-student-uid"
+        problem += "; the single-student-uid mode needs the grader to run as root"
     if limits.unsafe_trusted_no_sandbox:
         return "unisolated-trusted"
     raise SandboxUnavailable(
@@ -497,10 +512,11 @@ class Kernel:
         from jupyter_client.kernelspec import KernelSpec
 
         self.mode = select_mode(self.limits)
-        if self.mode == "unisolated-trusted" and self.overlays:
-            raise SandboxUnavailable("read-only overlays need the sandbox (bubblewrap)")
+        if self.mode in ("unisolated-trusted", "single-student-uid") and self.overlays:
+            raise SandboxUnavailable(f"read-only overlays need a mount namespace (bubblewrap), "
+                                     f"which the {self.mode} mode does not have")
         uid = None
-        if self.mode == "root-uid":
+        if self.mode in ("root-uid", "single-student-uid"):
             self.lease = UidLease()
             uid = self.lease.uid
             os.chown(self.dir, uid, uid)
@@ -512,11 +528,20 @@ class Kernel:
         if self.mode == "user-namespace" and not self.cgroup.procs:
             # RLIMIT_NPROC counts every task of the real uid, the grader's own included
             rlimits["RLIMIT_NPROC"] = _tasks_of(os.getuid()) + self.limits.processes
+        home, env, needed, unreachable = KERNEL_HOME, _kernel_env(), software_paths(), []
+        if self.mode == "single-student-uid":
+            # no mount namespace: the kernel's own folder is its HOME and TMPDIR, and the real
+            # reference must be out of its uid's reach (the sealed copy is what it imports)
+            home = str(self.dir / "home")
+            env = _kernel_env(home, home)
+            reference = _package_dir("artanim_ref")
+            needed = [p for p in needed if p != reference]
+            unreachable = [reference] if reference else []
         settings = {
             "mode": self.mode, "limits": rlimits, "uid": uid,
-            "cgroup_procs": self.cgroup.procs, "home": KERNEL_HOME,
-            "env": _kernel_env(), "report": str(report), "log": str(self.dir / "kernel.log"),
-            "needed": [os.path.realpath(sys.executable), *software_paths()],
+            "cgroup_procs": self.cgroup.procs, "home": home,
+            "env": env, "report": str(report), "log": str(self.dir / "kernel.log"),
+            "needed": [os.path.realpath(sys.executable), *needed], "unreachable": unreachable,
         }
         settings_file = self.dir / "launch-settings.json"
         settings_file.write_text(json.dumps(settings))
@@ -526,6 +551,9 @@ class Kernel:
         if self.mode == "unisolated-trusted":
             argv = [sys.executable, "-I", "-S", str(LAUNCHER), "trusted", str(settings_file), "--",
                     *kernel_argv]
+        elif self.mode == "single-student-uid":
+            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "outer", str(settings_file), "--",
+                    *inner]
         else:
             argv = [sys.executable, "-I", "-S", str(LAUNCHER), "outer", str(settings_file), "--",
                     *self._bwrap_argv(), *inner]
@@ -557,9 +585,11 @@ class Kernel:
             files=data.get("files", "unknown"), processes=data.get("processes", "unknown"),
             resources=self.cgroup.describe if self.cgroup.procs else
             f"rlimits only ({self.cgroup.describe}): memory and CPU per process, "
-            + ("processes per sandbox uid" if self.mode == "root-uid"
+            + ("processes per sandbox uid" if self.mode in ("root-uid", "single-student-uid")
                else "processes per grader uid (shared)"),
             limits={k: v for k, v in data.items() if k.startswith("RLIMIT_")})
+        if self.mode == "single-student-uid":
+            self.isolation.workdir = f"the kernel's own folder (root-only parent), HOME={home}"
         return self
 
     def _bwrap_argv(self) -> list[str]:
