@@ -22,6 +22,7 @@ from __future__ import annotations
 import ast
 import csv
 import functools
+import hashlib
 import html
 import inspect
 import io
@@ -42,11 +43,13 @@ PAIR_THRESHOLD = 0.75
 Calibrated on ``tests/autograder/fixtures/similarity``: independently written
 correct solutions of notebook 03 reach at most 0.57; renamed, reordered and
 reformatted copies at least 0.85."""
-REFERENCE_THRESHOLD = 0.7
+REFERENCE_THRESHOLD = 0.6
 """A function is flagged ``copied from reference`` from this similarity to the reference on.
 
-Calibrated on the same fixtures: independent solutions reach at most 0.21,
-retyped and renamed reference code at least 0.80."""
+Calibrated on the same fixtures (fingerprints hashed the same in every
+process): independent solutions reach at most 0.15, retyped and renamed
+reference code at least 0.69 (a retyped ``slerp`` of an earlier version of
+the reference, without the ``short_way`` branch)."""
 PREFILTER = 0.3
 """Pairs sharing fewer than this share of winnowed fingerprints are not compared further."""
 FLAG_COPIED = "copied from reference"
@@ -81,9 +84,28 @@ def normalized_source(node: ast.FunctionDef | ast.AsyncFunctionDef) -> str:
     return ast.unparse(node)
 
 
+def _stable_hash(kgram: str) -> int:
+    """A hash of one k-gram that is the same in every process.
+
+    copydetect hashes k-grams with Python's ``hash()``, which is salted per
+    process (PYTHONHASHSEED), so the same pair of functions scored 0.68 in
+    one run and 0.73 in the next: a flag must not depend on that.
+    """
+    return int.from_bytes(hashlib.blake2b(kgram.encode("utf-8", "surrogatepass"), digest_size=8).digest(),
+                          "big", signed=True)
+
+
+def _deterministic_copydetect() -> None:
+    import copydetect.utils
+
+    copydetect.utils.hash = _stable_hash  # the module's global name, looked up before the builtin
+
+
 def fingerprint(code: str) -> Fingerprint:
-    """copydetect's fingerprint of ``code`` (Python)."""
+    """copydetect's fingerprint of ``code`` (Python), the same in every process."""
     from copydetect import CodeFingerprint
+
+    _deterministic_copydetect()
 
     fp = CodeFingerprint("function.py", NOISE, GUARANTEE - NOISE + 1, fp=io.StringIO(code), language="python")
     return Fingerprint(code, len(fp.filtered_code), fp)

@@ -127,13 +127,14 @@ def test_allowed_reference_and_its_internal_calls_do_not_count():
 
 
 def test_allowed_by_the_suite():
-    # "You may use ref.slerp" in notebook 04: squad may call it
+    # notebook 04 lets squad use ref.slerp (following the arcs as given: short_way=False)
     from autograder.suites import get_suite
 
     assert "slerp" in get_suite("04_keyframes").exercise("squad").allowed_reference
 
     def squad(q0, q1, s0, s1, h):
-        return ref.slerp(ref.slerp(q0, q1, h), ref.slerp(s0, s1, h), 2 * h * (1 - h))
+        arc = lambda a, b, t: ref.slerp(a, b, t, short_way=False)  # noqa: E731
+        return arc(arc(q0, q1, h), arc(s0, s1, h), 2 * h * (1 - h))
 
     assert _verdict(squad)[0] == "passed"
 

@@ -178,8 +178,7 @@ def test_check_prints_the_differences(capsys):
     from autograder import check
 
     def interpolate_keys(times, values, t, method="linear"):
-        out = ref.interpolate_keys(times, values, t, method)
-        return out + (np.asarray(t) > times[-1])   # wrong after the last key only
+        return np.interp(t, times, values)   # linear whatever the method: wrong between keys for Catmull-Rom
 
     result = check(interpolate_keys)
     out = capsys.readouterr().out

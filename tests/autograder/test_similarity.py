@@ -107,3 +107,21 @@ def test_unreadable_notebook_gives_no_flag(tmp_path):
     bad = tmp_path / "bad.ipynb"
     bad.write_text("{not json")
     assert mark_copies(_result(["quat_mul"]), bad)["exercises"][0]["flags"] == []
+
+
+def test_similarity_is_the_same_in_every_process():
+    # copydetect hashes with the salted builtin hash(): without a stable hash the figure moved with PYTHONHASHSEED
+    import os
+    import subprocess
+    import sys
+
+    code = ("from autograder.similarity import fingerprint, similarity\n"
+            "a = fingerprint('''def f(q0, q1, t):\\n    d = q0 @ q1\\n    w = (1 - t) * q0 + t * q1 * d\\n"
+            "    n = (w * w).sum() ** 0.5 + d * d - 3 * t\\n    return w / n + q0 * q1 - d / (t + 1)\\n''')\n"
+            "b = fingerprint('''def g(p, q, s):\\n    c = p @ q\\n    r = (1 - s) * p + s * q * c\\n"
+            "    m = (r * r).sum() ** 0.5 + c * c - 3 * s\\n    return m / r - p * q + c / (s - 1)\\n''')\n"
+            "print(similarity(a, b))")
+    figures = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                              env={**os.environ, "PYTHONHASHSEED": str(seed)}).stdout.strip()
+               for seed in (1, 2, 3, 4, 5)}
+    assert len(figures) == 1, figures
