@@ -17,7 +17,6 @@ dependencies:
   - jupyterlab>=4.0
   - nbformat>=5.9
   - nbclient>=0.8
-  - copydetect>=0.5
   # test
   - pytest>=7.4
   - nbval>=0.11
@@ -33,4 +32,6 @@ dependencies:
       - numpy-quaternion>=2024.0
       # test; a BVH reader used as an oracle (not on conda-forge)
       - bvhtoolbox>=0.1.3
+      # grade; copy detection (not on conda-forge)
+      - copydetect>=0.5
       - -e .

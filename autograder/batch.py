@@ -16,6 +16,7 @@ import re
 import secrets
 import signal
 import stat
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -320,8 +321,12 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
                 broken = []
             pending = broken
     write_gradebook(out_dir, [e.name for e in suite.exercises], assignment)
-    write_similarity_report(out_dir, {s.student: choose_notebook(s, assignment)[0] for s in submissions},
-                            assignment)
+    try:
+        write_similarity_report(out_dir, {s.student: choose_notebook(s, assignment)[0] for s in submissions},
+                                assignment)
+    except ModuleNotFoundError as exc:
+        print(f"similarity report skipped: {exc.name} is not installed (pip install 'artanim[grade]')",
+              file=sys.stderr)
     if failed:
         raise GraderError("could not write the results of: " + "; ".join(failed))
     elapsed = time.monotonic() - started

@@ -120,7 +120,7 @@ if [ -n "$NEEDED" ]; then
     apt-get install -y -q --no-install-recommends $NEEDED
 fi
 python3 -m venv "$ROOT/venv"
-"$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check "$ROOT/source"
+"$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check "$ROOT/source[grade]"
 SITE="$("$ROOT/venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
 # the real reference goes where only root can read it; the kernel imports the sealed copy
 rm -rf "$ROOT/grader-lib" "$ROOT/sealed"

@@ -203,6 +203,10 @@ def mark_copies(result: dict, nb_path: Path | None) -> dict:
     entries = {e["id"]: e for e in result.get("exercises", [])}
     try:
         copies = copied_from_reference(nb_path, list(entries))
+    except ModuleNotFoundError as exc:
+        result.setdefault("notes", []).append(f"copy check skipped: {exc.name} is not installed "
+                                              "(pip install 'artanim[grade]')")
+        return result
     except Exception as exc:  # a flag must never cost a grade
         result.setdefault("errors", []).append(f"copy check skipped ({type(exc).__name__})")
         return result

@@ -177,15 +177,19 @@ def _check_cells(source: Path) -> list[int]:
 
 @pytest.mark.parametrize(("served", "source"), STUDENT_NOTEBOOKS)
 def test_student_notebook_runs_to_the_end(served, source, notebook_page, lab, screenshots_dir):
-    """The untouched student notebook runs all cells; each check says "not implemented yet"."""
+    """The untouched student notebook runs all cells; each check says "not implemented yet" ("not answered yet")."""
     notebook = notebook_page
     try:
         _run_all_and_check(notebook, lab.lab_url(served))
         checks = _check_cells(source)
         assert checks, f"no check cell (nbgrader grade=true, source with check(...)) in {served}"
-        silent = {i: _output_text_when_shown(notebook, i, "not implemented yet") for i in checks}
-        silent = {i: text for i, text in silent.items() if "not implemented yet" not in text}
-        assert not silent, "check cells that do not say 'not implemented yet':\n" + "\n".join(
+        # an exercise says "not implemented yet", a prediction (check(predict_...)) "not answered yet"
+        cells = nbformat.read(source, as_version=4).cells
+        expected = {i: "not answered yet" if "check(predict_" in cells[i].source else "not implemented yet"
+                    for i in checks}
+        silent = {i: _output_text_when_shown(notebook, i, expected[i]) for i in checks}
+        silent = {i: text for i, text in silent.items() if expected[i] not in text}
+        assert not silent, "check cells that do not say 'not implemented yet' / 'not answered yet':\n" + "\n".join(
             f"cell {i}: {text.strip()[:300]!r}" for i, text in silent.items()
         )
     finally:
