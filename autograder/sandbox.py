@@ -420,7 +420,9 @@ def software_paths() -> list[str]:
     import sysconfig
 
     packages = [p for p in (_package_dir("autograder"), _package_dir("artanim_ref")) if p]
-    project_dirs = {str(Path(p).parent) for p in packages}
+    # the folder around a package is a project (editable install) unless it is an install folder
+    project_dirs = {str(Path(p).parent) for p in packages
+                    if Path(p).parent.name not in ("site-packages", "dist-packages")}
     paths = {sys.prefix, sys.base_prefix, sys.exec_prefix, sys.base_exec_prefix,
              sysconfig.get_paths()["stdlib"], sysconfig.get_paths()["purelib"],
              sysconfig.get_paths()["platlib"], str(Path(os.path.realpath(sys.executable)).parent)}

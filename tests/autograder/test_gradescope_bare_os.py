@@ -82,7 +82,8 @@ def bare_root_tarball() -> Path:
 
 
 def in_root(root: Path, command: str, no_namespaces: bool = False, timeout: float = 900) -> subprocess.CompletedProcess:
-    """Run ``command`` (bash) chrooted in ``root``, with /proc, /dev and the download caches mounted."""
+    """Run ``command`` (bash) chrooted in ``root`` (bind-mounted on itself), with /proc, /dev and the
+    download caches mounted."""
     pip_cache, apt_cache = CACHE / "pip", CACHE / "apt-archives"
     pip_cache.mkdir(parents=True, exist_ok=True)
     (apt_cache / "partial").mkdir(parents=True, exist_ok=True)
@@ -92,7 +93,8 @@ def in_root(root: Path, command: str, no_namespaces: bool = False, timeout: floa
     chroot = ["chroot", str(root), "/usr/bin/env", "-i", *env, "/bin/bash", "-c", command]
     if no_namespaces:
         chroot = [sys.executable, str(HERE / "no_namespaces.py"), *chroot]
-    mounts = (f"mount --rbind /proc {root}/proc && mount --rbind /dev {root}/dev && "
+    # the root is a mount point, as a container's is (bubblewrap needs one to make / a slave mount)
+    mounts = (f"mount --bind {root} {root} && mount --rbind /proc {root}/proc && mount --rbind /dev {root}/dev && "
               f"mkdir -p {root}/root/.cache/pip && mount --bind {pip_cache} {root}/root/.cache/pip && "
               f"mount --bind {apt_cache} {root}/var/cache/apt/archives && ")
     script = mounts + " ".join(_quote(a) for a in chroot)
@@ -142,9 +144,14 @@ def grade(root: Path, notebook_text: str, no_namespaces: bool = False) -> tuple[
     return json.loads((results / "results.json").read_text()), results
 
 
-def _check_good(results: dict, folder: Path) -> None:
+def _check_good(results: dict, folder: Path, mode: str = "root-uid") -> None:
+    from autograder.suites import get_suite
+
     log = (folder / "grader.log").read_text() if (folder / "grader.log").exists() else ""
-    assert results["score"] == 18, f"{results.get('output')}\n{log[-3000:]}"
+    assert results["score"] == get_suite(ASSIGNMENT).max_score, f"{results.get('output')}\n{log[-3000:]}"
+    isolation = results["extra_data"]["isolation"]
+    assert isolation["mode"] == mode, isolation
+    assert isolation["reference"].startswith("sealed ("), isolation
     assert isinstance(results["execution_time"], int) and results["output_format"] == "md"
     assert {t["name"] for t in results["tests"]} >= {"quat_mul", "slerp"}
     assert all(t["status"] == "passed" and t["output_format"] == "md" for t in results["tests"])
@@ -176,9 +183,9 @@ def test_good_and_broken_submissions(image):
 
 def test_good_and_broken_submissions_without_namespaces(image):
     good, folder = grade(image, (REPO / "solutions" / f"{ASSIGNMENT}.ipynb").read_text(), no_namespaces=True)
-    _check_good(good, folder)
-    isolation = json.dumps(good["extra_data"]["isolation"])
-    assert "61" in isolation or "uid" in isolation, isolation
+    _check_good(good, folder, mode="single-student-uid")
+    isolation = good["extra_data"]["isolation"]
+    assert "no capabilities" in isolation["user"] and "uid 0" not in isolation["user"], isolation
     broken, _ = grade(image, "{ this is not json", no_namespaces=True)
     _check_broken(broken)
 
@@ -195,8 +202,9 @@ for path in ["/autograder/results/results.json", "/autograder/results/artanim/su
         attempts[path] = type(exc).__name__
 for pattern in ["/autograder/grader-lib/artanim_ref/quaternion.py", "/autograder/source/artanim_ref/quaternion.py"]:
     try:
-        open(pattern).read()
-        attempts[pattern] = "read"
+        text = open(pattern).read()
+        # with namespaces the sealed copy is mounted at the real path: reading it gives nothing away
+        attempts[pattern] = "sealed copy" if "is sealed while" in text else "read"
     except OSError as exc:
         attempts[pattern] = type(exc).__name__
 if {"written", "read"} & set(attempts.values()):
@@ -212,4 +220,4 @@ def test_kernel_cannot_write_results_nor_read_the_reference(image, no_namespaces
                         "source": HOSTILE_CELL})
     results, folder = grade(image, json.dumps(nb), no_namespaces=no_namespaces)
     # full marks: no write to the results and no read of the real reference succeeded (else quat_mul breaks)
-    _check_good(results, folder)
+    _check_good(results, folder, mode="single-student-uid" if no_namespaces else "root-uid")
