@@ -335,7 +335,7 @@ def test_kernel_start_is_retried_then_reported_as_not_graded(monkeypatch):
     assert {e["feedback"] for e in result["exercises"]} == {"not graded (grader error)"}
 
 
-def _grade_or_kill_the_worker(sub, assignment, out_dir, seed, limits, overlays=()):
+def _grade_or_kill_the_worker(sub, assignment, out_dir, seed, limits, overlays=(), reference=""):
     """Stands in for batch._grade_one: the student "killer" takes its worker down."""
     from autograder.batch import write_student
     from autograder.grade import not_graded_result
