@@ -13,7 +13,6 @@ from __future__ import annotations
 import ast
 import functools
 import html
-import json
 import re
 from pathlib import Path
 
@@ -42,25 +41,18 @@ def notebook_order(assignment: str, root: str = str(PROJECT_ROOT)) -> tuple[str,
     ``root``; empty when there is no such notebook (the result's order is
     then kept: the order of the suite's exercises).
     """
+    from autograder.notebook import _definitions
+
     for folder in ("notebooks", "solutions"):
         path = Path(root) / folder / f"{assignment}.ipynb"
         try:
-            cells = json.loads(path.read_text(encoding="utf-8")).get("cells", [])
+            nodes = _definitions(path)
         except (OSError, ValueError):
             continue
         names: list[str] = []
-        for cell in cells:
-            if cell.get("cell_type") != "code":
-                continue
-            source = cell.get("source", "")
-            source = "".join(source) if isinstance(source, list) else str(source)
-            lines = [line for line in source.splitlines() if not line.lstrip().startswith(("%", "!"))]
-            try:
-                tree = ast.parse("\n".join(lines))
-            except SyntaxError:
-                continue
-            names += [node.name for node in tree.body
-                      if isinstance(node, ast.FunctionDef) and node.name not in names]
+        for node in nodes:
+            if isinstance(node, ast.FunctionDef) and node.name not in names:
+                names.append(node.name)
         return tuple(names)
     return ()
 
