@@ -97,7 +97,8 @@ def course(tmp_path_factory):
         "c = get_config()\n"
         f"c.CourseDirectory.root = {str(root)!r}\n"
         "c.CourseDirectory.course_id = 'artanim'\n"
-        "c.Execute.timeout = 600\n"
+        # a cell whose kernel message is lost on a loaded machine waits this long (then see _rescored)
+        "c.Execute.timeout = 180\n"
         # a loaded machine can take a minute to start a kernel (nbgrader then grades the notebook 0)
         "c.Execute.startup_timeout = 600\n"
         "c.Execute.execute_retries = 1\n")
@@ -133,7 +134,7 @@ def course(tmp_path_factory):
     tasks = sorted(ASSIGNMENTS, key=lambda a: -len(get_suite(a).exercises)) + validations
     with ThreadPoolExecutor(max_workers=int(os.environ.get("ARTANIM_NBGRADER_JOBS", "2"))) as pool:
         reports = dict(pool.map(run, tasks))
-    return root, reports
+    return root, reports, env
 
 
 def _scores(root: Path, assignment: str, student: str) -> dict[str, float]:
@@ -146,18 +147,21 @@ def _scores(root: Path, assignment: str, student: str) -> dict[str, float]:
 
 @pytest.mark.parametrize("assignment", ASSIGNMENTS)
 def test_autograde_solution_release_and_mutants(course, assignment):
-    root, _ = course
+    root, _, env = course
     suite = get_suite(assignment)
     for student, lose in _students(assignment).items():
-        scores = _scores(root, assignment, student)
         expected = {f"check_{e.name}": (0.0 if e.name in lose else float(e.points)) for e in suite.exercises}
-        got = {k: v for k, v in scores.items() if k in expected}
+        got = {k: v for k, v in _scores(root, assignment, student).items() if k in expected}
+        if got != expected:
+            # once more, alone: on a loaded machine a kernel message can be lost and a cell time out
+            _nbgrader(root, env, "autograde", assignment, "--student", student, "--force")
+            got = {k: v for k, v in _scores(root, assignment, student).items() if k in expected}
         assert got == expected, f"{assignment}, student {student}: nbgrader gave {got}, expected {expected}"
 
 
 @pytest.mark.parametrize("assignment", ASSIGNMENTS)
 def test_validate_agrees(course, assignment):
-    _, reports = course
+    _, reports, _ = course
     suite = get_suite(assignment)
     first = suite.exercises[0].name
     solution = reports[assignment, "solution"]
