@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
 
 import numpy as np
+from bench_fk import best_time  # the same timing as the FK benchmark (benchmarks/ is on sys.path)
 
 from artanim_ref.bvh import ROTATION_CHANNELS, SAMPLE_CAPTURE, read_bvh
 
@@ -89,15 +89,6 @@ def peer_fk(tree):
 
     visit(root, None)
     return np.stack(out, axis=1)
-
-
-def best_time(fn, repeat: int) -> float:
-    best = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def main() -> None:
