@@ -94,7 +94,10 @@ def results_json(result: dict) -> dict:
         tests.insert(0, {"name": "Grading problem", "score": 0.0, "max_score": 0.0, "status": "failed",
                          "output": "Your notebook could not be graded:\n\n" + _md_code("\n".join(errors)),
                          "output_format": "md", "tags": ["not graded"], "visibility": "visible"})
-    output = "\n\n".join(_md_text(e) for e in errors)
+    sections = [(title, list(result.get(key, []))[:20])
+                for title, key in (("Notes", "notes"), ("Problems with the notebook", "errors"))]
+    output = "\n\n".join(f"**{title}**\n\n" + "\n\n".join(_md_text(line) for line in lines)
+                         for title, lines in sections if lines)
     return {"score": result["score"],
             "execution_time": int(round(float(result.get("duration_seconds", 0) or 0))),
             "output": output or f"Score {result['score']:g} / {result['max_score']:g}",

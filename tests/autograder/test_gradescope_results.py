@@ -62,3 +62,16 @@ def test_a_run_that_could_not_grade_shows_a_failing_test_with_the_reason(error):
 
 def test_a_graded_run_has_no_problem_test():
     assert "Grading problem" not in {t["name"] for t in results_json(_result(errors=["cell 3 raised"]))["tests"]}
+
+
+def test_notes_reach_the_student_beside_the_errors():
+    note = "two notebooks were handed in; graded hw_final.ipynb (the newest), not hw.ipynb"
+    out = results_json(_result(notes=[note, "<b>x</b>"], errors=["cell 3 raised ZeroDivisionError"]))
+    shown = out["output"].replace("\\", "")          # what the escaped Markdown renders as
+    assert note in shown and "cell 3 raised ZeroDivisionError" in shown
+    assert shown.index(note) < shown.index("cell 3 raised")
+    assert "<b>" not in out["output"]
+
+
+def test_without_notes_or_errors_the_output_is_the_score():
+    assert results_json(_result())["output"] == "Score 2 / 18"
