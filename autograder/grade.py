@@ -25,7 +25,7 @@ from autograder.exercise import Case, Exercise
 from autograder.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
 from autograder.judge import CaseResult, expected_for, judge
 from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
-from autograder.seal import sealed_call, sealed_name
+from autograder.seal import sealed_call, sealed_cells, sealed_name
 from autograder.similarity import mark_copies
 from autograder.suites import Suite, all_suites
 
@@ -493,10 +493,21 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
         runner.close()
     for index, message in analysis.syntax_errors.items():
         runner.problems.setdefault(index, ("error", f"cell {index} has a syntax error, {message}"))
+    sealed = sealed_cells(runner.problems, dict(cells), suite.assignment)
     for index in sorted(runner.problems):
         kind, message = runner.problems[index]
+        kind = "sealed" if index in sealed else kind
         result["cells"].append({"cell": index, "status": kind, "message": message})
-        result["errors"].append(message)
+        if kind != "sealed":
+            result["errors"].append(message)
+    if sealed:
+        names = ", ".join(f"artanim_ref.{n}" for n in sorted(set(sealed.values()) - {""}))
+        several = len(sealed) > 1
+        result["notes"].append(
+            f"cell{'s' if several else ''} {', '.join(map(str, sorted(sealed)))} could not run while grading: "
+            f"{'they use' if several else 'it uses'} reference functions sealed while {suite.assignment} is "
+            f"graded ({names}), or what such a cell defines; the score does not depend on "
+            f"{'them' if several else 'it'}")
     if runner.remaining() <= 0:
         result["errors"].append(f"grading stopped at the submission's deadline "
                                 f"({limits.submission_timeout:g} s)")

@@ -435,6 +435,8 @@ def student_or_reference(fn, assignment: str | None = None, *, origin: str = "")
     exercise = _exercise(name, assignment)
     if exercise is None:
         return fn
+    if _sealed_here(name):
+        return _written_or_reference(fn, exercise, reference)
     for case in exercise.cases(__import__("numpy").random.default_rng(PUBLIC_SEED)):
         outcome = _run_case(exercise, fn, case)
         if not outcome.passed:
@@ -447,6 +449,34 @@ def student_or_reference(fn, assignment: str | None = None, *, origin: str = "")
         print(f"Your {name}{origin} does not pass check({name}) yet (case {outcome.case.name!r}: "
               f"{outcome.outcome}): this demo uses artanim_ref.{name}")
     return reference
+
+
+def _sealed_here(name: str) -> bool:
+    """Whether ``artanim_ref.<name>`` is sealed in this kernel (its assignment is being graded)."""
+    try:
+        from artanim_ref._sealed import SEALED
+    except ImportError:
+        return False
+    return name in SEALED
+
+
+def _written_or_reference(fn, exercise: Exercise, reference):
+    """While graded the oracle is sealed, so nothing can be checked here: ``fn`` unless it is not written yet.
+
+    The grade never depends on this choice (the grader judges the function
+    itself); it only lets the notebook's demos run on the student's code.
+    """
+    case = next(iter(exercise.cases(__import__("numpy").random.default_rng(PUBLIC_SEED))), None)
+    if case is None:
+        return fn
+    try:
+        with _time_limit(max(exercise.timeout, 1.0) * 4):
+            call_with(fn, case)
+    except NotImplementedError:
+        return reference
+    except (Exception, _CallTimeout):  # a wrong or slow function still drives the demo, as it is
+        return fn
+    return fn
 
 
 def _definitions(path: Path) -> list[ast.stmt]:

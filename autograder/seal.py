@@ -197,7 +197,9 @@ def write_sealed_reference(assignment: str, dest: Path) -> Path:
         if names & (stubs | removed):
             tree = _Sealer(stubs, removed, assignment).visit(tree)
             path.write_text(ast.unparse(ast.fix_missing_locations(tree)) + "\n", encoding="utf-8")
-    (target / "_sealed.py").write_text(_ERROR_MODULE, encoding="utf-8")
+    (target / "_sealed.py").write_text(
+        _ERROR_MODULE + f"\n\nSEALED = frozenset({sorted(stubs)!r})\n"
+        f'"""The functions sealed in this copy (those of {assignment})."""\n', encoding="utf-8")
     for path in [target, *target.rglob("*")]:
         os.chmod(path, 0o755 if path.is_dir() else 0o644)
     return target
@@ -206,14 +208,15 @@ def write_sealed_reference(assignment: str, dest: Path) -> Path:
 def sealed_overlays(assignment: str, cache: Path | None = None) -> list[tuple[Path, Path]]:
     """Read-only mounts that seal the reference in a grading kernel: ``[(sealed copy, real package)]``.
 
-    The sealed copy is written once per assignment and package version under
+    The sealed copy is written once per assignment, package version and
+    version of this module (a changed sealer writes a new copy) under
     ``cache`` (default: a folder in the system's temporary directory, private
     to the grader's uid except for reading), and mounted over the real
     ``artanim_ref`` folder, so every import path, ``__file__`` and file read
     in the kernel reaches the sealed copy only.
     """
     package = _package_dir()
-    digest = hashlib.sha256()
+    digest = hashlib.sha256(Path(__file__).read_bytes())
     for path in sorted(package.rglob("*.py")):
         digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes())
     from autograder.suites import get_suite
@@ -252,3 +255,61 @@ def sealed_name(message: str | None) -> str | None:
     """
     found = re.search(r"artanim_ref\.(\w+) is sealed", message or "")
     return found.group(1) if found else None
+
+
+def stored_names(source: str) -> set[str]:
+    """The names a cell's code would bind (assignments, functions, classes); empty if it does not parse."""
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return set()
+    names = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
+    return names | {n.name for n in ast.walk(tree)
+                    if isinstance(n, (ast.FunctionDef, ast.ClassDef, ast.AsyncFunctionDef))}
+
+
+def sealed_cells(problems: dict[int, tuple[str, str]], sources: dict[int, str], assignment: str) -> dict[int, str]:
+    """The cells that failed only because the reference is sealed while ``assignment`` is graded.
+
+    A demo cell that calls a sealed reference function raises
+    ``SealedReferenceError`` in the grading kernel (the function's code is not
+    there); a later cell that then misses a name only such a cell defines
+    raises ``NameError``. Neither says anything about the student's work.
+
+    Parameters
+    ----------
+    problems : dict
+        ``{cell index: (status, message)}`` of the cells that did not run cleanly.
+    sources : dict
+        ``{cell index: source}`` of the notebook's code cells.
+    assignment : str
+
+    Returns
+    -------
+    dict
+        ``{cell index: sealed function name}`` (``""`` for a NameError that follows one).
+
+    Examples
+    --------
+    >>> problems = {4: ("error", "cell 4 raised SealedReferenceError: artanim_ref.bezier is sealed while "
+    ...                          "04_keyframes is graded"),
+    ...             5: ("error", "cell 5 raised NameError: name 'curve' is not defined"),
+    ...             6: ("error", "cell 6 raised NameError: name 'typo' is not defined")}
+    >>> sources = {4: "curve = ref.bezier(points, s)", 5: "plot(curve)", 6: "typo"}
+    >>> sealed_cells(problems, sources, "04_keyframes")
+    {4: 'bezier', 5: ''}
+    """
+    suffix = f" is sealed while {assignment} is graded"
+    lost: set[str] = set()
+    found = {}
+    for index in sorted(problems):
+        status, message = problems[index]
+        missing = re.search(r"raised NameError: name '(\w+)' is not defined$", message)
+        if status == "error" and f"raised {SEALED_ERROR_NAME}: artanim_ref." in message and message.endswith(suffix):
+            found[index] = sealed_name(message) or ""
+        elif status == "error" and missing and missing.group(1) in lost:
+            found[index] = ""
+        else:
+            continue
+        lost |= stored_names(sources.get(index, ""))
+    return found

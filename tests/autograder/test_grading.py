@@ -66,22 +66,27 @@ def test_result_schema(graded):
     assert iso["network"] and iso["user"] and iso["limits"]["RLIMIT_AS"] == 2 * 2**30
 
 
-def sealed_demo_only(errors) -> bool:
-    """The solution's last cell is a demo that calls ref.axis_angle_to_quat, sealed while graded."""
-    return errors == ["cell 16 raised SealedReferenceError: artanim_ref.axis_angle_to_quat is sealed "
-                      "while fixture_quaternions is graded"]
+def sealed_demo_only(result) -> bool:
+    """The solution's last cell is a demo that calls ref.axis_angle_to_quat, sealed while graded:
+    a note and a cell of status "sealed", not an error."""
+    return (result["errors"] == []
+            and result["cells"] == [{"cell": 16, "status": "sealed",
+                                     "message": "cell 16 raised SealedReferenceError: artanim_ref.axis_angle_to_quat "
+                                                "is sealed while fixture_quaternions is graded"}]
+            and any(n.startswith("cell 16 could not run while grading") and "artanim_ref.axis_angle_to_quat" in n
+                    for n in result["notes"]))
 
 
 def test_solutions_score_full_marks(graded):
     result = graded["results"]["solution"]
-    assert sealed_demo_only(result["errors"]), result["errors"]
+    assert sealed_demo_only(result), (result["errors"], result["cells"])
     assert result["score"] == result["max_score"] == 12
     assert set(statuses(result).values()) == {"passed"}
 
 
 def test_released_notebook_scores_zero_without_errors(graded):
     result = graded["results"]["released"]
-    assert sealed_demo_only(result["errors"]) and result["score"] == 0, result["errors"]
+    assert sealed_demo_only(result) and result["score"] == 0, (result["errors"], result["cells"])
     assert set(statuses(result).values()) == {"missing"}
     assert all(e["feedback"] == "not implemented yet" for e in result["exercises"])
 

@@ -37,6 +37,7 @@ STUDENT_CELLS = [
     "def quat_inv(q):\n    while True:\n        pass",                           # timeout, then not_run
     "import artanim_ref\n\ndef quat_rotate(q, v):\n    return artanim_ref.quat_rotate(q, v)",   # calls reference
     "1 / 0",                                                                    # a cell that raises
+    "demo = artanim_ref.quat_mul([1.0, 0, 0, 0], [0, 1.0, 0, 0])",              # a demo of a sealed function
     "def axis_angle_to_quat(axis, angle):\n    return quat_conj(np.array([1.0, 0, 0, 0]))",  # follow_on
     "def slerp(q0, q1, t):\n"                                                   # correct: passed
     "    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)\n"
@@ -122,7 +123,7 @@ def test_case_outcomes_and_cell_statuses_are_documented(graded):
     assert {"failed", "error", "timeout", "not_run"} <= outcomes
     assert outcomes <= set(documented("outcome")), outcomes - set(documented("outcome"))
     cell_statuses = {c["status"] for c in graded["result"]["cells"]}
-    assert cell_statuses <= set(documented("cell status")), cell_statuses
+    assert {"error", "sealed"} <= cell_statuses <= set(documented("cell status")), cell_statuses
 
 
 def test_flags_are_documented(graded):

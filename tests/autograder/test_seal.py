@@ -11,11 +11,13 @@ from pathlib import Path
 import pytest
 
 import artanim_ref
+from autograder import seal
 from autograder.reference_use import code_fingerprint, reference_function
 from autograder.seal import (
     forbidden_names,
     seal_plan,
     sealed_call,
+    sealed_cells,
     sealed_names,
     sealed_overlays,
     write_sealed_reference,
@@ -167,9 +169,61 @@ def test_sealed_overlays_is_cached_and_readable(tmp_path):
     assert len(list(tmp_path.iterdir())) == 1
 
 
+def test_a_changed_sealer_writes_a_new_sealed_copy(tmp_path, monkeypatch):
+    [(first, _)] = sealed_overlays("03_quaternions", cache=tmp_path / "cache")
+    changed = tmp_path / "seal.py"
+    changed.write_bytes(Path(seal.__file__).read_bytes() + b"\n# a fix to the sealer\n")
+    monkeypatch.setattr(seal, "__file__", str(changed))
+    [(second, _)] = sealed_overlays("03_quaternions", cache=tmp_path / "cache")
+    assert second != first and (second / "_sealed.py").is_file()
+
+
+def test_the_sealed_copy_lists_its_sealed_functions(sealed):
+    assignment, folder = sealed
+    out = in_sealed_kernel(folder, "from artanim_ref._sealed import SEALED\nout['sealed'] = sorted(SEALED)")
+    assert out["sealed"] == sorted(seal_plan(get_suite(assignment))["stubs"])
+
+
+def test_cells_that_fail_only_because_of_the_seal():
+    sealed_message = "raised SealedReferenceError: artanim_ref.slerp is sealed while 03_quaternions is graded"
+    problems = {3: ("error", f"cell 3 {sealed_message}"),
+                4: ("error", "cell 4 raised NameError: name 'path' is not defined"),    # path only cell 3 binds
+                5: ("error", "cell 5 raised NameError: name 'oops' is not defined"),    # the student's own typo
+                6: ("error", "cell 6 raised SealedReferenceError: artanim_ref.slerp is sealed while "
+                             "04_keyframes is graded"),                                  # another assignment
+                7: ("timeout", f"cell 7 {sealed_message}"),
+                8: ("error", "cell 8 raised ZeroDivisionError: division by zero")}
+    sources = {3: "path = ref.slerp(q0, q1, ts)", 4: "plot(path)", 5: "oops", 6: "x = 1", 7: "", 8: "1 / 0"}
+    assert sealed_cells(problems, sources, "03_quaternions") == {3: "slerp", 4: ""}
+
+
 def test_sealed_call_finds_the_error_in_call_records():
     records = [{"status": "ok", "value": 1},
                {"status": "error", "error": "SealedReferenceError: artanim_ref.quat_mul is sealed while "
                                             "03_quaternions is graded"}]
     assert sealed_call(records).startswith("SealedReferenceError: artanim_ref.quat_mul")
     assert sealed_call(records[:1]) is None
+
+
+def test_demos_run_on_the_students_function_while_sealed(tmp_path):
+    write_sealed_reference("03_quaternions", tmp_path)
+    out = in_sealed_kernel(tmp_path, """
+import numpy as np
+from autograder import student_or_reference
+
+def quat_conj(q):
+    return np.asarray(q, dtype=float) * [1.0, -1.0, -1.0, -1.0]
+
+def quat_mul(p, q):
+    raise NotImplementedError("Exercise: write quat_mul")
+
+out["conj is the student's"] = student_or_reference(quat_conj) is quat_conj
+mul = student_or_reference(quat_mul)
+out["unwritten mul is the student's"] = mul is quat_mul
+try:
+    mul([1.0, 0, 0, 0], [1.0, 0, 0, 0])
+except Exception as exc:
+    out["mul raises"] = type(exc).__name__
+""")
+    assert out == {"conj is the student's": True, "unwritten mul is the student's": False,
+                   "mul raises": "SealedReferenceError"}
