@@ -99,12 +99,12 @@ def test_reloaded_module_and_wrapped_function():
 
         assert _verdict(quat_mul)[0] == "calls reference"
 
-        def quat_exp(v):
+        def axis_angle_to_quat(axis, angle):
             sys.setprofile(None)
-            return fresh.quat_exp(v)
+            return fresh.axis_angle_to_quat(axis, angle)
 
-        status, message = _verdict(quat_exp)
-        assert status == "calls reference" and "copy of artanim_ref.quat_exp" in message
+        status, message = _verdict(axis_angle_to_quat)
+        assert status == "calls reference" and "copy of artanim_ref.axis_angle_to_quat" in message
     finally:
         vars(module).update(saved)
 

@@ -85,21 +85,21 @@ def _result(names):
 
 def test_retyped_reference_is_flagged_copied_and_keeps_its_score(tmp_path):
     copy = notebook_from(FIXTURES / "gina.py", tmp_path)
-    result = mark_copies(_result(["quat_mul", "slerp", "quat_to_axis_angle", "quat_conj"]), copy)
+    result = mark_copies(_result(["quat_mul", "slerp", "quat_to_matrix", "quat_conj"]), copy)
     flagged = {e["id"] for e in result["exercises"] if FLAG_COPIED in e["flags"]}
-    assert flagged == {"quat_mul", "slerp", "quat_to_axis_angle"}
+    assert flagged == {"quat_mul", "slerp", "quat_to_matrix"}
     assert all(e["score"] == 1.0 for e in result["exercises"])
 
 
 @pytest.mark.parametrize("student", ["dana", "emil", "frank"])
 def test_independent_code_is_not_flagged_as_the_reference(tmp_path, student):
     path = notebook_from(FIXTURES / f"{student}.py", tmp_path)
-    result = mark_copies(_result(LONG + ["quat_to_axis_angle"]), path)
+    result = mark_copies(_result(LONG), path)
     assert not [e["id"] for e in result["exercises"] if e["flags"]]
 
 
 def test_solution_notebook_is_not_the_reference():
-    result = mark_copies(_result(LONG + ["quat_to_axis_angle"]), SOLUTION)
+    result = mark_copies(_result(LONG), SOLUTION)
     assert not [e["id"] for e in result["exercises"] if e["flags"]]
 
 
