@@ -31,7 +31,7 @@ import numpy as np
 
 from artanim_ref._validate import as_float_array, as_unit_quat
 from artanim_ref.interpolation import slerp
-from artanim_ref.quaternion import quat_exp, quat_inv, quat_log, quat_mul
+from artanim_ref.quaternion import axis_angle_to_quat, quat_inv, quat_log, quat_mul
 
 __all__ = [
     "INTERPOLATION_METHODS",
@@ -581,7 +581,18 @@ def squad_intermediates(times, quats) -> tuple[np.ndarray, np.ndarray]:
     h = np.diff(times)[:, None]
     a_log = np.concatenate([(h * w[:-1] - L_plus[:-1]) / 2.0, zero])
     b_log = np.concatenate([zero, (-h * w[1:] - L_minus[1:]) / 2.0])
-    return quat_mul(q, quat_exp(a_log)), quat_mul(q, quat_exp(b_log))
+    return _times_exp(q, a_log), _times_exp(q, b_log)
+
+
+def _times_exp(q, v) -> np.ndarray:
+    """``q ⊗ exp(0, v)``, with ``exp(0, v)`` built as the rotation by ``2|v|`` about ``v``.
+
+    Not through ``quat_exp``: notebook 04, whose squad demos call this, seals
+    ``quat_exp`` (one of its exercises) while it is graded.
+    """
+    length = np.linalg.norm(v, axis=-1, keepdims=True)
+    axis = np.where(length > 0, v / np.where(length > 0, length, 1.0), np.array([1.0, 0.0, 0.0]))
+    return quat_mul(q, axis_angle_to_quat(axis, 2.0 * length[..., 0]))
 
 
 def squad_keys(times, quats, t, segment=None) -> np.ndarray:

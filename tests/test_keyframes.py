@@ -302,6 +302,36 @@ def test_squad_keys_of_two_keys_is_slerp():
     assert _same_rotation(ref.squad_keys([0.0, 2.0], q, t), ref.slerp(q[0], q[1], t / 2))
 
 
+def test_squad_keys_works_while_notebook_04_is_graded(tmp_path):
+    # 04 seals its exercises quat_exp and squad in the student's kernel; its squad demos call squad_keys there
+    # with the student's squad
+    import json
+    import subprocess
+    import sys
+
+    from autograder.seal import write_sealed_reference
+
+    write_sealed_reference("04_keyframes", tmp_path)
+    times, keys = [0.0, 1.0, 2.5, 3.0], [[1.0, 0, 0, 0], [0.8, 0.6, 0, 0], [0.0, 0.6, 0.8, 0], [0.6, 0, 0, 0.8]]
+    code = f"""import json, numpy as np, artanim_ref as ref
+try:
+    ref.quat_exp([0.0, 0.0, 0.0])
+    sealed = False
+except Exception:
+    sealed = True
+def segment(q0, q1, s0, s1, h):   # a student's squad (ref.squad is sealed too)
+    return ref.slerp(ref.slerp(q0, q1, h, short_way=False), ref.slerp(s0, s1, h, short_way=False),
+                     2 * h * (1 - h), short_way=False)
+q = ref.squad_keys({times}, np.array({keys}), np.linspace(0, 3, 13), segment=segment)
+print(json.dumps({{"sealed": sealed, "q": q.tolist()}}))"""
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env={"PYTHONPATH": str(tmp_path)},
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    out = json.loads(done.stdout)
+    assert out["sealed"]
+    np.testing.assert_allclose(out["q"], ref.squad_keys(times, np.array(keys), np.linspace(0, 3, 13)), atol=1e-14)
+
+
 def test_align_hemispheres_keeps_rotations_and_makes_dots_positive():
     q = _random_quats(RNG, 8)
     a = ref.align_hemispheres(q)
