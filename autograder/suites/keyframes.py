@@ -15,6 +15,7 @@ import numpy as np
 import artanim_ref as ref
 from autograder.compare import allclose, same_quaternion_rotation
 from autograder.exercise import Case, Exercise, Misconception, prediction
+from autograder.hints import XYZW_HINT
 
 ASSIGNMENT = "04_keyframes"
 
@@ -30,6 +31,11 @@ def _aa(axis, angle) -> np.ndarray:
 
 def _uneven_times(rng, n) -> np.ndarray:
     return np.round(np.cumsum(rng.uniform(0.3, 2.0, size=n)), 3)
+
+
+def _write_xyzw(q):
+    """A (w, x, y, z) quaternion written out in (x, y, z, w) order."""
+    return np.roll(np.asarray(q, dtype=float), -1, axis=-1)
 
 
 # --------------------------------------------------------------------------- hermite
@@ -410,6 +416,56 @@ SLERP_BEZIER = Exercise(
 )
 
 
+# --------------------------------------------------------------------------- quat_exp
+
+
+def _exp_cases(rng):
+    yield Case("zero vector (identity)", (np.zeros(3),))
+    yield Case("tiny vector", (np.array([1e-9, 0.0, 2e-9]),))
+    yield Case("|v| = π/2 (w = 0)", (np.array([0.0, 0.0, np.pi / 2]),))
+    yield Case("|v| = π (q = -1)", (np.array([np.pi, 0.0, 0.0]),))
+    for k in range(5):
+        yield Case(f"random {k + 1}", (rng.normal(size=3),))
+
+
+def _exp_half(v):
+    v = np.asarray(v, dtype=float)
+    return ref.quat_exp(v / 2)
+
+
+def _exp_not_normalized(v):
+    v = np.asarray(v, dtype=float)
+    theta = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.concatenate([np.cos(theta), np.sin(theta) * v], axis=-1)
+
+
+def _exp_xyzw(v):
+    return _write_xyzw(ref.quat_exp(v))
+
+
+QUAT_EXP = Exercise(
+    name="quat_exp",
+    points=1,
+    hint=r"""Write $\mathbf v = \tfrac{\theta}{2}\hat{\mathbf r}$ with $\hat{\mathbf r} = \mathbf v/|\mathbf v|$ and
+$\theta = 2|\mathbf v|$: $\exp(0, \tfrac{\theta}{2}\hat{\mathbf r})$ is the axis-angle quaternion of notebook 03, so
+
+$$\exp(0, \mathbf{v}) = \left(\cos|\mathbf{v}|,\; \sin|\mathbf{v}|\,\frac{\mathbf{v}}{|\mathbf{v}|}\right),
+\qquad \exp(0, \mathbf 0) = (1, 0, 0, 0).$$
+
+`np.sinc(x / np.pi)` is $\sin x / x$ and equals 1 at $x = 0$: no special case needed.""",
+    oracle=ref.quat_exp,
+    cases=_exp_cases,
+    compare=allclose(atol=1e-9),
+    misconceptions=(
+        Misconception("half angle", "exp(0, v) = (cos|v|, sin|v| v/|v|): no halving here (it rotates by 2|v|).",
+                      _exp_half),
+        Misconception("direction not normalized", "Multiply sin|v| by the unit vector v/|v|, not by v.",
+                      _exp_not_normalized),
+        Misconception("xyzw order", XYZW_HINT, _exp_xyzw),
+    ),
+)
+
+
 # --------------------------------------------------------------------------- squad
 
 
@@ -519,4 +575,13 @@ PREDICT_SQUAD_JUMP = prediction(
     hint="Follow the dot product of the two inner results, slerp(q0, q1, h) and slerp(s0, s1, h), along the "
          "segment: keys 150° apart are 75° apart on the sphere, and the intermediates lie beyond them.")
 
-EXERCISES = [HERMITE, BEZIER, INTERPOLATE_KEYS, SLERP_KEYS, SLERP_BEZIER, SQUAD, PREDICT_SQUAD_JUMP]
+EXERCISES = [  # in notebook order
+    BEZIER,
+    HERMITE,
+    INTERPOLATE_KEYS,
+    SLERP_KEYS,
+    SLERP_BEZIER,
+    QUAT_EXP,
+    SQUAD,
+    PREDICT_SQUAD_JUMP,
+]
