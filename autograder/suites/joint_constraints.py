@@ -1,6 +1,12 @@
 """Suite of notebook 05 (joint constraints: cone and twist limits).
 
-Cases: identity, pure twists and pure swings, w = 0 (half turns), a bone
+``quat_to_axis_angle`` (reading the whole rotation's angle back, exact at
+tiny angles) opens the angle readings; its cases are the identity, w = 0,
+w < 0, a non-unit q, angles of 1e-9 and 1e-7 rad, one near 180° and seeded
+random unit quaternions, compared as rotations (any equivalent axis and
+angle), with the digits of a tiny angle checked.
+
+Cases of the swing and twist exercises: identity, pure twists and pure swings, w = 0 (half turns), a bone
 turned backwards (swing 180°), tiny angles, twists near ±180°, negative w
 (``-q`` for ``q``), non-unit quaternions and bone axes other than x, then
 seeded random ``swing ⊗ twist`` rotations. Angles are compared element-wise
@@ -15,7 +21,7 @@ import artanim_ref as ref
 from autograder.compare import same_quaternion_rotation
 from autograder.exercise import Case, Comparison, Exercise, Misconception, prediction
 from autograder.formatting import angle
-from autograder.hints import DEGREES_HINT
+from autograder.hints import DEGREES_HINT, XYZW_HINT
 
 ASSIGNMENT = "05_joint_constraints"
 
@@ -140,6 +146,122 @@ TWIST_ANGLE = Exercise(
         Misconception("half angle", "tan(θ/2) = (v·a)/w gives θ/2: double it.", _twist_half),
         Misconception("total rotation angle", "The twist is only the part of q about the axis "
                       "(tan(θ/2) = v·a / w), not the whole rotation angle of q.", _twist_total_angle),
+    ),
+)
+
+
+# --------------------------------------------------------------------------- quat_to_axis_angle
+
+
+def _unit(rng) -> np.ndarray:
+    q = rng.normal(size=4)
+    return q / np.linalg.norm(q)
+
+
+def _read_xyzw(q):
+    """The quaternion a student means when reading a (w, x, y, z) array as (x, y, z, w)."""
+    return np.roll(np.asarray(q, dtype=float), 1, axis=-1)
+
+
+def same_axis_angle(atol: float = 1e-7):
+    """``(axis, angle)`` answers compared by the rotation they describe; the axis must be a unit vector.
+
+    Any equivalent answer passes: ``(-axis, -angle)``, ``angle + 2π``, or any
+    axis when the angle is 0.
+    """
+    same = same_quaternion_rotation(atol)
+
+    def compare(expected, received, case: Case) -> Comparison:
+        if not isinstance(received, (tuple, list)) or len(received) != 2:
+            return Comparison(False, "expected a tuple (axis, angle)")
+        try:
+            axis = np.asarray(received[0], dtype=float)
+            angle = np.asarray(received[1], dtype=float)
+        except (TypeError, ValueError):
+            return Comparison(False, "axis and angle must be numbers")
+        want_axis, want_angle = np.shape(expected[0]), np.shape(expected[1])
+        if axis.shape != want_axis or angle.shape != want_angle:
+            return Comparison(False, f"expected an axis of shape {want_axis} and an angle of shape {want_angle}, "
+                                     f"got shapes {axis.shape} and {angle.shape}")
+        if not (np.all(np.isfinite(axis)) and np.all(np.isfinite(angle))):
+            return Comparison(False, "the answer contains NaN or inf")
+        norm = np.linalg.norm(axis, axis=-1)
+        if np.any(np.abs(norm - 1.0) > 1e-6):
+            return Comparison(False, f"the axis must be a unit vector (|axis| = {np.max(norm):.6g})")
+        verdict = same(ref.axis_angle_to_quat(*expected), ref.axis_angle_to_quat(axis, angle), case)
+        tiny = np.abs(np.asarray(expected[1], dtype=float)) < 1e-4
+        if verdict.ok and np.any(tiny):
+            reduced = np.abs((angle + np.pi) % (2 * np.pi) - np.pi)   # angle + 2πk and -angle are equivalent
+            want = np.abs(np.asarray(expected[1], dtype=float))
+            if np.any(tiny & (np.abs(reduced - want) > 1e-6 * want + 1e-300)):
+                return Comparison(False, f"the angle of a tiny rotation lost its digits: expected "
+                                         f"{np.max(want):.6e} rad, received {np.max(reduced):.6e} rad")
+        if verdict.ok:
+            return verdict
+        return Comparison(False, f"axis and angle describe a different rotation: {verdict.detail}")
+
+    return compare
+
+
+def _q2aa_cases(rng):
+    yield Case("identity (any axis, angle 0)", (E,))
+    yield Case("90° about z", (_aa([0, 0, 1], np.pi / 2),))
+    yield Case("180° about x (w = 0)", (_aa([1, 0, 0], np.pi),))
+    yield Case("w < 0 (the same rotation as -q)", (-_aa([0, 1, 0], 2.0),))
+    yield Case("non-unit q (|q| = 2)", (2.0 * _aa([1, 1, 1], 1.0),))
+    yield Case("tiny angle 1e-9", (_aa([0, 0, 1], 1e-9),))
+    yield Case("small angle 1e-7 (arccos keeps 2 digits)", (_aa([1, 2, 2], 1e-7),))
+    yield Case("near 180°", (_aa([1, -2, 0.5], np.pi - 1e-6),))
+    for k in range(5):
+        yield Case(f"random {k + 1}", (_unit(rng),))
+
+
+def _q2aa_half_angle(q):
+    axis, angle = ref.quat_to_axis_angle(q)
+    return axis, angle / 2
+
+
+def _q2aa_degrees(q):
+    axis, angle = ref.quat_to_axis_angle(q)
+    return axis, np.degrees(angle)
+
+
+def _q2aa_not_normalized(q):
+    q = np.asarray(q, dtype=float)
+    axis, _ = ref.quat_to_axis_angle(q)
+    return axis, 2.0 * np.arccos(np.clip(q[..., 0], -1.0, 1.0))
+
+
+def _q2aa_arccos(q):
+    axis, _ = ref.quat_to_axis_angle(q)
+    q = ref.quat_canonical(ref.quat_normalize(q))
+    return axis, 2.0 * np.arccos(np.clip(q[..., 0], -1.0, 1.0))
+
+
+def _q2aa_xyzw(q):
+    return ref.quat_to_axis_angle(_read_xyzw(q))
+
+
+QUAT_TO_AXIS_ANGLE = Exercise(
+    name="quat_to_axis_angle",
+    points=2,
+    hint=r"""$w = \cos\frac\theta2$ and $|\mathbf v| = \sin\frac\theta2$ both hold, so
+$\theta = 2\,\mathrm{atan2}(|\mathbf v|, w)$ and $\mathbf r = \mathbf v / |\mathbf v|$. `2·arccos(w)` is the same
+in exact arithmetic, but arccos is flat at $w = 1$: for $\theta = 10^{-9}$, $\cos\frac\theta2$ rounds to exactly 1
+and the angle comes back as 0.""",
+    oracle=ref.quat_to_axis_angle,
+    cases=_q2aa_cases,
+    compare=same_axis_angle(atol=1e-7),
+    misconceptions=(
+        Misconception("half angle returned", "w = cos(θ/2): the rotation angle is twice the angle you get "
+                      "from w.", _q2aa_half_angle),
+        Misconception("degrees for radians", "Return the angle in radians.", _q2aa_degrees),
+        Misconception("angle by 2·arccos(w)", "arccos is flat at w = 1: cos(θ/2) rounds to 1 for tiny θ and "
+                      "the angle loses its digits. Use θ = 2·atan2(|v|, w), accurate at every angle.",
+                      _q2aa_arccos),
+        Misconception("not normalized", "Normalize q first: w = cos(θ/2) holds only for |q| = 1.",
+                      _q2aa_not_normalized),
+        Misconception("xyzw order", XYZW_HINT, _q2aa_xyzw),
     ),
 )
 
@@ -408,5 +530,13 @@ PREDICT_SWING_OF_HALF_Q = prediction(
     hint="Use the cone formula: (1 − cos θs)/2 = q_y² + q_z² for a bone along x.")
 
 
-EXERCISES = [PREDICT_CATMULL_OVERSHOOT, PREDICT_SWING_OF_HALF_Q, PREDICT_CONE_READING,
-             SWING_ANGLE, CLAMP_CONE, TWIST_ANGLE, CLAMP_TWIST]
+EXERCISES = [  # in notebook order
+    PREDICT_CATMULL_OVERSHOOT,
+    PREDICT_SWING_OF_HALF_Q,
+    PREDICT_CONE_READING,
+    QUAT_TO_AXIS_ANGLE,
+    SWING_ANGLE,
+    TWIST_ANGLE,
+    CLAMP_CONE,
+    CLAMP_TWIST,
+]
