@@ -283,6 +283,14 @@ def _swing_arccos(q, axis):
     return np.arccos(np.clip(1.0 - 2.0 * perp2, -1.0, 1.0))
 
 
+def _swing_atan2_w(q, axis):
+    """Exercise 1's atan2 with |v⊥| for |v| but w kept: right only without a twist (w also holds cos(θt/2))."""
+    q = ref.quat_normalize(q)
+    a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    perp = q[1:] - (q[1:] @ a) * a
+    return 2.0 * np.arctan2(np.linalg.norm(perp), q[0])
+
+
 def _swing_degrees(q, axis):
     return np.degrees(ref.swing_angle(q, axis))
 
@@ -309,6 +317,9 @@ SWING_ANGLE = Exercise(
                       "arccos(1 - 2|v⊥|²) loses the digits of a small swing: for a swing of 1e-9 rad, "
                       "1 - 2|v⊥|² rounds to exactly 1 and arccos gives 0. Use 2·atan2(|v⊥|, sqrt(w² + (v·a)²)), "
                       "which keeps both |v⊥| and the rest of q.", _swing_arccos),
+        Misconception("2·atan2(|v⊥|, w)", "With a twist, w = cos(θs/2)·cos(θt/2) is not the swing's cosine: "
+                      "it also holds the twist. Find the part of q that equals cos(θs/2) whatever the twist "
+                      "(write w and v·a with θs and θt).", _swing_atan2_w),
         Misconception("q_y² + q_z² for every axis", "The slide's formula is for a bone along x; for the axis a "
                       "use |v|² - (v·a)², the part of v perpendicular to a.", _swing_fixed_x),
         Misconception("total rotation angle", "The swing angle leaves out the twist: it is the angle between "
