@@ -52,3 +52,23 @@ def test_worked_example_scores_and_feedback_are_what_the_readme_says(tmp_path):
         assert quoted in feedback, f"bob's feedback.md does not contain {quoted!r}"
     hint = re.search(r'the hint "([^"]+?)(?: …)?"', claims)
     assert hint and hint.group(1) in feedback.replace("\\", "")
+
+
+def _cells(path: Path) -> list[tuple[str, str]]:
+    import nbformat
+
+    return [(c.cell_type, c.source) for c in nbformat.read(path, as_version=4).cells]
+
+
+def test_example_submissions_follow_the_current_notebook():
+    """alice is the solution, carol the untouched student notebook, bob the student notebook with four
+    functions written: none of them may go stale when notebook 03 changes."""
+    examples = REPO / "examples" / "submissions"
+    solution, released = (_cells(REPO / folder / "03_quaternions.ipynb") for folder in ("solutions", "notebooks"))
+    assert _cells(examples / "alice" / "03_quaternions.ipynb") == solution
+    assert _cells(examples / "carol" / "03_quaternions.ipynb") == released
+    bob = _cells(examples / "bob" / "03_quaternions.ipynb")
+    assert len(bob) == len(released)
+    changed = [new for new, old in zip(bob, released) if new != old]
+    assert [source.split("(")[0] for _, source in changed] == [
+        "def quat_mul", "def quat_conj", "def quat_to_matrix", "def slerp"]
