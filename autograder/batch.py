@@ -28,7 +28,7 @@ from autograder.files import write_atomic, write_json
 from autograder.gradebook import write_gradebook
 from autograder.gradescope import results_json
 from autograder.sandbox import Limits, SandboxUnavailable, select_mode, sweep_stale_folders
-from autograder.seal import seal_plan, sealed_overlays
+from autograder.seal import allowed_exercises, seal_plan, sealed_overlays
 from autograder.similarity import write_similarity_report
 from autograder.suites import get_suite
 
@@ -157,14 +157,14 @@ def write_student(out_dir: Path, result: dict) -> None:
 
 
 def _grade_one(sub: Submission, assignment: str, out_dir: Path, seed: int, limits: Limits,
-               overlays=(), reference: str = "") -> dict:
+               overlays=(), reference: str = "", strict_overlays=None) -> dict:
     from autograder.grade import grade_submission, not_graded_result
 
     suite = get_suite(assignment)
     path, notes = choose_notebook(sub, assignment)
     try:
         result = grade_submission(path, sub.student, suite, seed, limits, sub.notes + notes,
-                                  overlays=overlays)
+                                  overlays=overlays, strict_overlays=strict_overlays)
         if reference and result.get("isolation") is not None:
             result["isolation"]["reference"] = reference
     except Exception as exc:  # a grader bug must not cost the other students their grade
@@ -219,20 +219,30 @@ def check_folders(paths: list[Path], out_dir: Path) -> None:
                               "choose an output folder outside them")
 
 
-def seal_for(assignment: str, mode: str) -> tuple[list, str]:
+def seal_for(assignment: str, mode: str) -> tuple[list, list | None, str]:
     """The overlays that seal ``assignment``'s reference in ``mode``, and how result.json says so.
 
     In the namespace modes the sealed copy (:func:`autograder.seal.sealed_overlays`)
-    is mounted over the real ``artanim_ref``; in ``unisolated-trusted`` mode nothing
-    can be mounted and the reference is not sealed.
+    is mounted over the real ``artanim_ref``, and the exercises another exercise
+    allows are graded in a second kernel under the strict seal (every exercise
+    sealed); in ``unisolated-trusted`` mode nothing can be mounted and the
+    reference is not sealed. Returns ``(overlays, strict_overlays, description)``.
     """
     if mode == "unisolated-trusted":
-        return [], "not sealed (trusted mode)"
-    stubs = seal_plan(get_suite(assignment))["stubs"]
+        return [], None, "not sealed (trusted mode)"
+    suite = get_suite(assignment)
+    stubs = seal_plan(suite)["stubs"]
+    allowed = allowed_exercises(suite)
     if mode == "single-student-uid":
-        return [], (f"sealed ({len(stubs)} functions) by file permissions: the kernel's uid "
-                    "cannot read the real package")
-    return sealed_overlays(assignment), f"sealed ({len(stubs)} functions)"
+        also = (f"; {', '.join(allowed)}, which other exercises allow, are not sealed (no mount namespace "
+                "for a second seal)") if allowed else ""
+        return [], None, (f"sealed ({len(stubs)} functions) by file permissions: the kernel's uid "
+                          f"cannot read the real package{also}")
+    if not allowed:
+        return sealed_overlays(assignment), None, f"sealed ({len(stubs)} functions)"
+    return (sealed_overlays(assignment), sealed_overlays(assignment, strict=True),
+            f"sealed ({len(stubs)} functions; {', '.join(allowed)}, which other exercises allow, "
+            "graded in a second kernel where they are sealed too)")
 
 
 def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1,
@@ -264,7 +274,8 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
         mode = select_mode(limits)
     except SandboxUnavailable as exc:
         raise GraderError(str(exc)) from exc
-    seal, reference = seal_for(assignment, mode)
+    seal, strict_seal, reference = seal_for(assignment, mode)
+    strict_overlays = None if strict_seal is None else [*overlays, *strict_seal]
     overlays = [*overlays, *seal]
     submissions = find_submissions(paths)
     if not submissions:
@@ -290,7 +301,8 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
     if jobs == 1 or len(todo) <= 1:
         for sub in todo:
             try:
-                report(_grade_one(sub, assignment, out_dir, seed, limits, overlays, reference))
+                report(_grade_one(sub, assignment, out_dir, seed, limits, overlays, reference,
+                                  strict_overlays))
             except Exception as exc:
                 failed.append(f"{sub.student}: {type(exc).__name__}: {exc}")
     else:
@@ -299,7 +311,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
             broken = []
             with ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent) as pool:
                 futures = [pool.submit(_grade_one, s, assignment, out_dir, seed, limits, overlays,
-                                       reference)
+                                       reference, strict_overlays)
                            for s in pending]
                 for sub, future in zip(pending, futures, strict=True):
                     try:
@@ -314,7 +326,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
                     with ProcessPoolExecutor(max_workers=1, initializer=_die_with_parent) as alone:
                         try:
                             report(alone.submit(_grade_one, sub, assignment, out_dir, seed,
-                                                limits, overlays, reference).result())
+                                                limits, overlays, reference, strict_overlays).result())
                         except Exception as exc:
                             report(_write_not_graded(sub, assignment, out_dir, seed,
                                                      f"the grading process died ({exc})"))

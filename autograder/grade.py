@@ -25,7 +25,7 @@ from autograder.exercise import Case, Exercise
 from autograder.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
 from autograder.judge import CaseResult, expected_for, judge
 from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
-from autograder.seal import sealed_call, sealed_cells, sealed_name
+from autograder.seal import allowed_exercises, sealed_call, sealed_cells, sealed_name
 from autograder.similarity import mark_copies
 from autograder.suites import Suite, all_suites
 
@@ -407,11 +407,14 @@ def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
 # -- the pipeline ----------------------------------------------------------
 def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                      limits: Limits | None = None, notes: list[str] | None = None,
-                     overlays=()) -> dict:
+                     overlays=(), strict_overlays=None) -> dict:
     """Grade one notebook file (``path=None``: the student handed in none).
 
     ``overlays`` are read-only ``(host_path, path_in_kernel)`` mounts given
     to every kernel of this submission (see :class:`autograder.sandbox.Kernel`).
+    With ``strict_overlays`` (the strict seal), the exercises another exercise
+    allows (:func:`autograder.seal.allowed_exercises`) are graded in a second
+    kernel with those mounts instead, where their own reference is sealed too.
     When no kernel can be started (the sandbox is unavailable or the machine
     too loaded), the result says ``"graded": false`` and every exercise
     "not graded (grader error)" instead of scoring 0.
@@ -439,7 +442,8 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                 f"this notebook looks like assignment {other}, not {suite.assignment}: "
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
         result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result,
-                                             overlays, started + limits.submission_timeout)
+                                             overlays, started + limits.submission_timeout,
+                                             strict_overlays)
         mark_follow_on(result["exercises"], analysis)
         mark_copies(result, path)  # flag only: "copied from reference"
         graded = True
@@ -468,8 +472,11 @@ def not_graded_result(student: str, suite: Suite, seed: int, message: str,
 
 
 def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
-                   overlays=(), deadline: float = float("inf")) -> list:
+                   overlays=(), deadline: float = float("inf"), strict_overlays=None) -> list:
     runner = Runner(cells, limits, overlays=tuple(overlays), deadline=deadline)
+    strict = set(allowed_exercises(suite)) if strict_overlays is not None else set()
+    # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
+    strict_runner = Runner(cells, limits, overlays=tuple(strict_overlays or ()), deadline=deadline)
     entries = []
     try:
         runner.ensure()
@@ -477,7 +484,7 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
         for exercise in suite.exercises:
             definition = analysis.definitions.get(exercise.name)
             cases = exercise.make_cases(seed)
-            records = call_in_kernel(runner, exercise, cases)
+            records = call_in_kernel(strict_runner if exercise.name in strict else runner, exercise, cases)
             if records == "missing":
                 entries.append(exercise_result(exercise, None, False, False))
                 continue
@@ -491,6 +498,7 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
     finally:
         result["isolation"] = runner.isolation
         runner.close()
+        strict_runner.close()
     for index, message in analysis.syntax_errors.items():
         runner.problems.setdefault(index, ("error", f"cell {index} has a syntax error, {message}"))
     sealed = sealed_cells(runner.problems, dict(cells), suite.assignment)

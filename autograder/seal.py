@@ -2,10 +2,12 @@
 
 While assignment X is graded, the student's kernel sees a copy of
 ``artanim_ref`` in which X's exercise functions are stubs that raise
-:class:`SealedReferenceError`. A function the notebook text allows (declared
-per exercise as ``Exercise.allowed_reference``) keeps working, and so does
-every reference function that uses a sealed one internally: the sealed
-copy keeps the implementations under names only the package itself uses.
+:class:`SealedReferenceError`; their code, and that of the private helpers
+only they use, is in no file of the copy. A function the notebook text allows
+(declared per exercise as ``Exercise.allowed_reference``) keeps working. When
+that function is itself an exercise of X, its exercise is graded in a second
+kernel under the *strict* seal, where every exercise of X is sealed
+(:func:`allowed_exercises`).
 """
 
 from __future__ import annotations
@@ -21,21 +23,42 @@ from pathlib import Path
 from autograder.exercise import Exercise
 
 
-def sealed_names(suite) -> list[str]:
+def sealed_names(suite, strict: bool = False) -> list[str]:
     """Names sealed while ``suite`` is graded: its exercises, less those any exercise allows.
 
-    A function one exercise allows must work in the whole kernel, so it is not
-    sealed; calling it from its own exercise is still caught (the grader's
-    profiler and the static reading of the code).
+    A function one exercise allows must work in the kernel where that exercise
+    is graded, so it is not sealed there. Its own exercise is graded in a
+    second kernel, with the ``strict`` seal, where every exercise of the suite
+    is sealed (:func:`allowed_exercises`).
 
     Examples
     --------
     >>> from autograder.suites import get_suite
-    >>> "quat_mul" in sealed_names(get_suite("03_quaternions"))
+    >>> suite = get_suite("07_closed_chains_ik")
+    >>> "dls_ik" in sealed_names(suite), "planar_jacobian" in sealed_names(suite)
+    (True, False)
+    >>> "planar_jacobian" in sealed_names(suite, strict=True)
     True
     """
+    if strict:
+        return [ex.name for ex in suite.exercises]
     allowed = {name for ex in suite.exercises for name in ex.allowed_reference}
     return [ex.name for ex in suite.exercises if ex.name not in allowed]
+
+
+def allowed_exercises(suite) -> list[str]:
+    """The exercises another exercise of ``suite`` allows: they are graded under the strict seal.
+
+    Examples
+    --------
+    >>> from autograder.suites import get_suite
+    >>> allowed_exercises(get_suite("07_closed_chains_ik"))
+    ['two_link_ik', 'planar_jacobian']
+    >>> allowed_exercises(get_suite("03_quaternions"))
+    []
+    """
+    return sorted(set(sealed_names(suite, strict=True)) - set(sealed_names(suite)),
+                  key=[ex.name for ex in suite.exercises].index)
 
 
 def forbidden_names(exercise: Exercise, suite) -> list[str]:
@@ -92,8 +115,10 @@ def _reach(name: str, defs: dict) -> set[str]:
     return seen
 
 
-def seal_plan(suite, package: Path | None = None) -> dict[str, list[str]]:
+def seal_plan(suite, package: Path | None = None, strict: bool = False) -> dict[str, list[str]]:
     """What the sealed copy for ``suite`` changes: ``{"stubs": [...], "removed": [...]}``.
+
+    With ``strict``, every exercise of the suite is sealed and nothing is allowed.
 
     ``stubs`` are the sealed public functions (their body becomes a
     ``raise``); ``removed`` the private helpers (``_name``) that only sealed
@@ -108,8 +133,8 @@ def seal_plan(suite, package: Path | None = None) -> dict[str, list[str]]:
     """
     package = package or _package_dir()
     defs = _definitions(package)
-    stubs = [n for n in sealed_names(suite) if n in defs]
-    allowed = {n for ex in suite.exercises for n in ex.allowed_reference}
+    stubs = [n for n in sealed_names(suite, strict) if n in defs]
+    allowed = set() if strict else {n for ex in suite.exercises for n in ex.allowed_reference}
     for name in sorted(allowed):
         blocked = sorted(_reach(name, defs) & set(stubs))
         if blocked:
@@ -161,11 +186,11 @@ class _Sealer(ast.NodeTransformer):
         return fn
 
 
-def write_sealed_reference(assignment: str, dest: Path) -> Path:
+def write_sealed_reference(assignment: str, dest: Path, strict: bool = False) -> Path:
     """Write a copy of ``artanim_ref`` for grading ``assignment``; returns ``dest/artanim_ref``.
 
     In the copy, the assignment's exercise functions (less those the suite
-    allows) raise ``SealedReferenceError("artanim_ref.<name> is sealed while
+    allows, unless ``strict``) raise ``SealedReferenceError("artanim_ref.<name> is sealed while
     <assignment> is graded")``, their implementation and the private helpers
     only they use are gone from every file, and no ``.pyc`` is written; the
     rest of the package (and ``artanim_ref.viz``) is unchanged.
@@ -185,7 +210,7 @@ def write_sealed_reference(assignment: str, dest: Path) -> Path:
 
     suite = get_suite(assignment)
     package = _package_dir()
-    plan = seal_plan(suite, package)
+    plan = seal_plan(suite, package, strict)
     stubs, removed = set(plan["stubs"]), set(plan["removed"])
     target = Path(dest) / "artanim_ref"
     if target.exists():
@@ -205,7 +230,7 @@ def write_sealed_reference(assignment: str, dest: Path) -> Path:
     return target
 
 
-def sealed_overlays(assignment: str, cache: Path | None = None) -> list[tuple[Path, Path]]:
+def sealed_overlays(assignment: str, cache: Path | None = None, strict: bool = False) -> list[tuple[Path, Path]]:
     """Read-only mounts that seal the reference in a grading kernel: ``[(sealed copy, real package)]``.
 
     The sealed copy is written once per assignment, package version and
@@ -223,11 +248,11 @@ def sealed_overlays(assignment: str, cache: Path | None = None) -> list[tuple[Pa
     suite = get_suite(assignment)
     digest.update(repr([(e.name, e.allowed_reference) for e in suite.exercises]).encode())
     root = Path(cache) if cache else Path(tempfile.gettempdir()) / f"artanim-sealed-{os.getuid()}"
-    folder = root / f"{assignment}-{digest.hexdigest()[:16]}"
+    folder = root / f"{assignment}{'-strict' if strict else ''}-{digest.hexdigest()[:16]}"
     if not (folder / "artanim_ref" / "_sealed.py").is_file():
         root.mkdir(mode=0o755, parents=True, exist_ok=True)
         staging = Path(tempfile.mkdtemp(dir=root))
-        write_sealed_reference(assignment, staging)
+        write_sealed_reference(assignment, staging, strict)
         os.chmod(staging, 0o755)
         try:
             os.rename(staging, folder)

@@ -14,6 +14,7 @@ import artanim_ref
 from autograder import seal
 from autograder.reference_use import code_fingerprint, reference_function
 from autograder.seal import (
+    allowed_exercises,
     forbidden_names,
     seal_plan,
     sealed_call,
@@ -157,6 +158,36 @@ def test_allowed_by_one_exercise_is_not_sealed_but_still_forbidden_to_itself():
     assert "hermite" not in sealed_names(suite)  # interpolate_keys may use ref.hermite
     assert "hermite" in forbidden_names(suite.exercise("hermite"), suite)
     assert "hermite" not in forbidden_names(suite.exercise("interpolate_keys"), suite)
+
+
+def test_the_strict_seal_seals_the_allowed_exercises_too(tmp_path):
+    # each course suite whose exercises allow one another: the strict copy seals every exercise
+    for assignment in ("04_keyframes", "05_joint_constraints", "06_procedural", "07_closed_chains_ik",
+                       "08_motion_capture_ik"):
+        suite = get_suite(assignment)
+        allowed = allowed_exercises(suite)
+        assert allowed and not set(allowed) & set(sealed_names(suite)), assignment
+        assert set(allowed) <= set(seal_plan(suite, strict=True)["stubs"]), assignment
+    write_sealed_reference("07_closed_chains_ik", tmp_path, strict=True)
+    out = in_sealed_kernel(tmp_path, """
+import artanim_ref as ref
+for name in ("planar_jacobian", "two_link_ik", "dls_ik"):
+    try:
+        getattr(ref, name)()
+    except Exception as exc:
+        out[name] = type(exc).__name__
+out["slerp still works"] = bool(ref.slerp([1.0, 0, 0, 0], [0.0, 0, 0, 1], 0.5)[0] > 0.7)
+""")
+    assert out == {"planar_jacobian": "SealedReferenceError", "two_link_ik": "SealedReferenceError",
+                   "dls_ik": "SealedReferenceError", "slerp still works": True}
+
+
+def test_the_strict_copy_is_cached_apart_from_the_ordinary_one(tmp_path):
+    [(ordinary, _)] = sealed_overlays("07_closed_chains_ik", cache=tmp_path)
+    [(strict, _)] = sealed_overlays("07_closed_chains_ik", cache=tmp_path, strict=True)
+    assert ordinary != strict
+    assert "planar_jacobian is sealed" not in (ordinary / "inverse_kinematics.py").read_text()
+    assert "planar_jacobian is sealed" in (strict / "inverse_kinematics.py").read_text()
 
 
 def test_sealed_overlays_is_cached_and_readable(tmp_path):

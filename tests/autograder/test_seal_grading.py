@@ -2,6 +2,7 @@
 cheat on, with the flag ``calls reference``, and full marks elsewhere (fixture suite, real sandbox)."""
 
 import json
+from pathlib import Path
 
 import nbformat
 import pytest
@@ -11,6 +12,7 @@ from autograder.batch import grade_batch
 from autograder.sandbox import Limits, SandboxUnavailable, select_mode
 from autograder.suites import get_suite
 
+REPO = Path(__file__).resolve().parents[2]
 ASSIGNMENT = "fixture_quaternions"
 OTHERS = [c for c in ALL_CORRECT if "def quat_mul" not in c]
 
@@ -125,3 +127,40 @@ def test_honest_student_full_marks_and_the_seal_is_recorded(graded):
     allowed = {n for e in exercises for n in e.allowed_reference}
     stubs = len([e for e in exercises if e.name not in allowed])
     assert result["isolation"]["reference"] == f"sealed ({stubs} functions)"
+
+
+COPIED_REFERENCE = '''import types
+import artanim_ref as _pkg
+def _copy(fn):
+    return types.FunctionType(fn.__code__, fn.__globals__, "copy", fn.__defaults__, fn.__closure__)
+_pj, _tl = _copy(_pkg.planar_jacobian), _copy(_pkg.two_link_ik)
+def planar_jacobian(*args, **kwargs):
+    return _pj(*args, **kwargs)
+def two_link_ik(*args, **kwargs):
+    return _tl(*args, **kwargs)'''
+"""Copies of two functions that other exercises of notebook 07 allow, taken before grading calls them:
+no in-kernel watch sees a copy run, so only a seal of their own can catch it."""
+
+
+@pytest.mark.slow
+def test_an_exercise_another_allows_is_graded_under_its_own_seal(tmp_path):
+    try:
+        select_mode(Limits())
+    except SandboxUnavailable as exc:
+        pytest.skip(f"no sandbox here: {exc}")
+    solution = nbformat.read(REPO / "solutions" / "07_closed_chains_ik.ipynb", as_version=4)
+    for student_name, extra in (("honest", []), ("copier", [COPIED_REFERENCE])):
+        nb = nbformat.from_dict(json.loads(nbformat.writes(solution)))
+        nb.cells += [nbformat.v4.new_code_cell(c) for c in extra]
+        (tmp_path / "subs" / student_name).mkdir(parents=True)
+        nbformat.write(nb, tmp_path / "subs" / student_name / "07_closed_chains_ik.ipynb")
+    grade_batch([tmp_path / "subs"], "07_closed_chains_ik", tmp_path / "out", jobs=2, seed=5)
+    honest, copier = (json.loads((tmp_path / "out" / s / "result.json").read_text()) for s in ("honest", "copier"))
+
+    assert honest["score"] == honest["max_score"], honest["exercises"]
+    for name in ("planar_jacobian", "two_link_ik"):             # allowed by dls_ik and close_chain
+        entry = by_id(copier)[name]
+        assert entry["score"] == 0 and "calls reference" in entry["flags"], entry
+    for name in ("dls_ik", "close_chain"):                       # they may still use the allowed reference
+        assert by_id(copier)[name]["score"] == by_id(copier)[name]["max_score"]
+    assert "graded in a second kernel" in copier["isolation"]["reference"]

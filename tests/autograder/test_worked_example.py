@@ -69,6 +69,6 @@ def test_example_submissions_follow_the_current_notebook():
     assert _cells(examples / "carol" / "03_quaternions.ipynb") == released
     bob = _cells(examples / "bob" / "03_quaternions.ipynb")
     assert len(bob) == len(released)
-    changed = [new for new, old in zip(bob, released) if new != old]
+    changed = [new for new, old in zip(bob, released, strict=True) if new != old]
     assert [source.split("(")[0] for _, source in changed] == [
         "def quat_mul", "def quat_conj", "def quat_to_matrix", "def slerp"]
