@@ -44,6 +44,7 @@ __all__ = [
     "dls_ik_3d",
     "dls_solve",
     "dls_step",
+    "euler_dls_step",
     "euler_dof_axes",
     "floor_constraint",
     "foot_contacts",
@@ -187,6 +188,59 @@ def euler_dof_axes(angles, seq: str) -> np.ndarray:
         rows.append(R[..., :, "xyz".index(axis)])
         R = R @ rot_axis(axis, angles[..., k])
     return np.stack(rows, axis=-2)
+
+
+def euler_dls_step(angles, seq: str, bone, target, damping: float = 0.1) -> np.ndarray:
+    """One damped-least-squares step of a single joint driven by its three intrinsic Euler angles.
+
+    The joint sits at the origin and carries the bone :math:`\\mathbf l`; its tip is
+    :math:`\\mathbf p = R(\\boldsymbol\\theta)\\,\\mathbf l` with
+    :math:`R` = :func:`artanim_ref.euler_to_matrix` ``(angles, seq)``. The Jacobian's
+    columns are :math:`\\mathbf a_k \\times \\mathbf p` with the axes
+    :math:`\\mathbf a_k` of :func:`euler_dof_axes`, and
+
+    .. math:: \\Delta\\boldsymbol\\theta = J^\\top (J J^\\top + \\lambda^2 I_3)^{-1}\\,(\\mathbf t - \\mathbf p).
+
+    The error is not shortened (unlike :func:`dls_step`): this is the plain step
+    whose behaviour near gimbal lock notebook 08 compares with the quaternion
+    joint's. At the lock two axes coincide, :math:`J` loses a direction, and the
+    step gives that direction a weight :math:`\\sigma^2 / (\\sigma^2 + \\lambda^2) \\approx 0`.
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+        Radians, ``angles[..., k]`` about axis ``seq[k]`` (intrinsic).
+    seq : str
+        Three axis letters, e.g. ``"zxy"``.
+    bone : array_like, shape (3,)
+        The bone in the joint's rest frame.
+    target : array_like, shape (..., 3)
+    damping : float
+        :math:`\\lambda \\ge 0`, a length.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The new angles :math:`\\boldsymbol\\theta + \\Delta\\boldsymbol\\theta`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = euler_dls_step([0.0, 0.0, 0.0], "zxy", [1.0, 0.0, 0.0], [1.0, 0.01, 0.0], damping=1e-4)
+    >>> np.round(a, 6) + 0.0        # 0.01 along y on an arm of 1 along x: 0.01 rad about z
+    array([0.01, 0.  , 0.  ])
+    """
+    from artanim_ref.euler import euler_to_matrix
+
+    angles = as_float_array(angles, "angles", (3,))
+    bone = _vec(bone, "bone")
+    if bone.shape != (3,):
+        raise ValueError(f"bone must be one vector of shape (3,), got {bone.shape}")
+    target = _vec(target, "target")
+    tip = euler_to_matrix(angles, seq) @ bone
+    axes = euler_dof_axes(angles, seq)
+    J = positional_jacobian(axes, np.zeros_like(axes), tip)
+    return angles + dls_solve(J, target - tip, damping)
 
 
 # --------------------------------------------------------------------------- ball-joint chains

@@ -280,3 +280,31 @@ def test_a_start_outside_the_limits_is_brought_inside_even_when_no_step_helps(so
     goal = end(q)                                                       # already on the target
     out = solver(q, BONES, goal, iterations=10, max_swing=np.radians(10.0))
     assert np.all(ref.swing_angle(out, BONES) <= np.radians(10.0) + 1e-9)
+
+
+@pytest.mark.parametrize("seq", ["zxy", "xyz", "yzx"])
+def test_euler_dls_step_minimises_the_damped_error_of_scipys_euler_tip(seq):
+    a = RNG.uniform(-1.2, 1.2, size=3)
+    bone, target, lam = np.array([0.2, 0.9, -0.1]), RNG.normal(size=3), 0.2
+    tip = lambda x: Rotation.from_euler(seq.upper(), x).apply(bone)  # noqa: E731  (upper case: intrinsic)
+    h = 1e-6
+    J = np.stack([(tip(a + h * np.eye(3)[k]) - tip(a - h * np.eye(3)[k])) / (2 * h) for k in range(3)], axis=1)
+    stacked = np.vstack([J, lam * np.eye(3)])                # min |J d - e|² + λ²|d|²
+    best = np.linalg.lstsq(stacked, np.concatenate([target - tip(a), np.zeros(3)]), rcond=None)[0]
+    np.testing.assert_allclose(ik3d.euler_dls_step(a, seq, bone, target, lam) - a, best, atol=1e-7)
+
+
+def test_euler_dls_step_hardly_moves_the_tip_about_the_missing_direction_at_gimbal_lock():
+    start = np.array([0.3, np.pi / 2 - 1e-3, -0.2])
+    bone = np.array([0.0, 1.0, 0.0])
+    tip = ref.euler_to_matrix(start, "zxy") @ bone
+    axes = ik3d.euler_dof_axes(start, "zxy")
+    missing = np.cross(axes[0], axes[1])
+    missing /= np.linalg.norm(missing)
+    goal = Rotation.from_rotvec(0.5 * missing).apply(tip)
+    after = ref.euler_to_matrix(ik3d.euler_dls_step(start, "zxy", bone, goal, 0.05), "zxy") @ bone
+    assert np.linalg.norm(after - tip) < 1e-3 * np.linalg.norm(goal - tip)
+    with pytest.raises(ValueError, match="bone"):
+        ik3d.euler_dls_step(start, "zxy", [[0.0, 1.0, 0.0]], goal)
+    with pytest.raises(ValueError, match="seq"):
+        ik3d.euler_dls_step(start, "zxw", bone, goal)

@@ -1,4 +1,5 @@
-"""Notebook 08 says what its suite and data do: the mistakes table names every misconception exactly."""
+"""Notebook 08 says what its suite and data do: the mistakes table names every misconception exactly, the
+prediction comes before its answer, and no cell is a wall."""
 
 from __future__ import annotations
 
@@ -23,8 +24,29 @@ def _mistakes_table() -> list[tuple[str, str]]:
 
 def test_mistakes_table_lists_every_misconception_by_its_exact_name():
     suite = get_suite("08_motion_capture_ik")
-    expected = [(m.name, ex.name) for ex in suite.exercises for m in ex.misconceptions]
+    expected = [(m.name, ex.name) for ex in suite.exercises if ex.kind == "function" for m in ex.misconceptions]
     assert _mistakes_table() == expected
+
+
+def test_the_prediction_is_asked_before_the_cell_that_computes_its_answer():
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    source = [c.source for c in nb.cells]
+    check_cell = source.index("check(predict_euler_lock_step)")
+    question = next(i for i, s in enumerate(source) if "Answer in `predict_euler_lock_step`" in s)
+    first_step = next(i for i, s in enumerate(source) if "euler_once = ik3d.euler_dls_step" in s)
+    assert question < check_cell < first_step
+    for choice in "abcd":
+        assert f"\n{choice}) " in source[question]
+
+
+def test_every_cell_a_student_reads_is_short():
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    for i, cell in enumerate(nb.cells):
+        lines = len(cell.source.splitlines())
+        if cell.cell_type == "markdown":
+            assert lines <= 25, f"markdown cell {i} has {lines} lines"
+        elif "### BEGIN SOLUTION" not in cell.source:
+            assert lines <= 15, f"code cell {i} has {lines} lines"
 
 
 def test_notebook_reads_the_shipped_clip_and_the_clip_is_documented():

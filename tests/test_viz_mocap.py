@@ -13,6 +13,7 @@ import pytest  # noqa: E402
 
 import artanim_ref as ref  # noqa: E402
 from artanim_ref.viz import mocap as vmo  # noqa: E402
+from artanim_ref.viz import mocap_plots as vmp  # noqa: E402
 from artanim_ref.viz.skeleton import bone_polyline  # noqa: E402
 
 CLIP = ref.SAMPLE_CAPTURE
@@ -76,3 +77,60 @@ def test_chain_widget_reaches_a_free_target_and_keeps_its_cones():
     assert np.all(ref.swing_angle(w.limited, w.bones) <= np.radians(10) + 1e-9)
     w.sliders["x"].value = -0.2
     np.testing.assert_allclose(_xyz(w._target)[0], [-0.2, w.sliders["y"].value, w.sliders["z"].value])
+
+
+# --------------------------------------------------------------------------- static figures (mocap_plots)
+
+
+def test_trace_records_the_distance_before_each_step_and_every_state():
+    newton = lambda x: (x + 2.0 / x) / 2.0                     # noqa: E731  x -> √2
+    misses, states = vmp.trace(newton, 1.0, lambda x: abs(x * x - 2.0), 5)
+    np.testing.assert_allclose(states[:3], [1.0, 1.5, 17 / 12])    # by hand
+    np.testing.assert_allclose(misses[:3], [1.0, 0.25, 1 / 144])
+    assert states.shape == (6,) and misses.shape == (5,)
+    assert abs(states[-1] - np.sqrt(2)) < 1e-12
+    q, bones = np.tile([1.0, 0.0, 0.0, 0.0], (2, 1)), np.array([[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+    _, path = vmp.trace(lambda q: ref.dls_step(q, bones, [1.0, 1.0, 0.0]), q, lambda q: 0.0, 3)
+    assert path.shape == (4, 2, 4)
+    with pytest.raises(ValueError, match="iterations"):
+        vmp.trace(newton, 1.0, abs, -1)
+
+
+def test_chain_convergence_draws_both_panels_from_the_given_distances():
+    near = {"a": np.array([0.4, 0.02, 0.0]), "b": np.array([0.4, 0.3, 0.2])}
+    far = {"full steps": np.array([0.1, 0.04, 0.1]), "halving": np.array([0.1, 0.0, 0.0])}
+    fig = vmp.plot_chain_convergence(near, far)
+    left, right = fig.axes
+    assert left.get_yscale() == "log" and right.get_yscale() == "symlog"
+    assert left.get_title() == "reachable target" and right.get_title() == "target out of reach"
+    assert [line.get_label() for line in left.lines] == ["a", "b"]
+    np.testing.assert_allclose(left.lines[0].get_ydata(), [0.4, 0.02, 1e-12])   # a log axis has no 0
+    np.testing.assert_allclose(right.lines[0].get_ydata(), far["full steps"])
+    assert right.get_ylim()[0] == 0.0
+    assert [t.get_text() for t in right.get_legend().get_texts()] == ["full steps", "halving"]
+    with pytest.raises(ValueError, match="at least one"):
+        vmp.plot_chain_convergence({}, far)
+
+
+def test_plot_misses_draws_into_a_given_axes_and_rejects_bad_curves():
+    fig, ax = plt.subplots()
+    assert vmp.plot_misses({"Euler": [0.5, 0.8, 1e-20], "quat": [0.5, 0.3]}, title="two", ax=ax) is fig
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), [0.5, 0.8, 1e-16])
+    assert ax.get_title() == "two" and ax.get_yscale() == "log" and ax.lines[1].get_marker() == "o"
+    with pytest.raises(ValueError, match="1-D"):
+        vmp.plot_misses({"flat": np.zeros((2, 2))})
+
+
+def test_clip_curves_plot_each_quantity_against_time():
+    seconds = np.arange(4) * 0.5
+    curves = {"captured": [3.0, 4.0, 5.0, 6.0], "after IK": [0.0, 0.0, 1e-14, 0.0], "again": [1.0, 1, 1, 1]}
+    fig = vmp.plot_clip_curves(seconds, curves, ylabel="cm", title="loop-closure error")
+    ax = fig.axes[0]
+    assert [line.get_linestyle() for line in ax.lines] == ["-", "--", "-"]
+    for line, (label, values) in zip(ax.lines, curves.items(), strict=True):
+        assert line.get_label() == label
+        np.testing.assert_allclose(line.get_xdata(), seconds)
+        np.testing.assert_allclose(line.get_ydata(), values)
+    assert ax.get_title() == "loop-closure error" and ax.get_ylabel() == "cm"
+    with pytest.raises(ValueError, match="3 values for 4 frames"):
+        vmp.plot_clip_curves(seconds, {"short": [1.0, 2.0, 3.0]}, "cm", "x")

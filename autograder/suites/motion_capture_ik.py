@@ -16,7 +16,8 @@ import numpy as np
 import artanim_ref as ref
 from artanim_ref import ik3d
 from autograder.compare import allclose, each, same_quaternion_rotation
-from autograder.exercise import Case, Exercise, Misconception
+from autograder.exercise import Case, Exercise, Misconception, prediction
+from autograder.formatting import angle
 
 ASSIGNMENT = "08_motion_capture_ik"
 
@@ -219,6 +220,23 @@ DLS_STEP = Exercise(
 )
 
 
+# --------------------------------------------------------------------------- predict_euler_lock_step
+
+PREDICT_EULER_LOCK_STEP = prediction(
+    "predict_euler_lock_step", "b", choices=["a", "b", "c", "d"],
+    wrong={"a": f"Damped least squares finds the best step among the moves its Jacobian has. At X = {angle(np.pi / 2)} "
+                "two Euler axes coincide (ik3d.euler_dof_axes), so no change of the three angles turns the bone "
+                "about the missing direction: the step gives it the weight σ²/(σ² + λ²), almost 0 when σ ≪ λ.",
+           "c": "The Euler step is not shortened, but it can only move the tip along the directions its Jacobian "
+                "has, and near the lock the goal's direction is (almost) not one of them.",
+           "d": "Only the Euler parametrisation loses a direction. The quaternion joint turns by a rotation vector "
+                "about the three world axes, a Jacobian of full rank at every orientation."},
+    hint="Which world axes can each joint turn about? For the Euler joint print "
+         "`ik3d.euler_dof_axes(start, \"zxy\")`: are two rows (almost) equal? The quaternion joint turns about the "
+         "world's x, y and z. A damped step takes a direction whose singular value is σ with the factor "
+         "σ²/(σ² + λ²).")
+
+
 # --------------------------------------------------------------------------- two_bone_ik
 
 
@@ -348,4 +366,4 @@ FLOOR_CONSTRAINT = Exercise(
 )
 
 
-EXERCISES = [CHANNEL_ROTATION, POSITIONAL_JACOBIAN, DLS_STEP, TWO_BONE_IK, FLOOR_CONSTRAINT]
+EXERCISES = [CHANNEL_ROTATION, POSITIONAL_JACOBIAN, DLS_STEP, PREDICT_EULER_LOCK_STEP, TWO_BONE_IK, FLOOR_CONSTRAINT]
