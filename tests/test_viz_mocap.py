@@ -79,6 +79,40 @@ def test_chain_widget_reaches_a_free_target_and_keeps_its_cones():
     np.testing.assert_allclose(_xyz(w._target)[0], [-0.2, w.sliders["y"].value, w.sliders["z"].value])
 
 
+def test_floor_grid_is_one_line_of_segments_on_the_floor_under_the_clip():
+    clip = ref.read_bvh(CLIP)
+    P = clip.joint_positions()
+    player = vmo.MocapPlayer(clip.skeleton, P, clip.frame_time, floor=0.0)
+    grid = _xyz(player._floor)
+    breaks = np.isnan(grid).all(axis=1)
+    points = grid[~breaks]
+    assert breaks.sum() == 14 and len(points) == 28               # 7 lines each way, one NaN row after each
+    np.testing.assert_allclose(points[:, 1], 0.0)
+    lo, hi = P.reshape(-1, 3).min(0), P.reshape(-1, 3).max(0)
+    for k in (0, 2):
+        np.testing.assert_allclose([points[:, k].min(), points[:, k].max()], [lo[k], hi[k]])
+    assert vmo.MocapPlayer(clip.skeleton, P, clip.frame_time)._floor is None
+
+
+def test_cone_slider_re_solves_only_the_limited_chain():
+    calls = []
+
+    def solver(quats, bones, target, max_swing=None, iterations=0):
+        calls.append("limited" if max_swing is not None else "free")
+        return ref.dls_ik_3d(quats, bones, target, max_swing=max_swing, iterations=iterations)
+
+    w = vmo.ChainIKWidget(solver=solver)
+    assert calls == ["limited", "free"]
+    free_before = w.free.copy()
+    w.sliders["cone"].value = 20
+    assert calls[2:] == ["limited"]
+    np.testing.assert_array_equal(w.free, free_before)
+    assert np.all(ref.swing_angle(w.limited, w.bones) <= np.radians(20) + 1e-9)
+    w.sliders["y"].value = 0.45                                    # a new target: both chains move
+    assert calls[3:] == ["limited", "free"]
+    assert "free" in w._title.get_text()
+
+
 # --------------------------------------------------------------------------- static figures (mocap_plots)
 
 

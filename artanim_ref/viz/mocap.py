@@ -32,15 +32,21 @@ def _axis_arrows(ax, origin, length):
 
 
 def _floor_grid(ax, height: float, lo, hi, up: int = 1, n: int = 7):
-    """A square grid at ``height`` on the vertical axis ``up``, spanning ``lo``..``hi`` on the other two."""
+    """A square grid at ``height`` on the vertical axis ``up``, spanning ``lo``..``hi`` on the other two.
+
+    One line whose ``2 n`` segments are separated by NaN rows: one artist to project and draw, not ``2 n``.
+    """
     a, b = [k for k in range(3) if k != up]
+    rows = []
     for s in np.linspace(0, 1, n):
         for fixed, free in ((a, b), (b, a)):
-            seg = np.zeros((2, 3))
-            seg[:, up] = height
-            seg[:, fixed] = lo[fixed] + s * (hi[fixed] - lo[fixed])
-            seg[:, free] = [lo[free], hi[free]]
-            ax.plot(*seg.T, color="0.8", lw=0.8)
+            seg = np.full((3, 3), np.nan)
+            seg[:2, up] = height
+            seg[:2, fixed] = lo[fixed] + s * (hi[fixed] - lo[fixed])
+            seg[:2, free] = [lo[free], hi[free]]
+            rows.append(seg)
+    (grid,) = ax.plot(*np.concatenate(rows).T, color="0.8", lw=0.8)
+    return grid
 
 
 class MocapPlayer(FigureWidget):
@@ -87,8 +93,7 @@ class MocapPlayer(FigureWidget):
         everything = [self.positions] + ([self.ghost] if self.ghost is not None else [])
         pts = np.concatenate([p.reshape(-1, 3) for p in everything])
         lo, hi = pts.min(0), pts.max(0)
-        if floor is not None:
-            _floor_grid(ax, float(floor), lo, hi)
+        self._floor = None if floor is None else _floor_grid(ax, float(floor), lo, hi)
         set_equal_aspect(ax, pts, margin=0.05)
         ax.set_axis_off()
         ax.set_box_aspect((1, 1, 1), zoom=1.5)
@@ -241,13 +246,20 @@ class ChainIKWidget(FigureWidget):
     def target(self) -> np.ndarray:
         return np.array([self.sliders[k].value for k in "xyz"])
 
-    def update(self) -> None:
+    def _on_change(self, change) -> None:
+        # the cone limits only the blue chain: when it moves, the free chain's problem is unchanged
+        self.update(free=change.get("owner") is not self.sliders["cone"])
+
+    def update(self, free: bool = True) -> None:
+        """Solve the limited chain (and the free one unless ``free=False``) from their last poses; redraw."""
         t = self.target
         cone = np.radians(self.sliders["cone"].value)
         n = self.iterations if hasattr(self, "_solved_once") else 8 * self.iterations   # the first solve starts at rest
+        free = free or not hasattr(self, "_solved_once")
         self._solved_once = True
         self.limited = self.solver(self.limited, self.bones, t, max_swing=cone, iterations=n)
-        self.free = self.solver(self.free, self.bones, t, iterations=n)
+        if free:
+            self.free = self.solver(self.free, self.bones, t, iterations=n)
         P = ref.ball_chain_fk(self.limited, self.bones)[0]
         F = ref.ball_chain_fk(self.free, self.bones)[0]
         self._chain.set_data_3d(*P.T)
