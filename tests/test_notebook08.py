@@ -28,15 +28,23 @@ def test_mistakes_table_lists_every_misconception_by_its_exact_name():
     assert _mistakes_table() == expected
 
 
-def test_the_prediction_is_asked_before_the_cell_that_computes_its_answer():
-    nb = nbformat.read(NOTEBOOK, as_version=4)
-    source = [c.source for c in nb.cells]
-    check_cell = source.index("check(predict_euler_lock_step)")
-    question = next(i for i, s in enumerate(source) if "Answer in `predict_euler_lock_step`" in s)
-    first_step = next(i for i, s in enumerate(source) if "euler_once = ik3d.euler_dls_step" in s)
-    assert question < check_cell < first_step
-    for choice in "abcd":
-        assert f"\n{choice}) " in source[question]
+TRUTH_CELLS = {"predict_euler_lock_step": "euler_once = ik3d.euler_dls_step",
+               "predict_pole_vector": "arm_ik = student_or_reference(two_bone_ik)"}
+
+
+def test_each_prediction_is_asked_with_its_choices_before_the_cell_that_computes_its_answer():
+    suite = get_suite("08_motion_capture_ik")
+    predictions = [ex for ex in suite.exercises if ex.kind == "prediction"]
+    assert sorted(ex.name for ex in predictions) == sorted(TRUTH_CELLS)
+    source = [c.source for c in nbformat.read(NOTEBOOK, as_version=4).cells]
+    for ex in predictions:
+        check_cell = source.index(f"check({ex.name})")
+        question = next(i for i, s in enumerate(source) if f"Answer in `{ex.name}`" in s)
+        truth = next(i for i, s in enumerate(source) if TRUTH_CELLS[ex.name] in s)
+        assert question < check_cell < truth
+        for choice, _ in ((m.name.split("'")[1], m) for m in ex.misconceptions):
+            assert f"\n{choice}) " in source[question], f"{ex.name}: choice {choice} is not in the question"
+        assert f"\n{ex.oracle()}) " in source[question]
 
 
 def test_every_cell_a_student_reads_is_short():

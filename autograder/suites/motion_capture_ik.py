@@ -311,6 +311,17 @@ TWO_BONE_IK = Exercise(
 )
 
 
+PREDICT_POLE_VECTOR = prediction(
+    "predict_pole_vector", "a", choices=["a", "b", "c"],
+    wrong={"b": "The tip goes to r + d û, with d the clipped distance and û the direction to the target: neither "
+                "depends on the pole. The pole only picks the point of the elbow's circle about the line "
+                "root–target.",
+           "c": "Out of reach the limb is straight and the elbow's circle shrinks to a point: that is where the "
+                "pole does not matter. Within reach it picks where on the circle the elbow goes."},
+    hint="Look at your two_bone_ik: which of its results uses the pole? Where can the elbow be when the tip is "
+         "fixed?")
+
+
 # --------------------------------------------------------------------------- floor_constraint
 
 
@@ -366,4 +377,5 @@ FLOOR_CONSTRAINT = Exercise(
 )
 
 
-EXERCISES = [CHANNEL_ROTATION, POSITIONAL_JACOBIAN, DLS_STEP, PREDICT_EULER_LOCK_STEP, TWO_BONE_IK, FLOOR_CONSTRAINT]
+EXERCISES = [CHANNEL_ROTATION, POSITIONAL_JACOBIAN, DLS_STEP, PREDICT_EULER_LOCK_STEP, TWO_BONE_IK,
+             PREDICT_POLE_VECTOR, FLOOR_CONSTRAINT]
