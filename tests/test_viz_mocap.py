@@ -140,7 +140,7 @@ def test_chain_convergence_draws_both_panels_from_the_given_distances():
     assert [line.get_label() for line in left.lines] == ["a", "b"]
     np.testing.assert_allclose(left.lines[0].get_ydata(), [0.4, 0.02, 1e-12])   # a log axis has no 0
     np.testing.assert_allclose(right.lines[0].get_ydata(), far["full steps"])
-    assert right.get_ylim()[0] == 0.0
+    assert right.get_ylim()[0] == 0.0 and right.yaxis.get_transform().linthresh == 1e-3
     assert [t.get_text() for t in right.get_legend().get_texts()] == ["full steps", "halving"]
     with pytest.raises(ValueError, match="at least one"):
         vmp.plot_chain_convergence({}, far)

@@ -103,7 +103,7 @@ def plot_misses(misses: dict, title: str = "", ylabel: str = "distance to the go
     return fig
 
 
-def plot_chain_convergence(reachable: dict, beyond_best: dict, figsize=(9.5, 3.4)):
+def plot_chain_convergence(reachable: dict, beyond_best: dict, linthresh: float = 1e-3, figsize=(9.5, 3.4)):
     """Two panels: distance to a reachable target, and distance beyond the best possible to one out of reach.
 
     Parameters
@@ -113,7 +113,9 @@ def plot_chain_convergence(reachable: dict, beyond_best: dict, figsize=(9.5, 3.4
     beyond_best : dict
         ``{label: |t - p_end| - (|t| - reach) per iteration}`` for a target out of reach
         (``reach`` the chain's length): zero once the chain is stretched towards it.
-        Drawn on a symmetric log scale from 0.
+        Drawn on a symmetric log scale from 0, linear below ``linthresh``.
+    linthresh : float
+        Where the right panel's scale turns from linear to logarithmic.
     figsize : tuple
 
     Returns
@@ -140,8 +142,8 @@ def plot_chain_convergence(reachable: dict, beyond_best: dict, figsize=(9.5, 3.4
     a0.legend(fontsize=7)
     for label, values in beyond_best.items():
         a1.plot(values, label=label)
-    a1.set(xlabel="iteration", ylabel="distance − (|t| − reach)", title="target out of reach", yscale="symlog",
-           ylim=(0, None))
+    a1.set_yscale("symlog", linthresh=linthresh)      # linear near 0 (a settled chain), logarithmic above
+    a1.set(xlabel="iteration", ylabel="distance − (|t| − reach)", title="target out of reach", ylim=(0, None))
     a1.legend(fontsize=7)
     fig.tight_layout()
     return fig
