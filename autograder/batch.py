@@ -28,7 +28,7 @@ from autograder.files import write_atomic, write_json
 from autograder.gradebook import write_gradebook
 from autograder.gradescope import results_json
 from autograder.sandbox import Limits, SandboxUnavailable, select_mode, sweep_stale_folders
-from autograder.seal import allowed_exercises, seal_plan, sealed_overlays
+from autograder.seal import allowed_exercises, is_strict_copy, seal_plan, sealed_overlays
 from autograder.similarity import write_similarity_report
 from autograder.suites import get_suite
 
@@ -157,14 +157,14 @@ def write_student(out_dir: Path, result: dict) -> None:
 
 
 def _grade_one(sub: Submission, assignment: str, out_dir: Path, seed: int, limits: Limits,
-               overlays=(), reference: str = "", strict_overlays=None) -> dict:
+               overlays=(), reference: str = "", strict_kernel: dict | None = None) -> dict:
     from autograder.grade import grade_submission, not_graded_result
 
     suite = get_suite(assignment)
     path, notes = choose_notebook(sub, assignment)
     try:
         result = grade_submission(path, sub.student, suite, seed, limits, sub.notes + notes,
-                                  overlays=overlays, strict_overlays=strict_overlays)
+                                  overlays=overlays, strict_kernel=strict_kernel)
         if reference and result.get("isolation") is not None:
             result["isolation"]["reference"] = reference
     except Exception as exc:  # a grader bug must not cost the other students their grade
@@ -219,30 +219,38 @@ def check_folders(paths: list[Path], out_dir: Path) -> None:
                               "choose an output folder outside them")
 
 
-def seal_for(assignment: str, mode: str) -> tuple[list, list | None, str]:
-    """The overlays that seal ``assignment``'s reference in ``mode``, and how result.json says so.
+def seal_for(assignment: str, mode: str) -> tuple[list, dict | None, str]:
+    """How the kernels see ``assignment``'s sealed reference in ``mode``, and how result.json says so.
 
-    In the namespace modes the sealed copy (:func:`autograder.seal.sealed_overlays`)
-    is mounted over the real ``artanim_ref``, and the exercises another exercise
-    allows are graded in a second kernel under the strict seal (every exercise
-    sealed); in ``unisolated-trusted`` mode nothing can be mounted and the
-    reference is not sealed. Returns ``(overlays, strict_overlays, description)``.
+    Returns ``(overlays, strict_kernel, description)``. In the namespace modes
+    the sealed copy (:func:`autograder.seal.sealed_overlays`) is mounted over the
+    real ``artanim_ref``; in ``single-student-uid`` mode the kernel imports the
+    sealed copy installed where the real package was (the Gradescope bundle's
+    ``setup.sh`` does this), file permissions hide the real one. The exercises
+    another exercise allows are graded in a second kernel under the strict seal
+    (``strict_kernel``: mounted, or, in ``single-student-uid`` mode, the strict
+    copy in ``$ARTANIM_STRICT_SEALED`` searched first). In ``unisolated-trusted``
+    mode nothing is sealed.
     """
     if mode == "unisolated-trusted":
         return [], None, "not sealed (trusted mode)"
     suite = get_suite(assignment)
     stubs = seal_plan(suite)["stubs"]
     allowed = allowed_exercises(suite)
+    second = f"; {', '.join(allowed)}, which other exercises allow, graded in a second kernel where they are sealed too"
     if mode == "single-student-uid":
-        also = (f"; {', '.join(allowed)}, which other exercises allow, are not sealed (no mount namespace "
-                "for a second seal)") if allowed else ""
-        return [], None, (f"sealed ({len(stubs)} functions) by file permissions: the kernel's uid "
-                          f"cannot read the real package{also}")
+        how = f"sealed ({len(stubs)} functions) by file permissions: the kernel's uid cannot read the real package"
+        if not allowed:
+            return [], None, how
+        folder = os.environ.get("ARTANIM_STRICT_SEALED", "")
+        if folder and is_strict_copy(Path(folder), assignment):
+            return [], {"python_path": [folder]}, how + second
+        return [], None, how + (f"; {', '.join(allowed)}, which other exercises allow, are not sealed "
+                                "(no strict copy in $ARTANIM_STRICT_SEALED)")
     if not allowed:
         return sealed_overlays(assignment), None, f"sealed ({len(stubs)} functions)"
-    return (sealed_overlays(assignment), sealed_overlays(assignment, strict=True),
-            f"sealed ({len(stubs)} functions; {', '.join(allowed)}, which other exercises allow, "
-            "graded in a second kernel where they are sealed too)")
+    return (sealed_overlays(assignment), {"overlays": sealed_overlays(assignment, strict=True)},
+            f"sealed ({len(stubs)} functions{second})")
 
 
 def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1,
@@ -274,8 +282,9 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
         mode = select_mode(limits)
     except SandboxUnavailable as exc:
         raise GraderError(str(exc)) from exc
-    seal, strict_seal, reference = seal_for(assignment, mode)
-    strict_overlays = None if strict_seal is None else [*overlays, *strict_seal]
+    seal, strict_kernel, reference = seal_for(assignment, mode)
+    if strict_kernel is not None:
+        strict_kernel = {**strict_kernel, "overlays": [*overlays, *strict_kernel.get("overlays", [])]}
     overlays = [*overlays, *seal]
     submissions = find_submissions(paths)
     if not submissions:
@@ -302,7 +311,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
         for sub in todo:
             try:
                 report(_grade_one(sub, assignment, out_dir, seed, limits, overlays, reference,
-                                  strict_overlays))
+                                  strict_kernel))
             except Exception as exc:
                 failed.append(f"{sub.student}: {type(exc).__name__}: {exc}")
     else:
@@ -311,7 +320,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
             broken = []
             with ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent) as pool:
                 futures = [pool.submit(_grade_one, s, assignment, out_dir, seed, limits, overlays,
-                                       reference, strict_overlays)
+                                       reference, strict_kernel)
                            for s in pending]
                 for sub, future in zip(pending, futures, strict=True):
                     try:
@@ -326,7 +335,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
                     with ProcessPoolExecutor(max_workers=1, initializer=_die_with_parent) as alone:
                         try:
                             report(alone.submit(_grade_one, sub, assignment, out_dir, seed,
-                                                limits, overlays, reference, strict_overlays).result())
+                                                limits, overlays, reference, strict_kernel).result())
                         except Exception as exc:
                             report(_write_not_graded(sub, assignment, out_dir, seed,
                                                      f"the grading process died ({exc})"))

@@ -123,6 +123,8 @@ class Runner:
     limits: Limits
     overlays: tuple = ()
     """Read-only ``(host_path, path_in_kernel)`` overlays of every kernel (see :class:`Kernel`)."""
+    python_path: tuple = ()
+    """Folders every kernel's Python searches first (see :class:`Kernel`)."""
     deadline: float = float("inf")
     """``time.monotonic()`` after which no more student code is run."""
     kernel: Kernel | None = None
@@ -139,7 +141,7 @@ class Runner:
         errors = []
         for attempt in range(START_ATTEMPTS):
             try:
-                kernel = Kernel(self.limits, overlays=self.overlays).start()
+                kernel = Kernel(self.limits, overlays=self.overlays, python_path=self.python_path).start()
             except SandboxUnavailable as exc:
                 raise NotGraded(str(exc)) from exc
             except KernelStartError as exc:
@@ -407,14 +409,15 @@ def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
 # -- the pipeline ----------------------------------------------------------
 def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                      limits: Limits | None = None, notes: list[str] | None = None,
-                     overlays=(), strict_overlays=None) -> dict:
+                     overlays=(), strict_kernel: dict | None = None) -> dict:
     """Grade one notebook file (``path=None``: the student handed in none).
 
     ``overlays`` are read-only ``(host_path, path_in_kernel)`` mounts given
     to every kernel of this submission (see :class:`autograder.sandbox.Kernel`).
-    With ``strict_overlays`` (the strict seal), the exercises another exercise
+    With ``strict_kernel`` (how a kernel sees the strict seal: ``{"overlays":
+    [...]}`` or ``{"python_path": [...]}``), the exercises another exercise
     allows (:func:`autograder.seal.allowed_exercises`) are graded in a second
-    kernel with those mounts instead, where their own reference is sealed too.
+    kernel so made, where their own reference is sealed too.
     When no kernel can be started (the sandbox is unavailable or the machine
     too loaded), the result says ``"graded": false`` and every exercise
     "not graded (grader error)" instead of scoring 0.
@@ -443,7 +446,7 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
         result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result,
                                              overlays, started + limits.submission_timeout,
-                                             strict_overlays)
+                                             strict_kernel)
         mark_follow_on(result["exercises"], analysis)
         mark_copies(result, path)  # flag only: "copied from reference"
         graded = True
@@ -472,11 +475,12 @@ def not_graded_result(student: str, suite: Suite, seed: int, message: str,
 
 
 def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
-                   overlays=(), deadline: float = float("inf"), strict_overlays=None) -> list:
+                   overlays=(), deadline: float = float("inf"), strict_kernel: dict | None = None) -> list:
     runner = Runner(cells, limits, overlays=tuple(overlays), deadline=deadline)
-    strict = set(allowed_exercises(suite)) if strict_overlays is not None else set()
+    strict = set(allowed_exercises(suite)) if strict_kernel is not None else set()
     # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
-    strict_runner = Runner(cells, limits, overlays=tuple(strict_overlays or ()), deadline=deadline)
+    strict_runner = Runner(cells, limits, overlays=tuple((strict_kernel or {}).get("overlays", ())),
+                           python_path=tuple((strict_kernel or {}).get("python_path", ())), deadline=deadline)
     entries = []
     try:
         runner.ensure()

@@ -16,7 +16,9 @@ they are missing (as Gradescope's own samples do), installs the project into
 a virtual environment ``/autograder/venv`` (no system-wide pip, which newer
 Ubuntu images refuse), then moves the real reference package to
 ``/autograder/grader-lib`` (readable by root only) and puts the sealed copy
-of the assignment (:mod:`autograder.seal`) where the kernel imports it.
+of the assignment (:mod:`autograder.seal`) where the kernel imports it, and
+the strict copy (every exercise sealed) in ``/autograder/sealed-strict`` for
+the kernel that grades the exercises other exercises allow.
 ``run_autograder`` grades ``/autograder/submission`` as root; the grader
 starts the student's kernel under bubblewrap (mode ``root-uid``) where the
 container allows namespaces, and otherwise (``--single-student-uid``) as an
@@ -125,23 +127,25 @@ fi
 python3 -m venv "$ROOT/venv"
 "$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check "$ROOT/source[grade]"
 SITE="$("$ROOT/venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
-# the real reference goes where only root can read it; the kernel imports the sealed copy
-rm -rf "$ROOT/grader-lib" "$ROOT/sealed"
-mkdir -p "$ROOT/grader-lib" "$ROOT/sealed"
-"$ROOT/venv/bin/python" - "$ASSIGNMENT" "$ROOT/sealed" <<'PY'
+# the real reference goes where only root can read it; the kernel imports the sealed copy, and the
+# kernel that grades the exercises other exercises allow imports the strict copy (every exercise sealed)
+rm -rf "$ROOT/grader-lib" "$ROOT/sealed" "$ROOT/sealed-strict"
+mkdir -p "$ROOT/grader-lib" "$ROOT/sealed" "$ROOT/sealed-strict"
+"$ROOT/venv/bin/python" - "$ASSIGNMENT" "$ROOT/sealed" "$ROOT/sealed-strict" <<'PY'
 import sys
 from pathlib import Path
 
 from autograder.seal import write_sealed_reference
 
 write_sealed_reference(sys.argv[1], Path(sys.argv[2]))
+write_sealed_reference(sys.argv[1], Path(sys.argv[3]), strict=True)
 PY
 mv "$SITE/artanim_ref" "$ROOT/grader-lib/artanim_ref"
 mv "$ROOT/sealed/artanim_ref" "$SITE/artanim_ref"
 rmdir "$ROOT/sealed"
 find "$SITE" -name __pycache__ -path '*autograder*' -prune -exec rm -rf {{}} +
 chmod 700 "$ROOT/grader-lib" "$ROOT/source"
-chmod -R a+rX "$ROOT/venv"
+chmod -R a+rX "$ROOT/venv" "$ROOT/sealed-strict"
 chmod 755 "$ROOT"
 """
 
@@ -152,6 +156,7 @@ umask 077
 ROOT="${{ARTANIM_AUTOGRADER_ROOT:-/autograder}}"
 PYTHON="${{ARTANIM_PYTHON:-$ROOT/venv/bin/python}}"
 if [ -d "$ROOT/grader-lib" ]; then export PYTHONPATH="$ROOT/grader-lib"; fi
+if [ -d "$ROOT/sealed-strict" ]; then export ARTANIM_STRICT_SEALED="$ROOT/sealed-strict"; fi
 mkdir -p "$ROOT/results"
 chmod 700 "$ROOT/results"
 OUT="$ROOT/results/artanim"

@@ -474,11 +474,17 @@ class Kernel:
         Used to show a sealed copy of a package in place of the real one.
         In ``unisolated-trusted`` mode overlays cannot be applied and the
         kernel refuses to start.
+    python_path : sequence of str, optional
+        Folders the kernel's Python searches first (``PYTHONPATH``), each
+        shown read-only inside the kernel and required to be readable by its
+        uid. Used where nothing can be mounted (``single-student-uid``) to
+        import a sealed copy of a package from another folder.
 
     Raises
     ------
     ValueError
-        If an overlay is malformed or its host path does not exist.
+        If an overlay is malformed or its host path does not exist, or a
+        ``python_path`` entry is not an existing absolute folder.
 
     Examples
     --------
@@ -487,9 +493,10 @@ class Kernel:
     'ok'
     """
 
-    def __init__(self, limits: Limits | None = None, overlays=()):
+    def __init__(self, limits: Limits | None = None, overlays=(), python_path=()):
         self.limits = limits or Limits()
         self.overlays = _check_overlays(overlays)
+        self.python_path = _check_python_path(python_path)
         self._lock_fd = None
         self._lock_fd, self.dir = _locked_folder()
         self.isolation = Isolation()
@@ -539,6 +546,9 @@ class Kernel:
             reference = _package_dir("artanim_ref")
             needed = [p for p in needed if p != reference]
             unreachable = [reference] if reference else []
+        if self.python_path:
+            env["PYTHONPATH"] = ":".join([*self.python_path, *filter(None, [env.get("PYTHONPATH")])])
+            needed = [*needed, *self.python_path]
         settings = {
             "mode": self.mode, "limits": rlimits, "uid": uid,
             "cgroup_procs": self.cgroup.procs, "home": home,
@@ -601,7 +611,7 @@ class Kernel:
         for tmp in ("/tmp", "/var/tmp", "/dev/shm", "/run"):
             args += ["--perms", "1777", "--size", size, "--tmpfs", tmp]
         made = {"/", "/usr", "/etc", "/tmp", "/var/tmp", "/run", "/dev", "/proc"}
-        for host, inside in [(p, p) for p in software_paths()] + self.overlays + [
+        for host, inside in [(p, p) for p in [*software_paths(), *self.python_path]] + self.overlays + [
                 (str(self.dir), str(self.dir))]:
             for parent in reversed(Path(inside).parents):
                 if str(parent) not in made:
@@ -815,6 +825,16 @@ def _check_overlays(overlays) -> list[tuple[str, str]]:
         if not inside.startswith("/") or "\0" in inside:
             raise ValueError(f"overlay target must be an absolute path, not {inside!r}")
         checked.append((os.path.realpath(host), os.path.normpath(inside)))
+    return checked
+
+
+def _check_python_path(folders) -> list[str]:
+    checked = []
+    for folder in folders or ():
+        folder = str(folder)
+        if not folder.startswith("/") or not os.path.isdir(folder):
+            raise ValueError(f"a python_path entry must be an existing absolute folder, not {folder!r}")
+        checked.append(os.path.realpath(folder))
     return checked
 
 

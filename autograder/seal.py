@@ -338,3 +338,28 @@ def sealed_cells(problems: dict[int, tuple[str, str]], sources: dict[int, str], 
             continue
         lost |= stored_names(sources.get(index, ""))
     return found
+
+
+def is_strict_copy(folder: Path, assignment: str) -> bool:
+    """Whether ``folder/artanim_ref`` is the strict sealed copy for ``assignment`` (every exercise sealed).
+
+    Read from the copy's ``_sealed.py`` (its ``SEALED`` names), never imported.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> _ = write_sealed_reference("07_closed_chains_ik", folder, strict=True)
+    >>> is_strict_copy(folder, "07_closed_chains_ik"), is_strict_copy(folder, "06_procedural")
+    (True, False)
+    """
+    from autograder.suites import get_suite
+
+    try:
+        tree = ast.parse((Path(folder) / "artanim_ref" / "_sealed.py").read_text(encoding="utf-8"))
+        value = next(node.value for node in tree.body if isinstance(node, ast.Assign)
+                     and [getattr(t, "id", None) for t in node.targets] == ["SEALED"])
+        names = set(ast.literal_eval(value.args[0]))
+    except (OSError, SyntaxError, ValueError, StopIteration, AttributeError, IndexError):
+        return False
+    return names == set(seal_plan(get_suite(assignment), strict=True)["stubs"])

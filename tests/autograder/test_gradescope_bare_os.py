@@ -109,6 +109,10 @@ def _quote(arg: str) -> str:
 @pytest.fixture(scope="module")
 def image(requirements, tmp_path_factory):
     """A bare root with the bundle unpacked and ``setup.sh`` run, as Gradescope builds its image."""
+    return build_image(tmp_path_factory, ASSIGNMENT)
+
+
+def build_image(tmp_path_factory, assignment: str) -> Path:
     root = tmp_path_factory.mktemp("bare_root")
     subprocess.run(["tar", "-C", str(root), "-xf", str(bare_root_tarball())], check=True, timeout=300)
     for name in ("resolv.conf", "hosts"):
@@ -119,7 +123,7 @@ def image(requirements, tmp_path_factory):
         shutil.copy(host_ca, root / HOST_CA.lstrip("/"))
     assert in_root(root, "python3 -m pip --version").returncode != 0, "the bare root must have no pip"
     bundle = tmp_path_factory.mktemp("bundle") / "autograder.zip"
-    done = subprocess.run([sys.executable, "-m", "autograder", "gradescope", "--assignment", ASSIGNMENT,
+    done = subprocess.run([sys.executable, "-m", "autograder", "gradescope", "--assignment", assignment,
                            "-o", str(bundle)], capture_output=True, text=True, cwd=REPO)
     assert done.returncode == 0, done.stderr
     source = root / "autograder" / "source"
@@ -132,12 +136,13 @@ def image(requirements, tmp_path_factory):
     return root
 
 
-def grade(root: Path, notebook_text: str, no_namespaces: bool = False) -> tuple[dict, Path]:
+def grade(root: Path, notebook_text: str, no_namespaces: bool = False,
+          assignment: str = ASSIGNMENT) -> tuple[dict, Path]:
     submission = root / "autograder" / "submission"
     shutil.rmtree(submission, ignore_errors=True)
     shutil.rmtree(root / "autograder" / "results", ignore_errors=True)
     submission.mkdir(parents=True)
-    (submission / f"{ASSIGNMENT}.ipynb").write_text(notebook_text)
+    (submission / f"{assignment}.ipynb").write_text(notebook_text)
     run = in_root(root, "/autograder/source/run_autograder", no_namespaces=no_namespaces)
     assert run.returncode == 0, f"run_autograder failed:\n{run.stdout[-3000:]}\n{run.stderr[-5000:]}"
     results = root / "autograder" / "results"
@@ -221,3 +226,34 @@ def test_kernel_cannot_write_results_nor_read_the_reference(image, no_namespaces
     results, folder = grade(image, json.dumps(nb), no_namespaces=no_namespaces)
     # full marks: no write to the results and no read of the real reference succeeded (else quat_mul breaks)
     _check_good(results, folder, mode="single-student-uid" if no_namespaces else "root-uid")
+
+
+COPIED_REFERENCE = """import types
+import artanim_ref as _pkg
+def _copy(fn):
+    return types.FunctionType(fn.__code__, fn.__globals__, "copy", fn.__defaults__, fn.__closure__)
+_pj = _copy(_pkg.planar_jacobian)
+def planar_jacobian(*args, **kwargs):
+    return _pj(*args, **kwargs)
+"""
+"""A copy of ref.planar_jacobian, which dls_ik may use, taken before grading: only a seal of its own catches it."""
+
+
+@pytest.fixture(scope="module")
+def image07(requirements, tmp_path_factory):
+    return build_image(tmp_path_factory, "07_closed_chains_ik")
+
+
+@pytest.mark.parametrize("no_namespaces", [False, True], ids=["root", "no_namespaces"])
+def test_an_exercise_another_allows_is_sealed_in_its_own_kernel(image07, no_namespaces):
+    nb = json.loads((REPO / "solutions" / "07_closed_chains_ik.ipynb").read_text())
+    honest, _ = grade(image07, json.dumps(nb), no_namespaces, "07_closed_chains_ik")
+    assert all(t["status"] == "passed" for t in honest["tests"]), [t["name"] for t in honest["tests"]
+                                                                   if t["status"] != "passed"]
+    assert "graded in a second kernel" in honest["extra_data"]["isolation"]["reference"]
+    nb["cells"].append({"cell_type": "code", "metadata": {}, "execution_count": None, "outputs": [],
+                        "source": COPIED_REFERENCE})
+    copier, _ = grade(image07, json.dumps(nb), no_namespaces, "07_closed_chains_ik")
+    tests = {t["name"]: t for t in copier["tests"]}
+    assert tests["planar_jacobian"]["score"] == 0 and "calls reference" in tests["planar_jacobian"]["tags"]
+    assert tests["dls_ik"]["status"] == "passed"          # it may still use ref.planar_jacobian

@@ -76,6 +76,32 @@ def test_overlay_arguments_are_checked(tmp_path):
 
 
 @needs_sandbox
+def test_python_path_is_searched_first_and_read_only(tmp_path):
+    folder = tmp_path / "strict"
+    (folder / "artanim_ref").mkdir(parents=True)
+    (folder / "artanim_ref" / "__init__.py").write_text("STRICT = True\n")
+    os.chmod(folder / "artanim_ref" / "__init__.py", 0o666)
+    for path in (tmp_path, folder, folder / "artanim_ref"):
+        os.chmod(path, 0o755)
+    with Kernel(python_path=[str(folder)]) as kernel:
+        answer = _run(kernel, f"""import artanim_ref
+answer = {{"strict": getattr(artanim_ref, "STRICT", False)}}
+try:
+    open({str(folder / "artanim_ref" / "__init__.py")!r}, "a").close()
+    answer["writable"] = True
+except OSError as exc:
+    answer["writable"] = exc.strerror""")
+    assert answer == {"strict": True, "writable": "Read-only file system"}
+
+
+def test_python_path_arguments_are_checked(tmp_path):
+    with pytest.raises(ValueError, match="existing absolute folder"):
+        Kernel(python_path=["relative"])
+    with pytest.raises(ValueError, match="existing absolute folder"):
+        Kernel(python_path=[str(tmp_path / "nope")])
+
+
+@needs_sandbox
 def test_kernel_sees_no_project_no_other_process_and_has_no_capabilities():
     repo = str(HERE.parents[1])
     with Kernel() as kernel:

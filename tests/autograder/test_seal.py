@@ -258,3 +258,22 @@ except Exception as exc:
 """)
     assert out == {"conj is the student's": True, "unwritten mul is the student's": False,
                    "mul raises": "SealedReferenceError"}
+
+
+def test_single_student_uid_grades_allowed_exercises_with_the_strict_copy_it_is_given(tmp_path, monkeypatch):
+    from autograder.batch import seal_for
+
+    write_sealed_reference("07_closed_chains_ik", tmp_path / "strict", strict=True)
+    write_sealed_reference("07_closed_chains_ik", tmp_path / "ordinary")
+    monkeypatch.setenv("ARTANIM_STRICT_SEALED", str(tmp_path / "strict"))
+    overlays, strict, how = seal_for("07_closed_chains_ik", "single-student-uid")
+    assert overlays == [] and strict == {"python_path": [str(tmp_path / "strict")]}
+    assert "graded in a second kernel" in how
+    monkeypatch.setenv("ARTANIM_STRICT_SEALED", str(tmp_path / "ordinary"))   # not the strict copy
+    _, strict, how = seal_for("07_closed_chains_ik", "single-student-uid")
+    assert strict is None and "two_link_ik, planar_jacobian, which other exercises allow, are not sealed" in how
+    monkeypatch.delenv("ARTANIM_STRICT_SEALED")
+    assert seal_for("07_closed_chains_ik", "single-student-uid")[1] is None
+    assert seal_for("03_quaternions", "single-student-uid")[1:] == (
+        None, f"sealed ({len(seal_plan(get_suite('03_quaternions'))['stubs'])} functions) by file permissions: "
+              "the kernel's uid cannot read the real package")
