@@ -359,8 +359,8 @@ def _case_entry(r: CaseResult) -> dict:
 def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_reference: bool,
              reference_name: str) -> str:
     if uses_reference and reference_name == exercise.name:
-        return (f"{exercise.name} calls artanim_ref.{exercise.name} itself, so it scores 0: "
-                "write it without the reference implementation")
+        return (f"{exercise.name} calls artanim_ref.{exercise.name} (directly or through another reference "
+                "function), so it scores 0: write it without the reference implementation")
     if uses_reference:
         return (f"{exercise.name} calls artanim_ref.{reference_name}, which is sealed while this "
                 "assignment is graded, so it scores 0: write it without the reference implementation")

@@ -13,11 +13,13 @@ kernel under the *strict* seal, where every exercise of X is sealed
 from __future__ import annotations
 
 import ast
+import functools
 import hashlib
 import os
 import re
 import shutil
 import tempfile
+import types
 from pathlib import Path
 
 from autograder.exercise import Exercise
@@ -62,7 +64,8 @@ def allowed_exercises(suite) -> list[str]:
 
 
 def forbidden_names(exercise: Exercise, suite) -> list[str]:
-    """Reference functions ``exercise`` must not use: its own and the sealed ones, less what it allows.
+    """Reference functions ``exercise`` must not use: its own, the sealed ones, and the public
+    functions that use a sealed one internally (they fail in the sealed kernel too), less what it allows.
 
     Examples
     --------
@@ -70,9 +73,22 @@ def forbidden_names(exercise: Exercise, suite) -> list[str]:
     >>> suite = get_suite("03_quaternions")
     >>> sorted(forbidden_names(suite.exercise("quat_conj"), suite))[:2]
     ['axis_angle_to_quat', 'matrix_to_quat']
+    >>> "matrix_to_euler" in forbidden_names(suite.exercise("matrix_to_quat"), suite)   # it uses matrix_to_quat
+    True
     """
-    names = dict.fromkeys([exercise.name, *sealed_names(suite)])
+    sealed = sealed_names(suite)
+    names = dict.fromkeys([exercise.name, *sealed, *_users_of(tuple(sealed))])
     return [n for n in names if n == exercise.name or n not in exercise.allowed_reference]
+
+
+@functools.lru_cache(maxsize=32)
+def _users_of(sealed: tuple[str, ...]) -> list[str]:
+    """The public reference functions, not in ``sealed``, whose code reaches one of ``sealed``."""
+    import artanim_ref
+
+    defs = _definitions(_package_dir())
+    return sorted(n for n in defs if not n.startswith("_") and n not in sealed
+                  and isinstance(getattr(artanim_ref, n, None), types.FunctionType) and _reach(n, defs) & set(sealed))
 
 
 # -- the sealed copy ------------------------------------------------------------

@@ -315,8 +315,8 @@ SWING_ANGLE = Exercise(
     misconceptions=(
         Misconception("arccos of the slide's formula",
                       "arccos(1 - 2|v⊥|²) loses the digits of a small swing: for a swing of 1e-9 rad, "
-                      "1 - 2|v⊥|² rounds to exactly 1 and arccos gives 0. Use 2·atan2(|v⊥|, sqrt(w² + (v·a)²)), "
-                      "which keeps both |v⊥| and the rest of q.", _swing_arccos),
+                      "1 - 2|v⊥|² rounds to exactly 1 and arccos gives 0. Read the angle as exercise 1 did, with atan2 "
+                      "of its half-angle sine |v⊥| and cosine (which part of q is that?).", _swing_arccos),
         Misconception("2·atan2(|v⊥|, w)", "With a twist, w = cos(θs/2)·cos(θt/2) is not the swing's cosine: "
                       "it also holds the twist. Find the part of q that equals cos(θs/2) whatever the twist "
                       "(write w and v·a with θs and θt).", _swing_atan2_w),

@@ -35,6 +35,16 @@ def test_direct_call():
     assert message == "calls artanim_ref.quat_conj: this scores 0 when graded"
 
 
+def test_a_reference_function_that_uses_the_sealed_one_internally():
+    # ref.matrix_to_euler uses ref.matrix_to_quat, so it fails in the sealed kernel: check says so first
+    def matrix_to_quat(R):
+        return ref.euler_to_quat(ref.matrix_to_euler(R, "xyz"), "xyz")
+
+    status, message = _verdict(matrix_to_quat)
+    assert status == "calls reference"
+    assert "calls artanim_ref.matrix_to_euler" in message and message.endswith("this scores 0 when graded")
+
+
 def test_alias_and_sys_modules():
     from artanim_ref import quat_conj as qc
 
