@@ -127,13 +127,22 @@ def test_other_sealed_exercise_of_the_assignment_counts():
     assert _verdict(quat_inv) == ("calls reference", "calls artanim_ref.quat_conj: this scores 0 when graded")
 
 
-def test_allowed_reference_and_its_internal_calls_do_not_count():
-    # ref.quat_angle is no exercise; it uses quat_mul and quat_conj internally
+def test_a_reference_function_that_works_while_sealed_does_not_count():
+    # ref.quat_normalize is no exercise and uses none: it works in the sealed kernel
+    def quat_conj(q):
+        ref.quat_normalize([2.0, 0.0, 0.0, 0.0])
+        return own_conj(q)
+
+    assert _verdict(quat_conj)[0] == "passed"
+
+
+def test_a_reference_function_that_needs_a_sealed_one_counts():
+    # ref.quat_angle is no exercise, but it uses quat_mul and quat_conj internally: sealed, it raises
     def quat_conj(q):
         ref.quat_angle(ref.quat_normalize([1.0, 0.0, 0.0, 0.0]), [1.0, 0.0, 0.0, 0.0])
         return own_conj(q)
 
-    assert _verdict(quat_conj)[0] == "passed"
+    assert _verdict(quat_conj) == ("calls reference", "calls artanim_ref.quat_angle: this scores 0 when graded")
 
 
 def test_allowed_by_the_suite():

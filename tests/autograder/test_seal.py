@@ -277,3 +277,26 @@ def test_single_student_uid_grades_allowed_exercises_with_the_strict_copy_it_is_
     assert seal_for("03_quaternions", "single-student-uid")[1:] == (
         None, f"sealed ({len(seal_plan(get_suite('03_quaternions'))['stubs'])} functions) by file permissions: "
               "the kernel's uid cannot read the real package")
+
+
+def test_a_public_function_that_uses_a_sealed_one_fails_in_the_sealed_kernel(tmp_path):
+    """What check() calls "needs a sealed one" (forbidden_names) really fails when graded."""
+    write_sealed_reference("03_quaternions", tmp_path)
+    suite = get_suite("03_quaternions")
+    users = [n for n in forbidden_names(suite.exercise("slerp"), suite) if n not in sealed_names(suite)]
+    assert {"quat_angle", "matrix_to_euler"} <= set(users)
+    out = in_sealed_kernel(tmp_path, """
+import numpy as np
+import artanim_ref as ref
+try:
+    ref.quat_angle(ref.IDENTITY, ref.IDENTITY)
+except Exception as exc:
+    out["quat_angle"] = type(exc).__name__
+try:
+    ref.matrix_to_euler(np.eye(3), "xyz")
+except Exception as exc:
+    out["matrix_to_euler"] = type(exc).__name__
+out["quat_normalize"] = ref.quat_normalize([2.0, 0, 0, 0]).tolist()
+""")
+    assert out == {"quat_angle": "SealedReferenceError", "matrix_to_euler": "SealedReferenceError",
+                   "quat_normalize": [1.0, 0.0, 0.0, 0.0]}
