@@ -26,6 +26,21 @@ def test_plot_channel_draws_every_method_and_the_handles():
     plt.close("all")
 
 
+def test_plot_channel_shows_both_tangent_arrows_whole():
+    # notebook 04's channel: the tangent at the 90° key points above every curve
+    times, values = np.array([0.0, 1.0, 1.5, 3.0, 4.0]), np.radians([0.0, 60.0, 20.0, 90.0, 80.0])
+    ax = kv.plot_channel(times, values, segment=2)
+    arrows = [a for a in ax.texts if getattr(a, "arrow_patch", None) is not None]
+    assert len(arrows) == 2
+    bottom, top = ax.get_ylim()
+    left, right = ax.get_xlim()
+    for arrow in arrows:
+        (x0, y0), (x1, y1) = arrow.xyann, arrow.xy
+        assert left <= min(x0, x1) and max(x0, x1) <= right and bottom <= min(y0, y1) and max(y0, y1) <= top
+    assert max(a.xy[1] for a in arrows) > np.degrees(values.max())     # the arrow that points over the top
+    plt.close("all")
+
+
 def test_plot_hermite_basis_has_four_curves():
     ax = kv.plot_hermite_basis()
     assert len(ax.get_lines()) == 5  # four functions and the zero line

@@ -96,8 +96,11 @@ def plot_channel(times, values, segment: int = 1, methods=("step", "linear", "ca
         ax.plot(tb, scale * b, "s--", color="tab:green", ms=6, lw=1.2, label=f"Bezier control points, segment {k}")
         for j in (k, k + 1):
             dt = 0.25 * h
-            ax.annotate("", xy=(times[j] + dt, scale * (values[j] + dt * v[j])), xytext=(times[j], scale * values[j]),
+            tip = (times[j] + dt, scale * (values[j] + dt * v[j]))
+            ax.annotate("", xy=tip, xytext=(times[j], scale * values[j]),
                         arrowprops={"arrowstyle": "->", "color": "tab:red", "lw": 1.8})
+            ax.update_datalim([tip])  # an arrow whose tip leaves the axes would not be drawn at all
+        ax.autoscale_view()
         ax.plot([], [], color="tab:red", lw=1.8, label="Catmull-Rom tangents")
     ax.plot(times, scale * values, label="keys", **KEY_STYLE)
     ax.set_xlabel("time t")
