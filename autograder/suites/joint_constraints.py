@@ -139,6 +139,9 @@ TWIST_ANGLE = Exercise(
     oracle=ref.twist_angle,
     cases=_angle_cases,
     compare=same_angle(atol=1e-9),
+    hint=("θt = 2·atan2(q_axis, q_w) with q_axis = v·â: atan2 needs no division, so a half twist (q_w = 0) reads "
+          "±180°. Flip q to q_w ≥ 0 first (-q is the same rotation): then θt/2 is in [-π/2, π/2] and θt in "
+          "[-π, π]. A swing of 180° gives atan2(0, 0): return 0 there."),
     misconceptions=(
         Misconception("twist about x instead of the given axis", AXIS_HINT, _twist_about_x),
         Misconception("sign of q (no wrap for w < 0)", SIGN_HINT, _twist_no_wrap),
@@ -390,6 +393,9 @@ CLAMP_CONE = Exercise(
     oracle=ref.clamp_cone,
     cases=_cone_cases,
     compare=same_quaternion_rotation(atol=1e-8),
+    hint=("(s, t) = ref.swing_twist(q, axis); (n, θs) = quat_to_axis_angle(s). If θs > max_swing, "
+          "s' = (cos(max_swing/2), sin(max_swing/2) n), which is ref.axis_angle_to_quat(n, max_swing), "
+          "and the result is s' ⊗ t = ref.quat_mul(s', t); otherwise q itself."),
     misconceptions=(
         Misconception("swing and twist in the wrong order (t ⊗ s)", ORDER_HINT, _cone_twist_first),
         Misconception("scaled components", "Scaling the quaternion's components does not set its angle: "

@@ -73,6 +73,8 @@ def _ch(mistake):
 
 CHANNEL_ROTATION = Exercise(
     name="channel_rotation",
+    hint=r"""Intrinsic turns compose left to right: $R = R_{c_1}(a_1)\,R_{c_2}(a_2)\,R_{c_3}(a_3)$, each
+$R_c$ = `ref.rot_axis(c, np.radians(a))`, skipping the position channels.""",
     points=2,
     oracle=ref.channel_rotation,
     cases=_channel_cases,
@@ -129,6 +131,9 @@ def _jac(mistake):
 
 POSITIONAL_JACOBIAN = Exercise(
     name="positional_jacobian",
+    hint=r"""A rigid turn with angular velocity $\boldsymbol\omega$ about a point $\mathbf p_k$ moves $\mathbf p$
+with velocity $\boldsymbol\omega \times (\mathbf p - \mathbf p_k)$: column $k$ is
+`np.cross(axes[k], end - pivots[k])`. It vanishes when $\mathbf p$ is on the axis.""",
     points=2,
     oracle=ref.positional_jacobian,
     cases=_jacobian_cases,
@@ -196,6 +201,10 @@ def _dls(mistake):
 
 DLS_STEP = Exercise(
     name="dls_step",
+    hint=r"""The new world rotation is $r \otimes Q_i$ with $r$ = `ref.quat_exp(dw[i] / 2)`, so
+$q_i' = Q_{i-1}^* \otimes r \otimes Q_i$ ($Q_{-1} = 1$). Then
+`ref.clamp_joint(q_new, bones, max_swing, twist_range)`, the cone about each bone's own direction
+(use $\pi$ and $(-\pi, \pi)$ for a missing limit).""",
     # "You may use ref.ball_chain_fk, ref.ball_chain_jacobian, ..., ref.quat_exp and ref.clamp_joint";
     # ref.ball_chain_jacobian is built on ref.positional_jacobian, which must then work too
     allowed_reference=("ball_chain_fk", "ball_chain_jacobian", "positional_jacobian", "quat_exp",
@@ -291,6 +300,10 @@ def _tb(mistake):
 
 TWO_BONE_IK = Exercise(
     name="two_bone_ik",
+    hint=r"""$d = \operatorname{clip}(|\mathbf g - \mathbf r|, |l_1 - l_2|, l_1 + l_2)$, tip $= \mathbf r + d\,\hat{\mathbf u}$;
+$\hat{\mathbf w}$ = normalized $\mathbf s - (\mathbf s\cdot\hat{\mathbf u})\hat{\mathbf u}$ with
+$\mathbf s = \text{pole} - \mathbf r$; $\cos\alpha = (l_1^2 + d^2 - l_2^2)/(2 l_1 d)$ and
+mid $= \mathbf r + l_1(\cos\alpha\,\hat{\mathbf u} + \sin\alpha\,\hat{\mathbf w})$.""",
     points=3,
     oracle=ref.two_bone_ik,
     cases=_two_bone_cases,
@@ -359,6 +372,8 @@ def _fl(mistake):
 
 FLOOR_CONSTRAINT = Exercise(
     name="floor_constraint",
+    hint=r"""With $\hat{\mathbf n} = \mathbf n/|\mathbf n|$, the depth below the floor is
+$\max(0, h - \hat{\mathbf n}\cdot\mathbf x)$, and $\mathbf x' = \mathbf x + \text{depth}\;\hat{\mathbf n}$.""",
     points=2,
     oracle=ref.floor_constraint,
     cases=_floor_cases,
