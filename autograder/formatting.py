@@ -212,20 +212,26 @@ def _unit_of(expected, bad) -> str:
     return "block"
 
 
+SAMPLE_PARAMETERS = frozenset({"t", "s", "h", "u", "seconds", "phase", "phases", "time", "times"})
+"""Argument names that sample a curve or a motion: one value per unit of the answer. Another argument
+of the same shape (a target point beside three joints) is a coincidence and labels nothing."""
+
+
 def _aligned_input_label(case, shape: tuple, arg_names) -> Callable | None:
-    """Label ``[i] (t = 0.5)`` when exactly one numeric argument has one value per differing unit."""
-    if case is None or not shape:
+    """Label ``[i] (t = 0.5)`` when exactly one sampling argument has one value per differing unit."""
+    if case is None or not shape or not arg_names:
         return None
     found = []
     for i, arg in enumerate(case.args):
+        if i >= len(arg_names) or arg_names[i] not in SAMPLE_PARAMETERS:
+            continue
         if isinstance(arg, (np.ndarray, list, tuple)) and not isinstance(arg, str):
             try:
                 values = np.asarray(arg, dtype=float)
             except (TypeError, ValueError):
                 continue
             if values.shape == shape:
-                name = arg_names[i] if arg_names and i < len(arg_names) else f"argument {i + 1}"
-                found.append((name, values))
+                found.append((arg_names[i], values))
     if len(found) != 1:
         return None
     name, values = found[0]

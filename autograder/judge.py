@@ -55,12 +55,19 @@ def _compare(exercise: Exercise, expected, received, case: Case) -> Comparison:
         return Comparison(False, f"the answer could not be compared ({type(exc).__name__}: {exc})")
 
 
-def diagnose(exercise: Exercise, case: Case, received) -> Misconception | None:
-    """The first misconception whose wrong answer matches ``received``."""
+def diagnose(exercise: Exercise, case: Case, received, expected=None) -> Misconception | None:
+    """The first misconception whose wrong answer matches ``received`` where it differs from ``expected``.
+
+    A misconception whose wrong answer equals the right one on this case
+    (within the comparison's tolerance) says nothing about it, so it is not
+    named there.
+    """
     for mistake in exercise.misconceptions:
         try:
             wrong = call_with(mistake.wrong, case)
         except Exception:
+            continue
+        if expected is not None and _compare(exercise, expected, wrong, case).ok:
             continue
         if _compare(exercise, wrong, received, case).ok:
             return mistake
@@ -76,7 +83,7 @@ def judge(exercise: Exercise, case: Case, received, expected=None) -> CaseResult
         return CaseResult(case, "passed", expected, received)
     return CaseResult(case, "failed", expected, received, where_different(exercise, expected, received, case,
                                                                           verdict.detail),
-                      diagnose(exercise, case, received))
+                      diagnose(exercise, case, received, expected))
 
 
 def _parameter_names(fn) -> list[str] | None:

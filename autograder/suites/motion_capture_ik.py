@@ -300,7 +300,8 @@ def _tb(mistake):
 
 TWO_BONE_IK = Exercise(
     name="two_bone_ik",
-    hint=r"""$d = \operatorname{clip}(|\mathbf g - \mathbf r|, |l_1 - l_2|, l_1 + l_2)$, tip $= \mathbf r + d\,\hat{\mathbf u}$;
+    hint=r"""$d = \operatorname{clip}(|\mathbf g - \mathbf r|, |l_1 - l_2|, l_1 + l_2)$,
+tip $= \mathbf r + d\,\hat{\mathbf u}$;
 $\hat{\mathbf w}$ = normalized $\mathbf s - (\mathbf s\cdot\hat{\mathbf u})\hat{\mathbf u}$ with
 $\mathbf s = \text{pole} - \mathbf r$; $\cos\alpha = (l_1^2 + d^2 - l_2^2)/(2 l_1 d)$ and
 mid $= \mathbf r + l_1(\cos\alpha\,\hat{\mathbf u} + \sin\alpha\,\hat{\mathbf w})$.""",

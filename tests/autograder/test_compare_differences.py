@@ -199,3 +199,16 @@ def test_the_suites_ik_and_angle_messages_speak_with_one_voice():
     twist = find_exercise("twist_angle", "05_joint_constraints")
     about_z = Case("40° about z", (ref.axis_angle_to_quat([0, 0, 1], np.radians(40)), np.array([0.0, 0, 1])))
     assert "differs by 10° (0.175 rad)" in _detail(twist, about_z, np.radians(30))
+
+
+def test_an_argument_that_only_happens_to_have_the_answers_shape_labels_nothing():
+    # three joints and a 3D target: the target's three coordinates are not one value per joint
+    def dls_step(quats, bones, target):
+        return quats
+
+    exercise = _exercise("dls_step", same_quaternion_rotation(1e-9), dls_step)
+    quats = np.tile([1.0, 0, 0, 0], (3, 1))
+    case = Case("c", (quats, np.eye(3), np.array([0.1, 0.6, 0.2])))
+    received = np.tile([0.0, 1.0, 0, 0], (3, 1))
+    detail = _detail(exercise, case, received)
+    assert "target =" not in detail and "[0]" in detail

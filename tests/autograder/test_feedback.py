@@ -80,3 +80,26 @@ def test_follow_on_failures_say_what_to_fix_first():
     text = feedback.markdown(result)
     section = text.split("### <code>quat_inv</code>: failing cases")[1]
     assert section.lstrip().startswith("Fix <code>quat_conj</code> first: <code>quat_inv</code> uses it")
+
+
+def test_a_misconception_is_not_named_where_it_gives_the_right_answer():
+    # quat_exp without dividing v by |v|: on a tiny vector the "half angle" variant is right within
+    # tolerance, so only the mistake really made ("direction not normalized") may be named
+    import numpy as np
+
+    from autograder.judge import call_with, judge
+    from autograder.suites import get_suite
+
+    exercise = get_suite("04_keyframes").exercise("quat_exp")
+
+    def quat_exp(v):
+        v = np.asarray(v, dtype=float)
+        return np.concatenate([[np.cos(np.linalg.norm(v))], np.sin(np.linalg.norm(v)) * v])
+
+    named = {}
+    for case in exercise.cases(np.random.default_rng(0)):
+        result = judge(exercise, case, call_with(quat_exp, case))
+        if not result.passed:
+            named[case.name] = result.misconception.name if result.misconception else None
+    assert named["tiny vector"] != "half angle"
+    assert set(named.values()) <= {"direction not normalized", None} and "direction not normalized" in named.values()
