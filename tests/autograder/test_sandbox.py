@@ -122,17 +122,23 @@ answer = {{"project": sorted(os.listdir({repo!r})), "cap": int(status['CapEff'],
 @pytest.mark.skipif(os.geteuid() != 0, reason="uid leases are for a root grader")
 def test_uid_leases_are_exclusive_across_processes():
     held = [UidLease(range(64990, 64993)) for _ in range(2)]
-    assert held[0].uid != held[1].uid
-    code = ("from autograder.sandbox import UidLease\n"
-            "print(UidLease(range(64990, 64993)).uid)\n"
-            "try:\n    UidLease(range(64990, 64993))\nexcept Exception as exc:\n    print(exc)")
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
-    third, message = run.stdout.split("\n")[:2]
-    assert int(third) not in {h.uid for h in held}
-    assert "no free sandbox uid" in message
-    for lease in held:
-        lease.release()
-    assert UidLease(range(64990, 64991)).uid == 64990
+    try:  # a failure must not keep the uids leased for the rest of the run
+        assert held[0].uid != held[1].uid
+        code = ("from autograder.sandbox import UidLease\n"
+                "print(UidLease(range(64990, 64993)).uid)\n"
+                "try:\n    UidLease(range(64990, 64993))\nexcept Exception as exc:\n    print(exc)")
+        run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+        third, message = run.stdout.split("\n")[:2]
+        assert int(third) not in {h.uid for h in held}
+        assert "no free sandbox uid" in message
+    finally:
+        for lease in held:
+            lease.release()
+    last = UidLease(range(64990, 64991))
+    try:
+        assert last.uid == 64990
+    finally:
+        last.release()
 
 
 def test_without_bubblewrap_the_grader_refuses_unless_trusted(monkeypatch):
@@ -330,7 +336,7 @@ class _FlakyKernel:
 
     overlays = None
 
-    def __init__(self, limits, overlays=()):
+    def __init__(self, limits, overlays=(), python_path=()):
         type(self).overlays = overlays
 
     def start(self):
@@ -361,7 +367,7 @@ def test_kernel_start_is_retried_then_reported_as_not_graded(monkeypatch):
     assert {e["feedback"] for e in result["exercises"]} == {"not graded (grader error)"}
 
 
-def _grade_or_kill_the_worker(sub, assignment, out_dir, seed, limits, overlays=(), reference=""):
+def _grade_or_kill_the_worker(sub, assignment, out_dir, seed, limits, overlays=(), reference="", strict_kernel=None):
     """Stands in for batch._grade_one: the student "killer" takes its worker down."""
     from autograder.batch import write_student
     from autograder.grade import not_graded_result
