@@ -22,6 +22,7 @@ from autograder.compare import same_quaternion_rotation
 from autograder.exercise import Case, Comparison, Exercise, Misconception, prediction
 from autograder.formatting import angle
 from autograder.hints import DEGREES_HINT, XYZW_HINT
+from autograder.suites._xyzw import read_xyzw
 
 ASSIGNMENT = "05_joint_constraints"
 
@@ -161,10 +162,6 @@ def _unit(rng) -> np.ndarray:
     return q / np.linalg.norm(q)
 
 
-def _read_xyzw(q):
-    """The quaternion a student means when reading a (w, x, y, z) array as (x, y, z, w)."""
-    return np.roll(np.asarray(q, dtype=float), 1, axis=-1)
-
 
 def same_axis_angle(atol: float = 1e-7):
     """``(axis, angle)`` answers compared by the rotation they describe; the axis must be a unit vector.
@@ -242,7 +239,7 @@ def _q2aa_arccos(q):
 
 
 def _q2aa_xyzw(q):
-    return ref.quat_to_axis_angle(_read_xyzw(q))
+    return ref.quat_to_axis_angle(read_xyzw(q))
 
 
 QUAT_TO_AXIS_ANGLE = Exercise(

@@ -16,6 +16,7 @@ import artanim_ref as ref
 from autograder.compare import allclose, same_quaternion_rotation
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import XYZW_HINT
+from autograder.suites._xyzw import write_xyzw
 
 ASSIGNMENT = "04_keyframes"
 
@@ -32,10 +33,6 @@ def _aa(axis, angle) -> np.ndarray:
 def _uneven_times(rng, n) -> np.ndarray:
     return np.round(np.cumsum(rng.uniform(0.3, 2.0, size=n)), 3)
 
-
-def _write_xyzw(q):
-    """A (w, x, y, z) quaternion written out in (x, y, z, w) order."""
-    return np.roll(np.asarray(q, dtype=float), -1, axis=-1)
 
 
 # --------------------------------------------------------------------------- hermite
@@ -440,7 +437,7 @@ def _exp_not_normalized(v):
 
 
 def _exp_xyzw(v):
-    return _write_xyzw(ref.quat_exp(v))
+    return write_xyzw(ref.quat_exp(v))
 
 
 QUAT_EXP = Exercise(

@@ -17,6 +17,7 @@ import artanim_ref as ref
 from autograder.compare import allclose, same_quaternion_rotation
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import XYZW_HINT
+from autograder.suites._xyzw import read_xyzw, write_xyzw
 
 ASSIGNMENT = "03_quaternions"
 
@@ -43,14 +44,6 @@ def _aa(axis, angle) -> np.ndarray:
 # --------------------------------------------------------------------------- misreadings shared by several exercises
 
 
-def _read_xyzw(q):
-    """The quaternion a student means when reading a (w, x, y, z) array as (x, y, z, w)."""
-    return np.roll(np.asarray(q, dtype=float), 1, axis=-1)
-
-
-def _write_xyzw(q):
-    """A (w, x, y, z) quaternion written out in (x, y, z, w) order."""
-    return np.roll(np.asarray(q, dtype=float), -1, axis=-1)
 
 
 # --------------------------------------------------------------------------- quat_mul
@@ -74,7 +67,7 @@ def _mul_reversed(p, q):
 
 
 def _mul_xyzw(p, q):
-    return _write_xyzw(ref.quat_mul(_read_xyzw(p), _read_xyzw(q)))
+    return write_xyzw(ref.quat_mul(read_xyzw(p), read_xyzw(q)))
 
 
 QUAT_MUL = Exercise(
@@ -109,7 +102,7 @@ def _conj_negated_scalar(q):
 
 
 def _conj_xyzw(q):
-    return _write_xyzw(ref.quat_conj(_read_xyzw(q)))
+    return write_xyzw(ref.quat_conj(read_xyzw(q)))
 
 
 def _conj_normalized(q):
@@ -207,7 +200,7 @@ def _aa_axis_not_normalized(axis, angle):
 
 
 def _aa_xyzw(axis, angle):
-    return _write_xyzw(ref.axis_angle_to_quat(axis, angle))
+    return write_xyzw(ref.axis_angle_to_quat(axis, angle))
 
 
 AXIS_ANGLE_TO_QUAT = Exercise(
@@ -250,7 +243,7 @@ def _rotate_inverse(q, v):
 
 
 def _rotate_xyzw(q, v):
-    return ref.quat_rotate(_read_xyzw(q), v)
+    return ref.quat_rotate(read_xyzw(q), v)
 
 
 def _rotate_not_normalized(q, v):
@@ -293,7 +286,7 @@ def _to_matrix_transposed(q):
 
 
 def _to_matrix_xyzw(q):
-    return ref.quat_to_matrix(_read_xyzw(q))
+    return ref.quat_to_matrix(read_xyzw(q))
 
 
 def _to_matrix_not_normalized(q):
@@ -344,7 +337,7 @@ def _from_matrix_transposed(R):
 
 
 def _from_matrix_xyzw(R):
-    return _write_xyzw(ref.matrix_to_quat(R))
+    return write_xyzw(ref.matrix_to_quat(R))
 
 
 MATRIX_TO_QUAT = Exercise(
