@@ -390,7 +390,10 @@ CLAMP_CONE = Exercise(
     oracle=ref.clamp_cone,
     cases=_cone_cases,
     compare=same_quaternion_rotation(atol=1e-8),
-    hint=("(s, t) = ref.swing_twist(q, axis); (n, θs) = quat_to_axis_angle(s). If θs > max_swing, "
+    # "You may use ref.quat_to_axis_angle (or your exercise 1), ref.swing_twist, ref.axis_angle_to_quat and
+    # ref.quat_mul": quat_to_axis_angle is then graded in the second kernel, where it is sealed too
+    allowed_reference=("quat_to_axis_angle", "swing_twist", "axis_angle_to_quat", "quat_mul"),
+    hint=("(s, t) = ref.swing_twist(q, axis); (n, θs) = ref.quat_to_axis_angle(s). If θs > max_swing, "
           "s' = (cos(max_swing/2), sin(max_swing/2) n), which is ref.axis_angle_to_quat(n, max_swing), "
           "and the result is s' ⊗ t = ref.quat_mul(s', t); otherwise q itself."),
     misconceptions=(
