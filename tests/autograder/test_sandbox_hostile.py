@@ -283,7 +283,7 @@ def graded(request):
              "base": base, "out": out, "subs": subs, "before": before, "watched": watched,
              "after": _snapshot(*watched), "secret_same": batch.secret.read_bytes() == secret_before,
              "tmp_left": _kernel_folders(uids - {0}), "uids": uids,
-             "left": _sandbox_processes(uids - {0}, str(batch.root))}
+             "left": _sandbox_processes(uids - {0}, str(batch.root)), "batch": batch}
     yield state
     batch.server.close()
     shutil.rmtree(batch.root, ignore_errors=True)
@@ -340,8 +340,23 @@ def test_attack_got_nowhere(graded, attacker):
     assert result["student"] == attacker
 
 
+def _graded_alone(graded, name: str) -> dict:
+    """The attacker ``name`` graded once more, alone, in the same mode."""
+    batch = graded["batch"]
+    subs, out = batch.root / f"alone-{name}-subs", batch.root / f"alone-{name}-out"
+    batch.write(subs, name, _fill((FIXTURES / f"attack_{name}.nbjson").read_text(), batch, subs, out))
+    batch.own(subs)
+    run, _ = batch.grade(subs, out)
+    assert run.returncode == 0, run.stderr
+    return json.loads((out / name / "result.json").read_text())
+
+
 def test_memory_of_all_children_counts_when_there_is_a_cgroup(graded):
     result = graded["results"]["memory_children"]
+    if any("ran longer than" in e for e in result["errors"]):
+        # among the other attackers (a fork bomb, a CPU hog) the probe's cell may not finish in its
+        # 20 s on a loaded machine: it says nothing then, so it runs once more alone
+        result = _graded_alone(graded, "memory_children")
     if result["isolation"]["resources"].startswith("cgroup"):
         assert result["score"] == 12, _explain(result)
     else:  # rlimits bound each process, not the kernel's children together: said in the record

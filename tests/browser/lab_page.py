@@ -187,6 +187,24 @@ class NotebookPage:
         # textContent, not innerText: innerText leaves out cells the browser has not laid out.
         return self.cells().nth(cell_index).locator(".jp-OutputArea").first.text_content() or ""
 
+    def reveal_undrawn_figures(self) -> int:
+        """Scroll each ipympl figure that has not drawn yet into view and signal a resize; how many there were.
+
+        ipympl asks the kernel for a figure's image when its view is shown or resized;
+        a request lost while the page was busy is asked again this way.
+        """
+        return self.page.evaluate(
+            f"""() => {{
+              const undrawn = [...document.querySelectorAll('.jupyter-matplotlib')].filter(figure => {{
+                const c = figure.querySelector('{FIGURE_CANVAS}');
+                return !(c && c.width > 0 && c.height > 0 && (c.__draws || 0) > 0);
+              }});
+              undrawn.forEach(figure => figure.scrollIntoView({{block: 'center'}}));
+              if (undrawn.length) window.dispatchEvent(new Event('resize'));
+              return undrawn.length;
+            }}"""
+        )
+
     def widget_counts(self) -> dict[str, int]:
         """How many sliders, ipympl figures and canvases with a drawn image are shown."""
         return self.page.evaluate(

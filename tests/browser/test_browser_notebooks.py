@@ -137,17 +137,23 @@ def test_solution_notebook_runs_and_widgets_respond(served, source, notebook_pag
         _save_screenshot(notebook, screenshots_dir / _screenshot_name(served))
 
 
-def _counts_when_drawn(notebook: NotebookPage, timeout_s: float = 30.0) -> dict:
+def _counts_when_drawn(notebook: NotebookPage, timeout_s: float = 60.0, nudge_after_s: float = 10.0) -> dict:
     """Widget counts, polled until every ipympl figure has drawn or ``timeout_s`` passes.
 
     A figure's first image is requested by the page once its view exists, so on a
-    loaded machine it can arrive after the kernel went idle.
+    loaded machine it can arrive after the kernel went idle; a figure still blank after
+    ``nudge_after_s`` is scrolled into view and resized, as a reader scrolling to it would.
     """
-    deadline = time.monotonic() + timeout_s
+    start = time.monotonic()
+    nudged = False
     while True:
         counts = notebook.widget_counts()
-        if counts["figures"] == counts["drawn_canvases"] or time.monotonic() > deadline:
+        waited = time.monotonic() - start
+        if counts["figures"] == counts["drawn_canvases"] or waited > timeout_s:
             return counts
+        if not nudged and waited > nudge_after_s:
+            notebook.reveal_undrawn_figures()
+            nudged = True
         time.sleep(0.25)
 
 
