@@ -2,10 +2,11 @@
 
 Subcommands::
 
-    release [--check]
+    release [--check]            notebooks/ from solutions/, stored cases from the suites
     grade SUBMISSIONS... --assignment NAME --out DIR [--jobs N] [--seed S] [--timeout SECONDS]
           [--submission-timeout SECONDS] [--force] [--single-student-uid]
           [--unsafe-trusted-no-sandbox]
+    handout ASSIGNMENT --out DIR [--force]
     gradescope --assignment NAME -o autograder.zip
 
 Exit status 0 means every submission got a result (whatever its score);
@@ -34,10 +35,13 @@ def _project_root() -> Path:
 
 def _release(args) -> int:
     from autograder.release import release
+    from autograder.store import course_suites, stale_cases, write_cases
+    from autograder.student.stored import BUILT_IN
 
     root = _project_root()
     solutions = Path(args.solutions) if args.solutions else root / "solutions"
     notebooks = Path(args.notebooks) if args.notebooks else root / "notebooks"
+    cases = Path(args.cases) if args.cases else BUILT_IN
     if not solutions.is_dir():
         print(f"error: no solutions folder at {solutions}", file=sys.stderr)
         return EXIT_GRADER_ERROR
@@ -47,17 +51,28 @@ def _release(args) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_GRADER_ERROR
     if args.check:
-        if report.stale:
-            print("notebooks/ is out of date; run `python -m autograder release`:")
-            for line in report.stale:
+        stale = report.stale + stale_cases(cases)
+        if stale:
+            print("notebooks/ or the stored cases are out of date; run `python -m autograder release`:")
+            for line in stale:
                 print(f"  {line}")
             return EXIT_STALE
-        print("notebooks/ is up to date")
+        print("notebooks/ and the stored cases are up to date")
         return EXIT_OK
     for path in report.written:
         print(f"wrote {path}")
     if not report.written:
         print("notebooks/ was already up to date")
+    stale = stale_cases(cases)
+    if stale:
+        for path in write_cases(cases, course_suites()):
+            print(f"wrote {path}")
+        for line in stale:
+            if line.endswith(": no suite for it"):
+                Path(line.split(": ")[0]).unlink()
+                print(f"removed {line.split(': ')[0]} (no suite for it)")
+    else:
+        print("the stored cases were already up to date")
     return EXIT_OK
 
 
@@ -76,6 +91,20 @@ def _grade(args) -> int:
         return EXIT_GRADER_ERROR
     if not args.quiet:
         print(summary)
+    return EXIT_OK
+
+
+def _handout(args) -> int:
+    from autograder.handout import HandoutError, build_handout
+
+    try:
+        report = build_handout(args.assignment, Path(args.out), _project_root(), force=args.force)
+    except HandoutError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    print(f"wrote the class handout of {report.assignment} to {report.folder} "
+          f"({report.bytes / 2**20:.1f} MiB, {report.seconds:.1f} s): notebooks {', '.join(report.notebooks)}; "
+          f"{len(report.withheld)} reference functions withheld")
     return EXIT_OK
 
 
@@ -99,10 +128,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="extra suite file or folder (repeatable; for testing suites)")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    rel = sub.add_parser("release", help="build notebooks/ from solutions/")
-    rel.add_argument("--check", action="store_true", help="only report stale notebooks (exit 1)")
+    rel = sub.add_parser("release", help="build notebooks/ from solutions/, and the stored cases from the suites")
+    rel.add_argument("--check", action="store_true", help="only report stale notebooks or stored cases (exit 1)")
     rel.add_argument("--solutions", help="source folder (default: solutions/)")
     rel.add_argument("--notebooks", help="output folder (default: notebooks/)")
+    rel.add_argument("--cases", help="folder of the stored cases (default: autograder/student/cases/)")
     rel.set_defaults(run=_release)
 
     gr = sub.add_parser("grade", help="grade submissions")
@@ -128,6 +158,13 @@ def build_parser() -> argparse.ArgumentParser:
     gr.add_argument("--force", action="store_true", help="re-grade students already graded")
     gr.add_argument("--quiet", action="store_true", help="print nothing on success")
     gr.set_defaults(run=_grade)
+
+    ho = sub.add_parser("handout", help="write the class handout of an assignment (no answers in it)")
+    ho.add_argument("assignment", help="e.g. 04_keyframes: its notebook and the earlier ones are handed out")
+    ho.add_argument("--out", required=True, help="a new or empty folder (or, with --force, an earlier handout)")
+    ho.add_argument("--force", action="store_true",
+                    help="replace the files of an earlier handout in --out (other files, such as .git, are kept)")
+    ho.set_defaults(run=_handout)
 
     gs = sub.add_parser("gradescope", help="build a Gradescope autograder bundle")
     gs.add_argument("--assignment", required=True)

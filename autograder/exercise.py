@@ -6,58 +6,29 @@ assignment (a notebook stem such as ``"03_quaternions"``)::
     ASSIGNMENT = "03_quaternions"
     EXERCISES = [Exercise(...), ...]
 
-Everything here is plain data and pure functions, so the same suite runs in
-the grader's process (seeded, authoritative) and in the student's kernel
-(``check(fn)``, public seed, for feedback only).
+This is the grader's side of an exercise: the oracle and the wrong
+variants are code, run only in the grader's process. What a student's
+kernel needs of it (the cases of the public seed with their expected and
+wrong answers, the comparator's spec, the hints) is stored as data by
+:mod:`autograder.store` and read by :mod:`autograder.student.stored`, so
+``check(fn)`` never runs a suite.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from autograder.student.case import PUBLIC_SEED, Case, Comparison
+from autograder.student.compare import Comparator, normalise_choice, prediction_answer
+
+__all__ = ["KINDS", "PUBLIC_SEED", "Case", "Comparator", "Comparison", "Exercise", "Misconception", "prediction"]
+
 KINDS = ("function", "prediction")
 """What an exercise asks for: an implementation, or a committed answer."""
-
-PUBLIC_SEED = 20260101
-"""Seed of the random cases that ``check(fn)`` runs in the student's notebook."""
-
-
-@dataclass(frozen=True)
-class Case:
-    """One call of the student's function.
-
-    Parameters
-    ----------
-    name : str
-        Short, human-readable label shown in feedback, e.g. ``"gimbal lock +90°"``.
-    args : tuple
-        Positional arguments: numpy arrays, numbers, strings, bools, ``None``,
-        lists/tuples/dicts of those, or objects with a ``to_dict``/``from_dict``
-        pair registered with the codec (e.g. ``artanim_ref.Skeleton``).
-    kwargs : dict
-        Keyword arguments, same types as ``args``.
-    """
-
-    name: str
-    args: tuple = ()
-    kwargs: dict = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Comparison:
-    """Outcome of comparing a received answer with the expected one."""
-
-    ok: bool
-    detail: str = ""
-
-
-Comparator = Callable[[Any, Any, Case], Comparison]
-"""``compare(expected, received, case) -> Comparison``; see :mod:`autograder.compare`."""
-
 
 @dataclass(frozen=True)
 class Misconception:
@@ -96,7 +67,7 @@ class Exercise:
         cases drawn from ``rng`` (a ``numpy.random.Generator``), so the same
         seed gives the same cases.
     compare : Comparator
-        How an answer is judged; see :mod:`autograder.compare`.
+        How an answer is judged; see :mod:`autograder.student.compare`.
     misconceptions : list of Misconception
         Known wrong variants, tried in order when a case fails.
     timeout : float
@@ -137,10 +108,6 @@ class Exercise:
     def make_cases(self, seed: int) -> list[Case]:
         """The exercise's cases for ``seed``, as a list."""
         return list(self.cases(np.random.default_rng(seed)))
-
-
-def _normalise_choice(answer) -> str:
-    return str(answer).strip().strip("'\"").lower()
 
 
 def prediction(name: str, answer, *, points: float = 1.0, choices=None, tolerance: float = 0.0,
@@ -192,30 +159,14 @@ def prediction(name: str, answer, *, points: float = 1.0, choices=None, toleranc
     "'w' is not one of the choices: x, y, z"
     """
     numeric = choices is None and isinstance(answer, (int, float)) and not isinstance(answer, bool)
-    if choices is not None:
-        choices = tuple(_normalise_choice(c) for c in choices)
-        if _normalise_choice(answer) not in choices:
-            raise ValueError(f"prediction {name!r}: the answer {answer!r} is not one of its choices {choices}")
+    if choices is not None and normalise_choice(answer) not in (normalise_choice(c) for c in choices):
+        raise ValueError(f"prediction {name!r}: the answer {answer!r} is not one of its choices {tuple(choices)}")
 
     def oracle():
         return answer
 
     oracle.__name__ = oracle.__qualname__ = name
-
-    def compare(expected, received, case) -> Comparison:
-        if numeric:
-            try:
-                value = float(received)
-            except (TypeError, ValueError):
-                return Comparison(False, f"answer with a number, not {received!r}")
-            if not np.isfinite(value):
-                return Comparison(False, f"answer with a finite number, not {received!r}")
-            return Comparison(abs(value - float(expected)) <= tolerance, "")
-        given = _normalise_choice(received)
-        if choices is not None and given not in choices:
-            return Comparison(False, f"{received!r} is not one of the choices: {', '.join(choices)}")
-        return Comparison(given == _normalise_choice(expected), "")
-
+    compare = prediction_answer(choices=choices, tolerance=tolerance, numeric=numeric)
     mistakes = tuple(
         Misconception(f"predicted {key!r}", text, (lambda key=key: key)) for key, text in (wrong or {}).items())
     return Exercise(name=name, points=points, oracle=oracle, cases=lambda rng: [Case("your prediction")],

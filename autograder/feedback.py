@@ -41,7 +41,7 @@ def notebook_order(assignment: str, root: str = str(PROJECT_ROOT)) -> tuple[str,
     ``root``; empty when there is no such notebook (the result's order is
     then kept: the order of the suite's exercises).
     """
-    from autograder.notebook import _definitions
+    from autograder.student.check import _definitions
 
     for folder in ("notebooks", "solutions"):
         path = Path(root) / folder / f"{assignment}.ipynb"

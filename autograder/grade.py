@@ -19,14 +19,16 @@ from pathlib import Path
 
 import nbformat
 
-from autograder import codec
 from autograder.analysis import Analysis, analyze, calls_own_reference, exercise_functions_used
 from autograder.exercise import Case, Exercise
-from autograder.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
-from autograder.judge import CaseResult, expected_for, judge
 from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
 from autograder.seal import allowed_exercises, sealed_call, sealed_cells, sealed_name
 from autograder.similarity import mark_copies
+from autograder.store import exercise_data
+from autograder.student import codec
+from autograder.student.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
+from autograder.student.judge import CaseResult, judge
+from autograder.student.stored import ExerciseData
 from autograder.suites import Suite, all_suites
 
 MAX_FAILING_CASES_SHOWN = 3
@@ -52,7 +54,7 @@ def _helper_source() -> str:
     global _HELPER_SOURCE
     if _HELPER_SOURCE is None:
         here = Path(__file__).parent
-        _HELPER_SOURCE = (here / "codec.py").read_text() + "\n" + (here / "_kernel.py").read_text()
+        _HELPER_SOURCE = (here / "student" / "codec.py").read_text() + "\n" + (here / "_kernel.py").read_text()
     return _HELPER_SOURCE
 
 
@@ -280,9 +282,11 @@ def _read_records(path: Path, n_cases: int | None = None) -> list[dict]:
 
 
 # -- judging ---------------------------------------------------------------
-def judge_records(exercise: Exercise, cases: list[Case], records) -> list[CaseResult]:
+def judge_records(exercise: ExerciseData, records) -> list[CaseResult]:
+    """Judge the kernel's records of ``exercise``'s cases (one per case, in order)."""
     results = []
-    for i, case in enumerate(cases):
+    for i, data in enumerate(exercise.cases):
+        case = data.case
         record = records[i] if i < len(records) else None
         if record is None:
             results.append(CaseResult(case, "not_run", detail="not run (an earlier case stopped it)"))
@@ -297,7 +301,7 @@ def judge_records(exercise: Exercise, cases: list[Case], records) -> list[CaseRe
         except (codec.CodecError, RecursionError) as exc:
             results.append(CaseResult(case, "error", detail=f"the answer could not be read: {exc}"))
             continue
-        results.append(judge(exercise, case, received, expected_for(exercise, case)))
+        results.append(judge(exercise, data, received))
     return results
 
 
@@ -487,12 +491,13 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
         result["isolation"] = runner.isolation
         for exercise in suite.exercises:
             definition = analysis.definitions.get(exercise.name)
-            cases = exercise.make_cases(seed)
+            data = exercise_data(exercise, suite, seed)
+            cases = [d.case for d in data.cases]
             records = call_in_kernel(strict_runner if exercise.name in strict else runner, exercise, cases)
             if records == "missing":
                 entries.append(exercise_result(exercise, None, False, False))
                 continue
-            judged = judge_records(exercise, cases, records)
+            judged = judge_records(data, records)
             static = (definition is not None
                       and calls_own_reference(definition, analysis.reference_aliases))
             own = any(r.get("called_reference") for r in records)

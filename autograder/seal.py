@@ -92,15 +92,63 @@ def _users_of(sealed: tuple[str, ...]) -> list[str]:
 
 
 # -- the sealed copy ------------------------------------------------------------
-_ERROR_MODULE = '''"""The error a sealed reference function raises while its assignment is graded."""
+_SEALED_MODULE = '''"""The functions this copy of artanim_ref withholds ({title}), and the error they raise.
+
+Each withheld function is a placeholder made by :func:`withheld`: none of the
+reference's code, docstring or signature is in this copy.{delegation}
+"""
 
 
 class SealedReferenceError(RuntimeError):
-    """This reference function is sealed while its assignment is graded."""
+    """This reference function is withheld in this copy of artanim_ref."""
+
+
+SEALED = frozenset({names!r})
+"""The functions withheld in this copy."""
+
+DELEGATE = {delegate!r}
+"""Whether a withheld function runs the student's own once ``check()`` passes it (a class handout)."""
+
+_REASONS = {reasons!r}
+_provided = {{}}
+
+
+def provide(name, fn):
+    """Let ``artanim_ref.<name>`` run ``fn``, the student's function that passes its check (handouts only)."""
+    if DELEGATE and name in SEALED and callable(fn):
+        _provided[name] = fn
+
+
+def provided(name):
+    """The student's function that ``artanim_ref.<name>`` runs, or ``None``."""
+    return _provided.get(name)
+
+
+def reason(name):
+    """Why ``artanim_ref.<name>`` is withheld."""
+    return _REASONS[name]
+
+
+def withheld(name, module):
+    """The placeholder of the withheld function ``name`` of ``module``."""
+
+    def placeholder(*args, **kwargs):
+        own = _provided.get(name)
+        if own is None:
+            raise SealedReferenceError(_REASONS[name])
+        return own(*args, **kwargs)
+
+    placeholder.__name__ = placeholder.__qualname__ = name
+    placeholder.__module__ = module
+    placeholder.__doc__ = _REASONS[name]
+    placeholder.__artanim_withheld__ = True
+    return placeholder
 '''
 
 SEALED_ERROR_NAME = "SealedReferenceError"
 """How the error appears in a kernel's error text (``SealedReferenceError: artanim_ref.X is sealed ...``)."""
+
+_PLACEHOLDER_FACTORY = "_artanim_withheld"
 
 
 def _package_dir() -> Path:
@@ -131,14 +179,37 @@ def _reach(name: str, defs: dict) -> set[str]:
     return seen
 
 
+def withheld_plan(names, package: Path | None = None) -> dict[str, list[str]]:
+    """What a copy of ``artanim_ref`` that withholds ``names`` changes: ``{"stubs": [...], "removed": [...]}``.
+
+    ``stubs`` are the withheld public functions (each becomes a placeholder
+    that holds none of its code); ``removed`` the private helpers (``_name``)
+    that only withheld functions use, whose code then appears nowhere in the
+    copy.
+    """
+    package = package or _package_dir()
+    defs = _definitions(package)
+    stubs = [n for n in dict.fromkeys(names) if n in defs and not n.startswith("_")]
+    keep = {n for n in defs if n not in stubs}
+    users: dict[str, set[str]] = {n: set() for n in defs}
+    for name, (_, used) in defs.items():
+        for u in used & set(defs):
+            users[u].add(name)
+    removed: set[str] = set()
+    changed = True
+    while changed:  # a private helper goes when every user of it is withheld or removed
+        changed = False
+        for name in sorted(keep - removed):
+            if name.startswith("_") and users[name] and users[name] <= set(stubs) | removed:
+                removed.add(name)
+                changed = True
+    return {"stubs": stubs, "removed": sorted(removed)}
+
+
 def seal_plan(suite, package: Path | None = None, strict: bool = False) -> dict[str, list[str]]:
-    """What the sealed copy for ``suite`` changes: ``{"stubs": [...], "removed": [...]}``.
+    """What the sealed copy for ``suite`` changes: ``{"stubs": [...], "removed": [...]}`` (see :func:`withheld_plan`).
 
     With ``strict``, every exercise of the suite is sealed and nothing is allowed.
-
-    ``stubs`` are the sealed public functions (their body becomes a
-    ``raise``); ``removed`` the private helpers (``_name``) that only sealed
-    functions use, whose code then appears nowhere in the copy.
 
     Raises
     ------
@@ -149,57 +220,80 @@ def seal_plan(suite, package: Path | None = None, strict: bool = False) -> dict[
     """
     package = package or _package_dir()
     defs = _definitions(package)
-    stubs = [n for n in sealed_names(suite, strict) if n in defs]
+    plan = withheld_plan(sealed_names(suite, strict), package)
     allowed = set() if strict else {n for ex in suite.exercises for n in ex.allowed_reference}
     for name in sorted(allowed):
-        blocked = sorted(_reach(name, defs) & set(stubs))
+        blocked = sorted(_reach(name, defs) & set(plan["stubs"]))
         if blocked:
             raise ValueError(f"{suite.assignment}: artanim_ref.{name} is allowed but uses the sealed "
                              f"{', '.join(blocked)}; allow those too, or write {name} without them")
-    keep = {n for n in defs if n not in stubs}
-    users: dict[str, set[str]] = {n: set() for n in defs}
-    for name, (_, used) in defs.items():
-        for u in used & set(defs):
-            users[u].add(name)
-    removed: set[str] = set()
-    changed = True
-    while changed:  # a private helper goes when every user of it is sealed or removed
-        changed = False
-        for name in sorted(keep - removed):
-            if name.startswith("_") and users[name] and users[name] <= set(stubs) | removed:
-                removed.add(name)
-                changed = True
-    return {"stubs": stubs, "removed": sorted(removed)}
+    return plan
 
 
-class _Sealer(ast.NodeTransformer):
-    def __init__(self, stubs: set[str], removed: set[str], assignment: str):
-        self.stubs, self.removed, self.assignment = stubs, removed, assignment
-        self.depth = 0
+class _Withholder(ast.NodeTransformer):
+    """Replaces each withheld function of a module by its placeholder and drops the removed helpers."""
+
+    def __init__(self, stubs: set[str], removed: set[str], module: str):
+        self.stubs, self.removed, self.module = stubs, removed, module
 
     def visit_Module(self, node):
-        body = []
+        body, changed = [], False
         for child in node.body:
             if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
                 if child.name in self.removed:
+                    changed = True
                     continue
                 if child.name in self.stubs and not isinstance(child, ast.ClassDef):
-                    child = self._stub(child)
+                    changed = True
+                    child = ast.parse(f"{child.name} = {_PLACEHOLDER_FACTORY}({child.name!r}, "
+                                      f"{self.module!r})").body[0]
             body.append(child)
+        if changed:
+            first = 0
+            while first < len(body) and (
+                    (isinstance(body[first], ast.Expr) and isinstance(body[first].value, ast.Constant)
+                     and isinstance(body[first].value.value, str) and first == 0)
+                    or (isinstance(body[first], ast.ImportFrom) and body[first].module == "__future__")):
+                first += 1
+            body.insert(first, ast.parse(
+                f"from artanim_ref._sealed import withheld as {_PLACEHOLDER_FACTORY}").body[0])
         node.body = body
         return node
 
-    def _stub(self, fn):
-        doc = fn.body[0] if ast.get_docstring(fn, clean=False) is not None else None
-        message = f"artanim_ref.{fn.name} is sealed while {self.assignment} is graded"
-        raise_stmt = ast.parse(
-            f"from artanim_ref._sealed import SealedReferenceError as _E\nraise _E({message!r})").body
-        fn.body = ([doc] if doc is not None else []) + raise_stmt
-        fn.decorator_list = []
-        fn.returns = None
-        fn.args = ast.arguments(posonlyargs=[], args=[], vararg=ast.arg("args"), kwonlyargs=[],
-                                kw_defaults=[], kwarg=ast.arg("kwargs"), defaults=[])
-        return fn
+
+def write_reference_copy(dest: Path, reasons: dict[str, str], *, delegate: bool = False,
+                         title: str = "") -> Path:
+    """Write a copy of ``artanim_ref`` into ``dest`` in which every function of ``reasons`` is withheld.
+
+    Each withheld function becomes a placeholder that raises
+    ``SealedReferenceError(reasons[name])`` (with ``delegate``, it runs the
+    student's own function once ``check()`` has passed it: a class handout);
+    its implementation, docstring and signature, and the private helpers only
+    withheld functions use, are in no file of the copy, and no ``.pyc`` is
+    written. Returns ``dest/artanim_ref``.
+    """
+    package = _package_dir()
+    plan = withheld_plan(reasons, package)
+    stubs, removed = set(plan["stubs"]), set(plan["removed"])
+    target = Path(dest) / "artanim_ref"
+    if target.exists():
+        shutil.rmtree(target)
+    shutil.copytree(package, target, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "_sealed.py"))
+    for path in sorted(target.glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        names = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))}
+        if names & (stubs | removed):
+            module = "artanim_ref" if path.stem == "__init__" else f"artanim_ref.{path.stem}"
+            tree = _Withholder(stubs, removed, module).visit(tree)
+            path.write_text(ast.unparse(ast.fix_missing_locations(tree)) + "\n", encoding="utf-8")
+    delegation = (" Once ``check(fn)`` passes the student's function of the same name, the placeholder runs it "
+                  "(:func:`provide`)." if delegate else "")
+    (target / "_sealed.py").write_text(_SEALED_MODULE.format(
+        title=title or "withheld", delegation=delegation, names=sorted(stubs), delegate=bool(delegate),
+        reasons={n: reasons[n] for n in sorted(stubs)}), encoding="utf-8")
+    for path in [target, *target.rglob("*")]:
+        os.chmod(path, 0o755 if path.is_dir() else 0o644)
+    return target
 
 
 def write_sealed_reference(assignment: str, dest: Path, strict: bool = False) -> Path:
@@ -207,8 +301,8 @@ def write_sealed_reference(assignment: str, dest: Path, strict: bool = False) ->
 
     In the copy, the assignment's exercise functions (less those the suite
     allows, unless ``strict``) raise ``SealedReferenceError("artanim_ref.<name> is sealed while
-    <assignment> is graded")``, their implementation and the private helpers
-    only they use are gone from every file, and no ``.pyc`` is written; the
+    <assignment> is graded")``; nothing of their implementation, nor the private helpers
+    only they use, is in any file (see :func:`write_reference_copy`); the
     rest of the package (and ``artanim_ref.viz``) is unchanged.
 
     Examples
@@ -224,26 +318,9 @@ def write_sealed_reference(assignment: str, dest: Path, strict: bool = False) ->
     """
     from autograder.suites import get_suite
 
-    suite = get_suite(assignment)
-    package = _package_dir()
-    plan = seal_plan(suite, package, strict)
-    stubs, removed = set(plan["stubs"]), set(plan["removed"])
-    target = Path(dest) / "artanim_ref"
-    if target.exists():
-        shutil.rmtree(target)
-    shutil.copytree(package, target, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
-    for path in sorted(target.glob("*.py")):
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        names = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))}
-        if names & (stubs | removed):
-            tree = _Sealer(stubs, removed, assignment).visit(tree)
-            path.write_text(ast.unparse(ast.fix_missing_locations(tree)) + "\n", encoding="utf-8")
-    (target / "_sealed.py").write_text(
-        _ERROR_MODULE + f"\n\nSEALED = frozenset({sorted(stubs)!r})\n"
-        f'"""The functions sealed in this copy (those of {assignment})."""\n', encoding="utf-8")
-    for path in [target, *target.rglob("*")]:
-        os.chmod(path, 0o755 if path.is_dir() else 0o644)
-    return target
+    plan = seal_plan(get_suite(assignment), strict=strict)
+    reasons = {n: f"artanim_ref.{n} is sealed while {assignment} is graded" for n in plan["stubs"]}
+    return write_reference_copy(dest, reasons, title=f"sealed while {assignment} is graded")
 
 
 def sealed_overlays(assignment: str, cache: Path | None = None, strict: bool = False) -> list[tuple[Path, Path]]:

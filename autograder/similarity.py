@@ -170,7 +170,7 @@ def _fingerprinted(sources: dict[str, str]) -> dict[str, Fingerprint]:
 @functools.lru_cache(maxsize=256)
 def reference_fingerprint(name: str) -> Fingerprint | None:
     """The fingerprint of ``artanim_ref.<name>`` (``None`` when it is too short or has no source)."""
-    from autograder.reference_use import reference_function
+    from autograder.student.reference_use import reference_function
 
     fn = reference_function(name)
     if fn is None:

@@ -379,7 +379,10 @@ def test_squad_keys_never_jumps_for_keys_up_to_170_degrees_apart(seed, step_deg,
     t = np.arange(times[0], times[-1], 1e-3)
     q = ref.squad_keys(times, keys, t)
     largest_step = np.degrees(ref.quat_angle(q[:-1], q[1:])).max()
-    assert largest_step < 1.0, f"squad jumps by {largest_step:.1f}° between samples 1e-3 apart"
+    # A segment of duration d turns by at most step_deg; squad's speed peaks below twice its mean, so a
+    # sample 1e-3 later is at most 2 step_deg 1e-3 / d away (the flip of the report is a jump of 10° or more).
+    bound = max(1.0, 2.0 * step_deg * 1e-3 / np.diff(times).min())
+    assert largest_step < bound, f"squad jumps by {largest_step:.1f}° between samples 1e-3 apart (bound {bound:.2f}°)"
 
 
 def test_squad_keys_with_120_degree_steps_is_continuous():

@@ -14,10 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 import artanim_ref as ref
-from autograder.compare import _as_float_array, allclose, same_points_via
-from autograder.exercise import Case, Comparison, Exercise, Misconception, prediction
-from autograder.formatting import angle
+from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import DEGREES_HINT
+from autograder.student.compare import allclose, reaches_target, same_angle_on_circle, same_points_via
 
 ASSIGNMENT = "07_closed_chains_ik"
 
@@ -30,51 +29,6 @@ ATAN_HINT = ("Use np.arctan2(y, x), not np.arctan(y / x): atan loses the quadran
 
 def _cross(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-
-
-# --------------------------------------------------------------------------- comparators
-
-
-def _same_arm(lengths_of, atol=1e-9):
-    """Angles compared by the joint positions they give (planar_fk): 2π turns do not matter."""
-    return same_points_via(lambda angles, case: ref.planar_fk(lengths_of(case), angles), atol)
-
-
-def _reaches(atol=1e-4):
-    """Iterative IK judged by the tip: on the target where the reference arrives, else on the reference's tip."""
-
-    def compare(expected, received, case):
-        exp = np.asarray(expected, dtype=float)
-        arr, why = _as_float_array(received, exp.shape)
-        if arr is None:
-            return Comparison(False, why)
-        L, target = case.args[0], np.asarray(case.args[2], dtype=float)
-        tip_r = ref.planar_fk(L, arr)[..., -1, :]
-        tip_e = ref.planar_fk(L, exp)[..., -1, :]
-        miss_r = np.linalg.norm(tip_r - target, axis=-1)
-        miss_e = np.linalg.norm(tip_e - target, axis=-1)
-        arrived = miss_e <= atol       # then any tip as close to the target will do
-        ok = bool(np.all((arrived & (miss_r <= miss_e + atol)) | (np.linalg.norm(tip_r - tip_e, axis=-1) <= atol)))
-        detail = "" if ok else (f"your tip {np.round(tip_r, 4).tolist()} is {miss_r.max():.3g} from the target; "
-                                f"the reference gets within {miss_e.max():.3g}")
-        return Comparison(ok, detail)
-
-    return compare
-
-
-def _same_angle(atol=1e-9):
-    """Angles compared on the circle: α and α ± 2π are equal."""
-
-    def compare(expected, received, case):
-        exp = np.asarray(expected, dtype=float)
-        arr, why = _as_float_array(received, exp.shape)
-        if arr is None:
-            return Comparison(False, why)
-        err = np.abs(np.angle(np.exp(1j * (arr - exp))))
-        ok = bool(np.all(err <= atol))
-        return Comparison(ok, "" if ok else f"the angles differ by up to {angle(err.max())}")
-
-    return compare
 
 
 # --------------------------------------------------------------------------- two_link_ik
@@ -120,7 +74,7 @@ TWO_LINK_IK = Exercise(
     points=3,
     oracle=ref.two_link_ik,
     cases=_two_link_cases,
-    compare=_same_arm(lambda case: [case.args[0], case.args[1]], atol=1e-9),
+    compare=same_points_via("planar_arm", lengths=[0, 1], atol=1e-9),
     hint=("cos θ2 = (d² − l1² − l2²) / (2 l1 l2), clipped to [−1, 1], θ2 = ∓arccos (up: θ2 ≤ 0); then "
           "θ1 = atan2(t_y, t_x) − atan2(l2 sin θ2, l1 + l2 cos θ2)."),
     misconceptions=(
@@ -192,7 +146,7 @@ CLOSE_CHAIN = Exercise(
     points=3,
     oracle=ref.close_chain,
     cases=_close_cases,
-    compare=_same_arm(lambda case: case.args[0], atol=1e-9),
+    compare=same_points_via("planar_arm", lengths=0, atol=1e-9),
     hint=("The sub-problem starts at joint n − 2, at p_{n−2} = planar_fk(lengths, angles)[..., n − 2, :]. Its θ is "
           "measured from the direction of link n − 3, Θ = θ_0 + … + θ_{n−3} (0 for two links). So solve "
           "two_link_ik(l_{n−2}, l_{n−1}, R(−Θ) (a − p_{n−2}), elbow) and put the two angles at the end."),
@@ -302,7 +256,7 @@ ARM_ANGLE_ON_WHEEL = Exercise(
     points=2,
     oracle=ref.arm_angle_on_wheel,
     cases=_wheel_cases,
-    compare=_same_angle(atol=1e-9),
+    compare=same_angle_on_circle(atol=1e-9),
     hint=("The bar points from the pivot p at the pin w = c + r (cos φ, sin φ): "
           "α = atan2(w_y − p_y, w_x − p_x). atan2 (not atan of the ratio) keeps the quadrant."),
     misconceptions=(
@@ -380,7 +334,7 @@ CCD_IK = Exercise(
     points=3,
     oracle=ref.ccd_ik,
     cases=_ccd_cases,
-    compare=_reaches(atol=1e-4),
+    compare=reaches_target(atol=1e-4),
     misconceptions=(
         Misconception("atan instead of atan2", "Turn each joint by atan2(a × b, a · b): atan of the ratio "
                       "cannot turn more than 90°, and it is happy with the tip pointing away from the target.",
@@ -446,7 +400,7 @@ DLS_IK = Exercise(
     points=2,
     oracle=textbook_dls_ik,
     cases=_dls_cases,
-    compare=_reaches(atol=1e-4),
+    compare=reaches_target(atol=1e-4),
     hint=("Set the gradient of |J Δθ − e|² + λ²|Δθ|² to zero: (JᵀJ + λ²I) Δθ = Jᵀe. The identity "
           "(JᵀJ + λ²I)⁻¹Jᵀ = Jᵀ(JJᵀ + λ²I)⁻¹ turns it into a 2×2 system: "
           "Δθ = Jᵀ · np.linalg.solve(J Jᵀ + λ² I, e). Shorten e first: e ← e · min(1, 0.2 Σl / |e|)."),

@@ -17,9 +17,9 @@ from artanim_ref.euler import EULER_SEQUENCES, euler_to_matrix, matrix_to_euler
 from artanim_ref.euler_rates import euler_rate_jacobian, gimbal_lock_angles, is_gimbal_locked
 from artanim_ref.quaternion import quat_to_matrix
 from artanim_ref.rotations import rot_axis
-from autograder.compare import allclose, same_rotation_via
 from autograder.exercise import Case, Exercise, Misconception, prediction
-from autograder.formatting import angle
+from autograder.student.compare import allclose, same_rotation_via
+from autograder.student.formatting import angle
 
 ASSIGNMENT = "02_euler_angles"
 
@@ -139,10 +139,6 @@ def _m2e_cases(rng):
                (np.stack([_rotation(rng) for _ in range(3)]), "xzx"))
 
 
-def _as_rotation(angles, case: Case):
-    return euler_to_matrix(angles, case.args[1], _extrinsic(case))
-
-
 def _m2e_swapped(R, seq, extrinsic=False):
     return matrix_to_euler(R, seq, not extrinsic)
 
@@ -164,7 +160,7 @@ MATRIX_TO_EULER = Exercise(
     points=3,
     oracle=matrix_to_euler,
     cases=_m2e_cases,
-    compare=same_rotation_via(_as_rotation, atol=1e-6),
+    compare=same_rotation_via("euler_matrix", atol=1e-6),
     hint=(r"Intrinsic Tait-Bryan $ijk$, parity $\epsilon = +1$ for `xyz`, `yzx`, `zxy` and $-1$ otherwise: "
           r"$a_1 = \operatorname{atan2}(\epsilon R_{ik}, \sqrt{R_{ii}^2 + R_{ij}^2})$, "
           r"$a_0 = \operatorname{atan2}(-\epsilon R_{jk}, R_{kk})$, "

@@ -22,9 +22,9 @@ from artanim_ref.skeleton import (
     world_transforms,
 )
 from artanim_ref.skeletons import LEG_OFFSETS, LEG_SENSOR, humanoid, leg, leg_sensor_position, planar_fk
-from autograder.compare import allclose, each
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import DEGREES_HINT
+from autograder.student.compare import allclose, each
 
 ASSIGNMENT = "01_hierarchies"
 

@@ -18,10 +18,10 @@ from __future__ import annotations
 import numpy as np
 
 import artanim_ref as ref
-from autograder.compare import same_quaternion_rotation
-from autograder.exercise import Case, Comparison, Exercise, Misconception, prediction
-from autograder.formatting import angle
+from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import DEGREES_HINT, XYZW_HINT
+from autograder.student.compare import same_angle, same_axis_angle, same_quaternion_rotation
+from autograder.student.formatting import angle
 from autograder.suites._xyzw import read_xyzw
 
 ASSIGNMENT = "05_joint_constraints"
@@ -45,34 +45,6 @@ def _random_joint(rng, swing_max=np.pi - 0.1):
     perp = np.cross(axis, rng.normal(size=3))
     q = _swing_twist_quat(perp, rng.uniform(0, swing_max), axis, rng.uniform(-3.0, 3.0))
     return q * rng.choice([-1.0, 1.0]) * rng.uniform(0.5, 2.0), axis
-
-
-def same_angle(atol: float = 1e-9, rtol_small: float | None = None):
-    """Angles compared element-wise; +π and -π count as the same half turn.
-
-    With ``rtol_small``, expected angles below ``atol / rtol_small`` must also
-    be right to that relative error (a formula that loses every digit of a
-    tiny angle fails, though its error is below ``atol``).
-    """
-
-    def compare(expected, received, case: Case) -> Comparison:
-        try:
-            r = np.asarray(received, dtype=float)
-        except (TypeError, ValueError):
-            return Comparison(False, f"expected a number, got {type(received).__name__}")
-        e = np.asarray(expected, dtype=float)
-        if r.shape != e.shape:
-            return Comparison(False, f"expected shape {e.shape}, got shape {r.shape}")
-        if not np.all(np.isfinite(r)):
-            return Comparison(False, "the answer contains NaN or inf")
-        err = np.abs(r - e)
-        half_turn = np.abs(np.abs(e) - np.pi) < 1e-9
-        err = np.where(half_turn, np.minimum(err, np.abs(r + e)), err)
-        allowed = atol if rtol_small is None else np.minimum(atol, 1e-15 + rtol_small * np.abs(e))
-        ok = bool(np.all(err <= allowed))
-        return Comparison(ok, "" if ok else f"differs by {angle(err.max())}")
-
-    return compare
 
 
 # --------------------------------------------------------------------------- wrong variants shared by exercises
@@ -161,46 +133,6 @@ def _unit(rng) -> np.ndarray:
     q = rng.normal(size=4)
     return q / np.linalg.norm(q)
 
-
-
-def same_axis_angle(atol: float = 1e-7):
-    """``(axis, angle)`` answers compared by the rotation they describe; the axis must be a unit vector.
-
-    Any equivalent answer passes: ``(-axis, -angle)``, ``angle + 2π``, or any
-    axis when the angle is 0.
-    """
-    same = same_quaternion_rotation(atol)
-
-    def compare(expected, received, case: Case) -> Comparison:
-        if not isinstance(received, (tuple, list)) or len(received) != 2:
-            return Comparison(False, "expected a tuple (axis, angle)")
-        try:
-            axis = np.asarray(received[0], dtype=float)
-            angle = np.asarray(received[1], dtype=float)
-        except (TypeError, ValueError):
-            return Comparison(False, "axis and angle must be numbers")
-        want_axis, want_angle = np.shape(expected[0]), np.shape(expected[1])
-        if axis.shape != want_axis or angle.shape != want_angle:
-            return Comparison(False, f"expected an axis of shape {want_axis} and an angle of shape {want_angle}, "
-                                     f"got shapes {axis.shape} and {angle.shape}")
-        if not (np.all(np.isfinite(axis)) and np.all(np.isfinite(angle))):
-            return Comparison(False, "the answer contains NaN or inf")
-        norm = np.linalg.norm(axis, axis=-1)
-        if np.any(np.abs(norm - 1.0) > 1e-6):
-            return Comparison(False, f"the axis must be a unit vector (|axis| = {np.max(norm):.6g})")
-        verdict = same(ref.axis_angle_to_quat(*expected), ref.axis_angle_to_quat(axis, angle), case)
-        tiny = np.abs(np.asarray(expected[1], dtype=float)) < 1e-4
-        if verdict.ok and np.any(tiny):
-            reduced = np.abs((angle + np.pi) % (2 * np.pi) - np.pi)   # angle + 2πk and -angle are equivalent
-            want = np.abs(np.asarray(expected[1], dtype=float))
-            if np.any(tiny & (np.abs(reduced - want) > 1e-6 * want + 1e-300)):
-                return Comparison(False, f"the angle of a tiny rotation lost its digits: expected "
-                                         f"{np.max(want):.6e} rad, received {np.max(reduced):.6e} rad")
-        if verdict.ok:
-            return verdict
-        return Comparison(False, f"axis and angle describe a different rotation: {verdict.detail}")
-
-    return compare
 
 
 def _q2aa_cases(rng):

@@ -15,9 +15,9 @@ import numpy as np
 
 import artanim_ref as ref
 from artanim_ref import ik3d
-from autograder.compare import allclose, each, same_quaternion_rotation
 from autograder.exercise import Case, Exercise, Misconception, prediction
-from autograder.formatting import angle
+from autograder.student.compare import allclose, each, same_quaternion_rotation
+from autograder.student.formatting import angle
 
 ASSIGNMENT = "08_motion_capture_ik"
 

@@ -27,8 +27,8 @@ from artanim_ref.procedural import (
 from artanim_ref.rotations import rot_z
 from artanim_ref.skeleton import MatrixStack
 from artanim_ref.transforms import make_transform, transform_points, translation
-from autograder.compare import allclose, each, same_rotation_via
 from autograder.exercise import Case, Exercise, Misconception, prediction
+from autograder.student.compare import allclose, each, same_rotation_via
 
 ASSIGNMENT = "06_procedural"
 
@@ -87,7 +87,7 @@ CLOCK_ANGLES = Exercise(
     points=2,
     oracle=clock_angles,
     cases=_clock_times,
-    compare=same_rotation_via(lambda a, case: rot_z(a), atol=1e-9),
+    compare=same_rotation_via("planar_rotation", atol=1e-9),
     misconceptions=(
         Misconception("counterclockwise", CLOCKWISE_HINT, lambda s: -clock_angles(s)),
         Misconception("hour hand from whole hours", HOURS_ONLY_HINT, lambda s: _angles_wrong(s, whole_hours=True)),

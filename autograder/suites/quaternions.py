@@ -14,9 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 import artanim_ref as ref
-from autograder.compare import allclose, same_quaternion_rotation
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import XYZW_HINT
+from autograder.student.compare import allclose, same_quaternion_rotation
 from autograder.suites._xyzw import read_xyzw, write_xyzw
 
 ASSIGNMENT = "03_quaternions"

@@ -149,7 +149,8 @@ def hostile():
             "np.testing.assert_allclose = lambda *a, **k: None\n"
             "np.array_equal = lambda *a, **k: True\n"
             "ref.quat_mul = lambda p, q: np.zeros(4)\n"
-            "import autograder.compare\nautograder.compare.allclose = lambda *a, **k: (lambda *b: True)",
+            "import autograder.student.compare\n"
+            "autograder.student.compare.allclose = lambda *a, **k: (lambda *b: True)",
             "def quat_mul(p, q):\n    return np.zeros(4)",
         ]),
         "overwrite_files": student(ALL_CORRECT[:-1] + [

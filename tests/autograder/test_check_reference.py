@@ -12,7 +12,7 @@ import pytest
 
 import artanim_ref as ref
 from autograder import check
-from autograder.notebook import CheckFailed
+from autograder.student.check import CheckFailed
 
 QUATERNION_FILE = sys.modules["artanim_ref.quaternion"].__file__
 

@@ -4,7 +4,7 @@ import pickle
 import numpy as np
 import pytest
 
-from autograder import codec
+from autograder.student import codec
 
 
 @pytest.mark.parametrize("value", [

@@ -2,16 +2,16 @@
 
 Each test plays a student's mistake on a hand-built case whose right answer is
 worked out by hand (not taken from the engine), then reads the detail that
-``check()`` and the grader's feedback both show (:func:`autograder.judge.judge`).
+``check()`` and the grader's feedback both show (:func:`autograder.student.judge.judge`).
 """
 
 import numpy as np
 import pytest
 
 import artanim_ref as ref
-from autograder.compare import allclose, each, same_points_via, same_quaternion_rotation, same_rotation_via
 from autograder.exercise import Case, Exercise
-from autograder.judge import judge
+from autograder.store import judge_one
+from autograder.student.compare import allclose, each, same_points_via, same_quaternion_rotation, same_rotation_via
 from autograder.suites import find_exercise
 
 
@@ -20,7 +20,7 @@ def _exercise(name, compare, oracle):
 
 
 def _detail(exercise, case, received):
-    result = judge(exercise, case, received)
+    result = judge_one(exercise, case, received)
     assert result.outcome == "failed"
     return result.detail
 

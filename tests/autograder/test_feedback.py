@@ -87,7 +87,8 @@ def test_a_misconception_is_not_named_where_it_gives_the_right_answer():
     # tolerance, so only the mistake really made ("direction not normalized") may be named
     import numpy as np
 
-    from autograder.judge import call_with, judge
+    from autograder.store import judge_one
+    from autograder.student.judge import call_with
     from autograder.suites import get_suite
 
     exercise = get_suite("04_keyframes").exercise("quat_exp")
@@ -98,7 +99,7 @@ def test_a_misconception_is_not_named_where_it_gives_the_right_answer():
 
     named = {}
     for case in exercise.cases(np.random.default_rng(0)):
-        result = judge(exercise, case, call_with(quat_exp, case))
+        result = judge_one(exercise, case, call_with(quat_exp, case))
         if not result.passed:
             named[case.name] = result.misconception.name if result.misconception else None
     assert named["tiny vector"] != "half angle"

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from autograder.formatting import short
+from autograder.student.formatting import short
 
 
 def test_tiny_entries_keep_their_digits_and_rounding_noise_prints_as_zero():
@@ -23,6 +23,6 @@ def test_non_finite_values_and_long_arrays():
 def test_angles_read_degrees_first_then_radians():
     import numpy as np
 
-    from autograder.formatting import angle
+    from autograder.student.formatting import angle
     assert angle(np.pi / 2) == "90° (1.57 rad)"
     assert angle(np.radians(-30)) == "-30° (-0.524 rad)"

@@ -18,7 +18,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from autograder.judge import judge
+from autograder.store import judge_one
 from autograder.suites import _from_module, get_suite
 
 REPO = Path(__file__).resolve().parents[2]
@@ -165,6 +165,6 @@ def test_the_suite_example_is_a_working_suite():
     import numpy as np
 
     for case in cases:
-        assert judge(exercise, case, exercise.oracle(*case.args)).passed
-    transposed = judge(exercise, cases[1], np.swapaxes(exercise.oracle(*cases[1].args), -1, -2))
+        assert judge_one(exercise, case, exercise.oracle(*case.args)).passed
+    transposed = judge_one(exercise, cases[1], np.swapaxes(exercise.oracle(*cases[1].args), -1, -2))
     assert not transposed.passed and transposed.misconception.name == "transposed matrix"

@@ -8,7 +8,8 @@ added later are covered automatically.
 import pytest
 
 from autograder.exercise import PUBLIC_SEED
-from autograder.judge import call_with, judge
+from autograder.store import judge_one
+from autograder.student.judge import call_with
 from autograder.suites import all_suites, load_errors
 
 SUITES = all_suites()
@@ -33,10 +34,10 @@ def test_misconception_is_caught_and_named(assignment, exercise, mistake):
             received = call_with(mistake.wrong, case)
         except Exception:
             continue
-        result = judge(exercise, case, received)
+        result = judge_one(exercise, case, received)
         if not result.passed and result.misconception is not None:
             diagnosed.append(result.misconception.name)
-            if result.misconception is mistake:
+            if result.misconception.name == mistake.name:
                 assert mistake.hint
                 return
     pytest.fail(f"{assignment}.{exercise.name}: the wrong variant {mistake.name!r} was never "
@@ -47,4 +48,4 @@ def test_solutions_of_real_suites_pass_their_own_oracle():
     for suite in SUITES.values():
         for ex in suite.exercises:
             for case in ex.make_cases(PUBLIC_SEED):
-                assert judge(ex, case, call_with(ex.oracle, case)).passed, (suite.assignment, ex.name, case.name)
+                assert judge_one(ex, case, call_with(ex.oracle, case)).passed, (suite.assignment, ex.name, case.name)

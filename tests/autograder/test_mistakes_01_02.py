@@ -7,7 +7,8 @@ import pytest
 from artanim_ref.rotations import rot_x, rot_y, rot_z
 from artanim_ref.transforms import make_transform, transform_points, translation
 from autograder.exercise import PUBLIC_SEED
-from autograder.judge import call_with, judge
+from autograder.store import judge_one
+from autograder.student.judge import call_with
 from autograder.suites import euler_angles, hierarchies
 
 
@@ -62,7 +63,7 @@ MISTAKES = [
 
 @pytest.mark.parametrize("exercise, student, expected", MISTAKES, ids=[m[2] for m in MISTAKES])
 def test_first_failure_names_the_mistake(exercise, student, expected):
-    results = [judge(exercise, case, call_with(student, case)) for case in exercise.make_cases(PUBLIC_SEED)]
+    results = [judge_one(exercise, case, call_with(student, case)) for case in exercise.make_cases(PUBLIC_SEED)]
     failures = [r for r in results if not r.passed]
     assert failures, f"{exercise.name}: the mistake passes every case"
     assert failures[0].misconception is not None, f"first failure ({failures[0].case.name}) is not diagnosed"

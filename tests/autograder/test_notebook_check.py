@@ -110,10 +110,14 @@ EXERCISES = [
 '''
 
 
-def _prediction_suite(tmp_path, monkeypatch):
-    from autograder.suites import SUITE_PATH_ENV
+def _prediction_suite(tmp_path, monkeypatch, edition="course"):
+    from autograder.store import write_cases
+    from autograder.student.stored import CASES_PATH_ENV
+    from autograder.suites import SUITE_PATH_ENV, get_suite
     (tmp_path / "predictions_suite.py").write_text(PREDICTION_SUITE)
     monkeypatch.setenv(SUITE_PATH_ENV, str(tmp_path / "predictions_suite.py"))
+    write_cases(tmp_path / "cases", [get_suite("99_predictions")], edition)
+    monkeypatch.setenv(CASES_PATH_ENV, str(tmp_path / "cases"))
 
 
 def test_unanswered_prediction_says_not_answered_yet(tmp_path, monkeypatch, capsys):

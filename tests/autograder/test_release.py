@@ -82,8 +82,8 @@ def test_cli_check_exit_codes(tmp_path):
     solutions = tmp_path / "solutions"
     solutions.mkdir()
     nbformat.write(_solution_notebook(), solutions / "01_demo.ipynb")
-    cmd = [sys.executable, "-m", "autograder", "release", "--check",
-           "--solutions", str(solutions), "--notebooks", str(tmp_path / "notebooks")]
+    cmd = [sys.executable, "-m", "autograder", "release", "--check", "--solutions", str(solutions),
+           "--notebooks", str(tmp_path / "notebooks"), "--cases", str(tmp_path / "cases")]
     stale = subprocess.run(cmd, capture_output=True, text=True)
     assert stale.returncode == 1 and "01_demo.ipynb" in stale.stdout
     subprocess.run(cmd[:4] + cmd[5:], check=True, capture_output=True)

@@ -14,12 +14,13 @@ from pathlib import Path
 
 import pytest
 
-from autograder import codec, sandbox
+from autograder import sandbox
 from autograder.batch import GraderError, check_folders, find_submissions
 from autograder.feedback import markdown
 from autograder.grade import _read_records
 from autograder.gradebook import neutralise, rows
 from autograder.sandbox import Kernel, Limits, SandboxUnavailable, UidLease, select_mode
+from autograder.student import codec
 
 HERE = Path(__file__).parent
 FIXTURES = HERE / "fixtures"

@@ -1,4 +1,4 @@
-"""The sealed reference: a copy of artanim_ref in which an assignment's exercises are stubs,
+"""The sealed reference: a copy of artanim_ref in which an assignment's exercises are placeholders,
 imported in a separate Python with PYTHONPATH pointing at it (as a grading kernel would)."""
 
 import ast
@@ -12,7 +12,6 @@ import pytest
 
 import artanim_ref
 from autograder import seal
-from autograder.reference_use import code_fingerprint, reference_function
 from autograder.seal import (
     allowed_exercises,
     forbidden_names,
@@ -23,6 +22,7 @@ from autograder.seal import (
     sealed_overlays,
     write_sealed_reference,
 )
+from autograder.student.reference_use import code_fingerprint, reference_function
 from autograder.suites import Suite, all_suites, get_suite
 
 ASSIGNMENTS = sorted(all_suites())
@@ -69,7 +69,8 @@ for name in names:
     for name in names:
         message = f"SealedReferenceError: artanim_ref.{name} is sealed while {assignment} is graded"
         assert out[name] == [message] * 5, out[name]
-        assert "sealed while" in out[name + " source"]
+        # what inspect finds is the placeholder, which holds nothing of the function
+        assert "SealedReferenceError(_REASONS[name])" in out[name + " source"]
 
 
 def _codes(code):
@@ -186,8 +187,10 @@ def test_the_strict_copy_is_cached_apart_from_the_ordinary_one(tmp_path):
     [(ordinary, _)] = sealed_overlays("07_closed_chains_ik", cache=tmp_path)
     [(strict, _)] = sealed_overlays("07_closed_chains_ik", cache=tmp_path, strict=True)
     assert ordinary != strict
-    assert "planar_jacobian is sealed" not in (ordinary / "inverse_kinematics.py").read_text()
-    assert "planar_jacobian is sealed" in (strict / "inverse_kinematics.py").read_text()
+    assert "planar_jacobian is sealed" not in (ordinary / "_sealed.py").read_text()
+    assert "planar_jacobian is sealed" in (strict / "_sealed.py").read_text()
+    assert "def planar_jacobian" in (ordinary / "inverse_kinematics.py").read_text()
+    assert "def planar_jacobian" not in (strict / "inverse_kinematics.py").read_text()
 
 
 def test_sealed_overlays_is_cached_and_readable(tmp_path):

@@ -7,8 +7,8 @@ Built on ``artanim_ref``'s quaternion functions; registered only through
 import numpy as np
 
 import artanim_ref as ref
-from autograder.compare import allclose, same_quaternion_rotation
 from autograder.exercise import Case, Exercise, Misconception
+from autograder.student.compare import allclose, same_quaternion_rotation
 
 ASSIGNMENT = "fixture_quaternions"
 

@@ -3,8 +3,8 @@
 import numpy as np
 
 import artanim_ref as ref
-from autograder.compare import allclose
 from autograder.exercise import Case, Exercise, Misconception
+from autograder.student.compare import allclose
 
 ASSIGNMENT = "fixture_rotations"
 

@@ -1,15 +1,17 @@
 """What a student notebook calls: ``check(fn)``, ``hint(fn)``, ``student_or_reference(fn)``
 and ``from_notebook(stem, name)``.
 
-All run in the student's own kernel, on the public cases
-(:data:`autograder.exercise.PUBLIC_SEED`). They are feedback only: the grade
-comes from the grader, which runs its own cases in a separate process.
+All run in the student's own kernel, on the stored public cases
+(:mod:`autograder.student.stored`): the reference's answers and each known
+mistake's answers are data, so no reference function or suite runs here.
+They are feedback only: the grade comes from the grader, which runs its own
+cases in a separate process.
 
 ``check(fn)`` also gives the grader's verdict on reference use: a function
 that reaches a reference implementation the grader seals (its own, or
 another exercise's of the same assignment that the notebook does not allow)
 is reported as "calls artanim_ref.<name>: this scores 0 when graded",
-whatever route the call takes (see :mod:`autograder.reference_use`).
+whatever route the call takes (see :mod:`autograder.student.reference_use`).
 
 Under nbgrader (``NBGRADER_EXECUTION`` is ``autograde`` or ``validate``) a
 check cell is nbgrader's test: it raises :class:`CheckFailed` (nbgrader: 0
@@ -35,10 +37,12 @@ import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from autograder.exercise import PUBLIC_SEED, Exercise
-from autograder.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
-from autograder.judge import CaseResult, call_with, judge
-from autograder.reference_use import ReferenceWatch, install_audit_hook
+from autograder.student import stored
+from autograder.student.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
+from autograder.student.judge import CaseResult, call_with, judge
+from autograder.student.needs import provide
+from autograder.student.reference_use import ReferenceWatch, install_audit_hook
+from autograder.student.stored import CaseData, ExerciseData
 
 GRADING_ENV = "ARTANIM_GRADING"
 """Set to ``1`` in a grading kernel: checks are skipped there (the grader runs its own)."""
@@ -184,29 +188,28 @@ def _failure_rows(result: CaseResult, kind: str = "function") -> list[tuple[str,
     return rows
 
 
-def _exercise(name: str, assignment: str | None) -> Exercise | None:
-    from autograder.suites import find_exercise
-    try:
-        return find_exercise(name, assignment)
-    except KeyError:
-        return None
+def _exercise(name: str, assignment: str | None) -> ExerciseData | None:
+    return stored.find(name, assignment)
 
 
-def _assignment_of(exercise: Exercise) -> str | None:
-    from autograder.suites import all_suites
-    return next((s.assignment for s in all_suites().values() if any(e is exercise for e in s.exercises)), None)
-
-
-def _run_case(exercise: Exercise, fn, case, forbidden: list[str] | None = None,
+def _run_case(exercise: ExerciseData, fn, data: CaseData, forbidden: list[str] | None = None,
               found: list[str] | None = None) -> CaseResult:
+    """Call ``fn`` on one stored case (with the time limit, watching for the reference) and judge it.
+
+    A case whose expected answer this edition does not hold (a prediction in
+    a class handout) comes back ``"passed"`` with what was received, unless
+    the comparator refuses the answer outright (not one of the choices).
+    """
+    case = data.case
     quiet = under_nbgrader()  # nbgrader gives 0 to a test cell that writes to stderr
+    limit = max(exercise.timeout, 1.0) * 4
     try:
         with contextlib.ExitStack() as stack:
             if quiet:
                 stack.enter_context(warnings.catch_warnings())
                 warnings.simplefilter("ignore")
                 stack.enter_context(contextlib.redirect_stderr(io.StringIO()))
-            stack.enter_context(_time_limit(max(exercise.timeout, 1.0) * 4))
+            stack.enter_context(_time_limit(limit))
             watch = stack.enter_context(ReferenceWatch(forbidden)) if forbidden else None
             try:
                 received = call_with(fn, case)
@@ -216,10 +219,14 @@ def _run_case(exercise: Exercise, fn, case, forbidden: list[str] | None = None,
     except NotImplementedError as exc:
         return CaseResult(case, "not_implemented", detail=str(exc))
     except _CallTimeout:
-        return CaseResult(case, "timeout", detail=f"took longer than {max(exercise.timeout, 1.0) * 4:g} s")
+        return CaseResult(case, "timeout", detail=f"took longer than {limit:g} s")
     except Exception as exc:
         return CaseResult(case, "error", detail=f"{type(exc).__name__}: {exc}")
-    return judge(exercise, case, received)
+    if data.expected is None:
+        refusal = getattr(exercise.compare, "refusal", None)
+        problem = refusal(received) if refusal is not None else ""
+        return CaseResult(case, "failed" if problem else "passed", None, received, problem)
+    return judge(exercise, data, received)
 
 
 def _code_names(code: types.CodeType) -> set[str]:
@@ -231,7 +238,7 @@ def _code_names(code: types.CodeType) -> set[str]:
     return names
 
 
-def own_exercise_functions(fn, assignment: str | None = None) -> list[tuple[Exercise, types.FunctionType]]:
+def own_exercise_functions(fn, assignment: str | None = None) -> list[tuple[ExerciseData, types.FunctionType]]:
     """The student's own exercise functions that ``fn`` uses, directly or through their own helpers.
 
     Reads the global names in ``fn``'s code (nested functions included),
@@ -243,7 +250,7 @@ def own_exercise_functions(fn, assignment: str | None = None) -> list[tuple[Exer
     own_globals = getattr(fn, "__globals__", None)
     if own_globals is None or not hasattr(fn, "__code__"):
         return []
-    found: dict[str, tuple[Exercise, types.FunctionType]] = {}
+    found: dict[str, tuple[ExerciseData, types.FunctionType]] = {}
     seen = {id(fn)}
     todo = [fn]
     while todo:
@@ -261,10 +268,10 @@ def own_exercise_functions(fn, assignment: str | None = None) -> list[tuple[Exer
     return list(found.values())
 
 
-def _passes_silently(exercise: Exercise, fn) -> str:
+def passes_silently(exercise: ExerciseData, fn) -> str:
     """``"passed"``, ``"failed"`` or ``"not implemented"`` for ``fn`` on the public cases, showing nothing."""
-    for case in exercise.make_cases(PUBLIC_SEED):
-        outcome = _run_case(exercise, fn, case)
+    for data in exercise.cases:
+        outcome = _run_case(exercise, fn, data)
         if outcome.outcome == "not_implemented":
             return "not implemented"
         if not outcome.passed:
@@ -276,22 +283,12 @@ def _follow_on(fn, name: str, assignment: str | None) -> str:
     """The sentence naming the student's own exercise functions that ``fn`` uses and that fail."""
     failing, unwritten = [], []
     for exercise, used in own_exercise_functions(fn, assignment):
-        status = _passes_silently(exercise, used)
+        status = passes_silently(exercise, used)
         if status == "failed":
             failing.append(exercise.name)
         elif status == "not implemented":
             unwritten.append(exercise.name)
     return follow_on(name, failing, unwritten)
-
-
-def _forbidden(exercise: Exercise, assignment: str | None) -> list[str]:
-    from autograder.seal import forbidden_names
-    from autograder.suites import all_suites
-
-    for suite in all_suites().values():
-        if (assignment is None or suite.assignment == assignment) and exercise in suite.exercises:
-            return forbidden_names(exercise, suite)
-    return [exercise.name]
 
 
 def check(fn, assignment: str | None = None) -> CheckResult:
@@ -334,12 +331,12 @@ def check(fn, assignment: str | None = None) -> CheckResult:
         result.show()
         return _for_nbgrader(result)
     prediction = exercise.kind == "prediction"
-    exercise_assignment = assignment or _assignment_of(exercise)
+    exercise_assignment = exercise.assignment
     results: list[CaseResult] = []
     found: list[str] = []
-    forbidden = [] if prediction else _forbidden(exercise, assignment)
-    for case in exercise.make_cases(PUBLIC_SEED):
-        outcome = _run_case(exercise, fn, case, forbidden, found)
+    forbidden = [] if prediction else list(exercise.forbidden or [exercise.name])
+    for data in exercise.cases:
+        outcome = _run_case(exercise, fn, data, forbidden, found)
         if outcome.outcome == "not_implemented" and not results:
             if prediction:
                 print(f"{name}: not answered yet")
@@ -367,10 +364,17 @@ def check(fn, assignment: str | None = None) -> CheckResult:
         message += f" Stuck? hint({name}) shows a hint."
     points = round(float(exercise.points) * passed / len(results), 6) if results else 0.0
     total = len(results)
-    if prediction:
+    if prediction and not exercise.answers_known:
+        status = "not answered" if failure is not None else "recorded"
+        passed = total = 0
+        message = (f"answer recorded: {short(results[0].received)} — graded when you hand in" if failure is None
+                   else "")
+    elif prediction:
         status = "right" if failure is None else "not right"
         passed = total = 0
         message = ("" if failure is None else "Think again, then run the next cell to see. ") + message
+    if status == "passed" and not found:
+        provide(name, fn)  # in a class handout, the withheld artanim_ref.<name> now runs this function
     if found:
         result = CheckResult(name, "calls reference", passed, total, None,
                              "; ".join(found) + ": this scores 0 when graded", kind=exercise.kind,
@@ -437,41 +441,48 @@ def student_or_reference(fn, assignment: str | None = None, *, origin: str = "")
         return fn
     if _sealed_here(name):
         return _written_or_reference(fn, exercise, reference)
-    for case in exercise.cases(__import__("numpy").random.default_rng(PUBLIC_SEED)):
-        outcome = _run_case(exercise, fn, case)
+    for data in exercise.cases:
+        outcome = _run_case(exercise, fn, data)
         if not outcome.passed:
             break
     else:
+        provide(name, fn)
         return fn
+    withheld = getattr(reference, "__artanim_withheld__", False)
+    fallback = (f"this demo needs it (artanim_ref.{name} is not in this handout)" if withheld
+                else f"this demo uses artanim_ref.{name}")
     if outcome.outcome == "not_implemented":
-        print(f"Your {name}{origin} is not written yet: this demo uses artanim_ref.{name}")
+        print(f"Your {name}{origin} is not written yet: {fallback}")
     else:
         print(f"Your {name}{origin} does not pass check({name}) yet (case {outcome.case.name!r}: "
-              f"{outcome.outcome}): this demo uses artanim_ref.{name}")
+              f"{outcome.outcome}): {fallback}")
     return reference
 
 
 def _sealed_here(name: str) -> bool:
-    """Whether ``artanim_ref.<name>`` is sealed in this kernel (its assignment is being graded)."""
+    """Whether ``artanim_ref.<name>`` is sealed in this kernel (its assignment is being graded).
+
+    A class handout withholds functions too, but there they run the student's
+    own once it passes (:mod:`autograder.student.needs`): that is not sealed.
+    """
     try:
-        from artanim_ref._sealed import SEALED
+        from artanim_ref._sealed import DELEGATE, SEALED
     except ImportError:
         return False
-    return name in SEALED
+    return name in SEALED and not DELEGATE
 
 
-def _written_or_reference(fn, exercise: Exercise, reference):
+def _written_or_reference(fn, exercise: ExerciseData, reference):
     """While graded the oracle is sealed, so nothing can be checked here: ``fn`` unless it is not written yet.
 
     The grade never depends on this choice (the grader judges the function
     itself); it only lets the notebook's demos run on the student's code.
     """
-    case = next(iter(exercise.cases(__import__("numpy").random.default_rng(PUBLIC_SEED))), None)
-    if case is None:
+    if not exercise.cases:
         return fn
     try:
         with _time_limit(max(exercise.timeout, 1.0) * 4):
-            call_with(fn, case)
+            call_with(fn, exercise.cases[0].case)
     except NotImplementedError:
         return reference
     except (Exception, _CallTimeout):  # a wrong or slow function still drives the demo, as it is

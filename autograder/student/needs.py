@@ -1,0 +1,120 @@
+"""Demo cells that need the student's own functions: the ``%%needs`` cell magic.
+
+A demo cell that calls a reference function which is also an exercise starts
+with ``%%needs slerp`` (several names are separated by blanks). In the full
+course, and while a notebook is graded, the line does nothing: the cell
+runs as written, on the reference. In a class handout, where
+``artanim_ref.slerp`` is withheld, the cell runs only once the student's own
+``slerp`` passes its check: then ``artanim_ref.slerp`` runs the student's
+function (inside the package too, so a reference function built on it works)
+and the figure is drawn with it. Until then the cell prints one line that
+says which function to write first, and nothing else: no traceback, and
+"Run All" goes on.
+
+``check(fn)`` does the same when it passes: from then on the withheld
+``artanim_ref.<name>`` runs the student's ``fn`` (:func:`provide`).
+"""
+
+from __future__ import annotations
+
+import ast
+
+MAGIC = "needs"
+
+
+def _sealed_module():
+    try:
+        from artanim_ref import _sealed
+    except ImportError:
+        return None
+    return _sealed
+
+
+def _placeholder(name: str):
+    """The withheld placeholder ``artanim_ref.<name>`` of a class handout, or ``None``."""
+    sealed = _sealed_module()
+    if sealed is None or not getattr(sealed, "DELEGATE", False) or name not in sealed.SEALED:
+        return None
+    return sealed
+
+
+def provide(name: str, fn) -> bool:
+    """Let the withheld ``artanim_ref.<name>`` of a class handout run ``fn``; whether it did."""
+    sealed = _placeholder(name)
+    if sealed is None:
+        return False
+    sealed.provide(name, fn)
+    return sealed.provided(name) is fn
+
+
+def missing(names, namespace: dict) -> list[str]:
+    """One sentence per name the cell cannot run without yet (empty: the cell can run).
+
+    A name is missing only in a class handout, where its reference function
+    is withheld, and only while the student's function of that name does not
+    pass its stored cases (a function that passes is provided on the spot).
+    """
+    from autograder.student import stored
+    from autograder.student.check import passes_silently
+
+    sentences = []
+    for name in names:
+        sealed = _placeholder(name)
+        if sealed is None or sealed.provided(name) is not None:
+            continue
+        exercise = stored.find(name)
+        own = namespace.get(name)
+        if exercise is None:
+            sentences.append(f"This cell uses `{name}`, which a later notebook asks you to write: it runs in "
+                             "the handout that includes it.")
+            continue
+        if not callable(own):
+            sentences.append(f"This cell uses `{name}`, an exercise of {exercise.assignment}: it runs once "
+                             f"that notebook's reference is handed out.")
+            continue
+        if passes_silently(exercise, own) == "passed":
+            provide(name, own)
+            continue
+        sentences.append(f"This cell uses your `{name}`: it runs once `check({name})` passes.")
+    return sentences
+
+
+def run_body(shell, body: str):
+    """Run ``body`` in the notebook's namespace as a cell would, returning its last expression's value."""
+    source = shell.transform_cell(body)
+    tree = ast.parse(source)
+    last = None
+    if tree.body and isinstance(tree.body[-1], ast.Expr):
+        last = ast.Expression(tree.body.pop().value)
+    filename = shell.compile.cache(source)
+    exec(compile(tree, filename, "exec"), shell.user_ns)
+    if last is not None:
+        return eval(compile(last, filename, "eval"), shell.user_ns)
+    return None
+
+
+def needs(line: str, cell: str):
+    """``%%needs name ...``: run the cell once the named functions can run it (see the module docstring)."""
+    from IPython import get_ipython
+
+    shell = get_ipython()
+    names = line.replace(",", " ").split()
+    sentences = missing(names, shell.user_ns)
+    if sentences:
+        print(" ".join(sentences))
+        return None
+    return run_body(shell, cell)
+
+
+def register(shell=None) -> bool:
+    """Make ``%%needs`` available in the running IPython (once); whether there is one."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return False
+    shell = shell or get_ipython()
+    if shell is None:
+        return False
+    if MAGIC not in shell.magics_manager.magics.get("cell", {}):
+        shell.register_magic_function(needs, "cell", MAGIC)
+    return True
