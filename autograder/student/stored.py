@@ -15,9 +15,11 @@ The files are written by ``python -m autograder release`` into
 ``autograder/student/cases/`` (the full course) and by ``python -m
 autograder handout`` into a class handout, where a prediction's stored case
 has no answer and no wrong answers: ``check()`` then only records it.
-Folders named in ``ARTANIM_CASES_PATH`` (separated by ``os.pathsep``) are
-read after the built-in folder, for suites that are not part of the course
-(an instructor's own, the autograder's tests).
+Folders (or files) named in ``ARTANIM_CASES_PATH`` (separated by
+``os.pathsep``) are read before the built-in folder, and an assignment found
+there replaces the built-in one: for suites that are not part of the course
+(an instructor's own, the autograder's tests), or the course's cases drawn
+with another seed.
 
 Format (``"format": "artanim-cases/1"``)::
 
@@ -210,7 +212,7 @@ def read_assignment(path: Path) -> tuple[str, list[ExerciseData]]:
 
 def _folders() -> list[Path]:
     extra = [Path(p) for p in os.environ.get(CASES_PATH_ENV, "").split(os.pathsep) if p]
-    return [BUILT_IN, *extra]
+    return [*extra, BUILT_IN]
 
 
 _cache: dict[tuple, tuple[dict[str, list[ExerciseData]], dict[str, str]]] = {}
