@@ -3,11 +3,14 @@
 Subcommands::
 
     release [--check]            notebooks/ from solutions/, stored cases from the suites
-    grade SUBMISSIONS... --assignment NAME --out DIR [--jobs N] [--seed S] [--timeout SECONDS]
-          [--submission-timeout SECONDS] [--force] [--single-student-uid]
+    secret [--secret-file FILE]  create the course secret the class seeds are derived from
+    grade SUBMISSIONS... --assignment NAME --out DIR [--jobs N] [--seed S] [--secret-file FILE]
+          [--timeout SECONDS] [--submission-timeout SECONDS] [--force] [--single-student-uid]
           [--unsafe-trusted-no-sandbox]
+    cases ASSIGNMENT --out DIR [--seed S] [--secret-file FILE]
+                                 the stored cases of the class seed, for nbgrader (ARTANIM_CASES_PATH)
     handout ASSIGNMENT --out DIR [--force]
-    gradescope --assignment NAME -o autograder.zip
+    gradescope --assignment NAME -o autograder.zip [--secret-file FILE]
 
 Exit status 0 means every submission got a result (whatever its score);
 2 means the grader itself could not run.
@@ -78,19 +81,73 @@ def _release(args) -> int:
 
 def _grade(args) -> int:
     from autograder.batch import GraderError, grade_batch
+    from autograder.seed import SecretError, class_seed
 
+    if args.seed is None:
+        try:
+            _warn_without_secret(class_seed(args.assignment, None, args.secret_file).origin)
+        except SecretError:
+            pass  # grade_batch says why
     try:
         summary = grade_batch(
             [Path(p) for p in args.submissions], args.assignment, Path(args.out),
             jobs=args.jobs, seed=args.seed, cell_timeout=args.timeout, force=args.force,
             progress=not args.quiet, submission_timeout=args.submission_timeout,
             unsafe_trusted_no_sandbox=args.unsafe_trusted_no_sandbox,
-            single_student_uid=args.single_student_uid)
+            single_student_uid=args.single_student_uid, secret_file=args.secret_file)
     except GraderError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_GRADER_ERROR
     if not args.quiet:
         print(summary)
+    return EXIT_OK
+
+
+def _secret(args) -> int:
+    from autograder.seed import SecretError, create_secret
+
+    try:
+        path = create_secret(args.secret_file)
+    except (SecretError, OSError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    print(f"wrote a new course secret to {path} (readable by you only). Every grade of the class is derived "
+          "from it: give a copy to everyone who grades, keep it out of what students receive, and keep it "
+          "for as long as a grade may have to be reproduced")
+    return EXIT_OK
+
+
+def _warn_without_secret(origin: str) -> None:
+    from autograder.seed import ORIGIN_NAME_ONLY, SECRET_FILE_ENV, secret_path
+
+    if origin == ORIGIN_NAME_ONLY:
+        print(f"warning: no course secret at {secret_path()} (nor in ${SECRET_FILE_ENV}): the seed is derived "
+              "from the assignment's name alone, so anyone can compute the graded cases; create a secret with "
+              "`python -m autograder secret`", file=sys.stderr)
+
+
+def _cases(args) -> int:
+    from autograder.seed import SecretError, class_seed
+    from autograder.store import write_cases
+    from autograder.suites import get_suite
+
+    try:
+        suite = get_suite(args.assignment)
+        seed = class_seed(args.assignment, args.seed, args.secret_file)
+    except KeyError as exc:
+        print(f"error: {exc.args[0]}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    except SecretError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    _warn_without_secret(seed.origin)
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        print(f"error: {out} is not a folder", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    (path,) = write_cases(out, [suite], seed=seed.value)
+    print(f"wrote {path}: the cases of seed {seed.value}, the {seed.origin}. They hold the answers: keep the "
+          f"folder out of students' reach, and name it in ARTANIM_CASES_PATH for nbgrader's autograde run")
     return EXIT_OK
 
 
@@ -110,15 +167,21 @@ def _handout(args) -> int:
 
 def _gradescope(args) -> int:
     from autograder.gradescope import build_bundle
+    from autograder.seed import SecretError, class_seed
     from autograder.suites import get_suite
 
     try:
         get_suite(args.assignment)
+        seed = class_seed(args.assignment, None, args.secret_file)
     except KeyError as exc:
         print(f"error: {exc.args[0]}", file=sys.stderr)
         return EXIT_GRADER_ERROR
-    path = build_bundle(args.assignment, Path(args.output), _project_root())
-    print(f"wrote {path}")
+    except SecretError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    _warn_without_secret(seed.origin)
+    path = build_bundle(args.assignment, Path(args.output), _project_root(), secret_file=args.secret_file)
+    print(f"wrote {path} (every submission graded with seed {seed.value}, the {seed.origin})")
     return EXIT_OK
 
 
@@ -141,7 +204,11 @@ def build_parser() -> argparse.ArgumentParser:
     gr.add_argument("--assignment", required=True, help="e.g. 03_quaternions")
     gr.add_argument("--out", required=True, help="output folder")
     gr.add_argument("--jobs", type=int, default=1, help="submissions graded in parallel")
-    gr.add_argument("--seed", type=int, default=None, help="seed of the random cases")
+    gr.add_argument("--seed", type=int, default=None,
+                    help="seed of the random cases (default: the class seed, derived from the assignment and "
+                         "the course secret, the same for every submission and every grader of the class)")
+    gr.add_argument("--secret-file", help="the course secret (default: $ARTANIM_COURSE_SECRET_FILE, else "
+                                          "~/.config/artanim/course-secret)")
     gr.add_argument("--timeout", type=float, default=60.0, help="time limit of one cell, seconds")
     gr.add_argument("--submission-timeout", type=float, default=1800.0,
                     help="wall-clock deadline of one whole submission, seconds (default 1800)")
@@ -159,6 +226,18 @@ def build_parser() -> argparse.ArgumentParser:
     gr.add_argument("--quiet", action="store_true", help="print nothing on success")
     gr.set_defaults(run=_grade)
 
+    se = sub.add_parser("secret", help="create the course secret that the class seeds are derived from")
+    se.add_argument("--secret-file", help="where to write it (default: $ARTANIM_COURSE_SECRET_FILE, else "
+                                          "~/.config/artanim/course-secret); an existing one is never replaced")
+    se.set_defaults(run=_secret)
+
+    ca = sub.add_parser("cases", help="write the stored cases of the class seed (for nbgrader's autograde run)")
+    ca.add_argument("assignment", help="e.g. 03_quaternions")
+    ca.add_argument("--out", required=True, help="folder to write <assignment>.json into")
+    ca.add_argument("--seed", type=int, default=None, help="another seed than the class seed")
+    ca.add_argument("--secret-file", help="the course secret (as for grade)")
+    ca.set_defaults(run=_cases)
+
     ho = sub.add_parser("handout", help="write the class handout of an assignment (no answers in it)")
     ho.add_argument("assignment", help="e.g. 04_keyframes: its notebook and the earlier ones are handed out")
     ho.add_argument("--out", required=True, help="a new or empty folder (or, with --force, an earlier handout)")
@@ -169,6 +248,7 @@ def build_parser() -> argparse.ArgumentParser:
     gs = sub.add_parser("gradescope", help="build a Gradescope autograder bundle")
     gs.add_argument("--assignment", required=True)
     gs.add_argument("-o", "--output", default="autograder.zip")
+    gs.add_argument("--secret-file", help="the course secret, copied into the bundle (as for grade)")
     gs.set_defaults(run=_gradescope)
     return parser
 

@@ -111,13 +111,18 @@ def suite_json(suite: Suite, edition: str = "course", seed: int = PUBLIC_SEED) -
     return assignment_json(suite.assignment, exercises, seed, edition)
 
 
-def write_cases(folder: Path, suites: Iterable[Suite], edition: str = "course") -> list[Path]:
-    """Write ``<assignment>.json`` for each suite into ``folder``; returns the files written."""
+def write_cases(folder: Path, suites: Iterable[Suite], edition: str = "course",
+                seed: int = PUBLIC_SEED) -> list[Path]:
+    """Write ``<assignment>.json`` for each suite, with the cases of ``seed``, into ``folder``; returns the files.
+
+    The course ships the public seed's; an instructor's nbgrader run reads
+    those of the class seed (``python -m autograder cases``).
+    """
     folder = Path(folder)
     written = []
     for suite in suites:
         path = folder / f"{suite.assignment}.json"
-        write_atomic(path, suite_json(suite, edition))
+        write_atomic(path, suite_json(suite, edition, seed))
         written.append(path)
     return written
 
