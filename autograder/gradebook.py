@@ -1,4 +1,5 @@
-"""gradebook.csv: one row per student (student, score, max_score, one column per exercise).
+"""gradebook.csv: one row per student (student, score, max_score, one column per exercise);
+students.csv: where each student's files are (the folder named after the student, made safe).
 
 Text cells that a spreadsheet would read as a formula (starting with ``=``,
 ``+``, ``-``, ``@``, a tab or a carriage return) are neutralised as OWASP
@@ -46,18 +47,36 @@ def rows(results: list[dict], exercise_ids: list[str]) -> list[list]:
     return table
 
 
-def write_gradebook(out_dir: Path, exercise_ids: list[str], assignment: str) -> Path:
-    """Collect every ``out_dir/*/result.json`` of ``assignment`` into ``gradebook.csv``."""
+def _results(out_dir: Path, assignment: str) -> list[tuple[str, dict]]:
+    """``(folder, result)`` of every ``out_dir/*/result.json`` of ``assignment``."""
     results = []
     for path in sorted(out_dir.glob("*/result.json")):
         try:
-            result = json.loads(path.read_text())
+            result = json.loads(path.read_text(encoding="utf-8", errors="replace"))
         except (OSError, ValueError, RecursionError):
             continue
         if isinstance(result, dict) and result.get("assignment") == assignment:
-            results.append(result)
+            results.append((path.parent.name, result))
+    return results
+
+
+def _write_csv(target: Path, table: list[list]) -> Path:
     buffer = io.StringIO()
-    csv.writer(buffer, lineterminator="\n").writerows(rows(results, exercise_ids))
-    target = out_dir / "gradebook.csv"
+    csv.writer(buffer, lineterminator="\n").writerows(table)
     write_atomic(target, buffer.getvalue())
     return target
+
+
+def write_gradebook(out_dir: Path, exercise_ids: list[str], assignment: str) -> Path:
+    """Collect every ``out_dir/*/result.json`` of ``assignment`` into ``gradebook.csv``."""
+    return _write_csv(out_dir / "gradebook.csv",
+                      rows([result for _, result in _results(out_dir, assignment)], exercise_ids))
+
+
+def write_students(out_dir: Path, assignment: str) -> Path:
+    """``students.csv``: for each student of ``assignment`` in ``out_dir``, the folder of their files and
+    the notebook graded (sorted by student)."""
+    table = [["student", "folder", "notebook"]]
+    for folder, result in sorted(_results(out_dir, assignment), key=lambda r: str(r[1]["student"])):
+        table.append([neutralise(cell) for cell in (result["student"], folder, result.get("notebook") or "")])
+    return _write_csv(out_dir / "students.csv", table)
