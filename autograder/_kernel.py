@@ -2,12 +2,17 @@
 # Kernel-side helper of the grader.
 #
 # The grader sends this file's source (after the codec's) to the student's
-# kernel and executes it in a fresh namespace before every batch of calls, so
-# nothing the student's code redefined can stand in for it. It calls the
-# student's function on each case with a time limit and appends one JSON line
-# per case to a results file. Nothing here judges an answer: the grader does.
+# kernel and executes it in a fresh namespace for every call, so nothing the
+# student's code redefined can stand in for it. It calls the student's
+# function on one case and writes one JSON line to a results file: the
+# answer (or the error), whether the exercise's own reference ran, and where
+# the code of the function that ran was defined. Nothing here judges an answer
+# or decides a timeout: the grader does, by its own clock. The alarm set here
+# only stops a slow call early; a student who cancels it gains nothing.
 
+import hashlib as _hashlib
 import json as _json
+import os as _os
 import signal as _signal
 import sys as _sys
 
@@ -20,30 +25,39 @@ def _alarm(signum, frame):
     raise _ArtanimCallTimeout
 
 
-def run_cases(user_ns, name, cases_json, out_path, timeout, ref_file, ref_line):
-    """Call ``user_ns[name]`` on every case; write results to ``out_path``."""
+def _code_of(fn):
+    """Where the code of ``fn`` was defined: its file's base name, first line, and a digest of its bytecode."""
+    code = getattr(fn, "__code__", None)
+    if code is None or not isinstance(getattr(code, "co_code", None), bytes):
+        return None
+    try:
+        return {"file": _os.path.basename(str(code.co_filename))[:200], "line": int(code.co_firstlineno),
+                "bytecode": _hashlib.sha256(code.co_code).hexdigest()[:16]}
+    except Exception:
+        return None
+
+
+def run_case(user_ns, name, index, case_json, out_path, timeout, ref_file, ref_line):
+    """Call ``user_ns[name]`` on one case; write its record (or ``{"missing": true}``) to ``out_path``."""
     with open(out_path, "w") as out:
         fn = user_ns.get(name)
         if fn is None or not callable(fn):
             out.write(_json.dumps({"missing": True}) + "\n")
             return
-        cases = loads(cases_json)
+        args, kwargs = loads(case_json)
         previous = _signal.signal(_signal.SIGALRM, _alarm)
         try:
-            for index, (args, kwargs) in enumerate(cases):
-                record = _run_one(fn, args, kwargs, timeout, ref_file, ref_line)
-                record["i"] = index
-                line = _json.dumps(record)
-                if len(line) > MAX_BYTES:
-                    line = _json.dumps({"i": index, "status": "error",
-                                        "error": "returned a value too large to send back"})
-                out.write(line + "\n")
-                out.flush()
-                if record["status"] == "timeout":
-                    break
+            record = _run_one(fn, args, kwargs, timeout, ref_file, ref_line)
         finally:
             _signal.setitimer(_signal.ITIMER_REAL, 0)
             _signal.signal(_signal.SIGALRM, previous)
+        record["i"] = index
+        record["code"] = _code_of(fn)
+        line = _json.dumps(record)
+        if len(line) > MAX_BYTES:
+            line = _json.dumps({"i": index, "status": "error", "code": record["code"],
+                                "error": "returned a value too large to send back"})
+        out.write(line + "\n")
 
 
 def _run_one(fn, args, kwargs, timeout, ref_file, ref_line):
@@ -77,3 +91,28 @@ def _run_one(fn, args, kwargs, timeout, ref_file, ref_line):
             record = {"status": "error", "error": f"returned a value the grader cannot read: {exc}"}
     record["called_reference"] = bool(called_reference)
     return record
+
+
+_MISSING = object()
+
+
+def with_reference(user_ns, substitutes, call):
+    """Run ``call()`` with some of the student's functions replaced by ``artanim_ref``'s, then put them back.
+
+    ``substitutes`` maps a name in the student's namespace to the reference
+    function that stands in for it (the grader asks only for functions that
+    are not sealed in this kernel).
+    """
+    import artanim_ref
+
+    saved = {name: user_ns.get(name, _MISSING) for name in substitutes}
+    try:
+        for name, reference in substitutes.items():
+            user_ns[name] = getattr(artanim_ref, reference)
+        return call()
+    finally:
+        for name, value in saved.items():
+            if value is _MISSING:
+                user_ns.pop(name, None)
+            else:
+                user_ns[name] = value

@@ -4,6 +4,11 @@ Works on the code of every cell (IPython magics translated first), so an
 exercise is found wherever the student put it; as in Python, the last
 definition wins. Also detects a function that calls the ``artanim_ref``
 implementation of its own exercise.
+
+Reading a cell can fail on code that Python itself cannot compile (an
+expression of thousands of terms exhausts the parser's recursion): that cell
+is then left out of the analysis (:attr:`Analysis.skipped`), never the
+submission. The kernel still runs it, and the grade comes from what runs.
 """
 
 from __future__ import annotations
@@ -44,8 +49,15 @@ class Definition:
 class Analysis:
     definitions: dict[str, Definition] = field(default_factory=dict)
     syntax_errors: dict[int, str] = field(default_factory=dict)
+    """Cells that do not parse: cell index -> ``"line N: message"``."""
+    syntax_error_lines: dict[int, int] = field(default_factory=dict)
+    """The line of each syntax error (1 for the first line of the cell)."""
     reference_aliases: dict[str, str] = field(default_factory=dict)
     """Local names bound to an ``artanim_ref`` function: alias -> function name."""
+    trees: dict[int, ast.Module] = field(default_factory=dict)
+    """Each parsed cell's AST (of the code the kernel runs, magics translated)."""
+    skipped: dict[int, str] = field(default_factory=dict)
+    """Cells the analysis could not read although they may run: cell index -> why."""
 
 
 def _python_source(source: str) -> str:
@@ -67,7 +79,12 @@ def analyze(cells: list[tuple[int, str]]) -> Analysis:
             tree = ast.parse(_python_source(source))
         except SyntaxError as exc:
             result.syntax_errors[index] = f"line {exc.lineno}: {exc.msg}"
+            result.syntax_error_lines[index] = exc.lineno or 1
             continue
+        except (RecursionError, MemoryError, ValueError) as exc:
+            result.skipped[index] = _why_unreadable(exc)
+            continue
+        result.trees[index] = tree
         for node in ast.walk(tree):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                 result.definitions[node.name] = Definition(node.name, index, node)
@@ -79,6 +96,14 @@ def analyze(cells: list[tuple[int, str]]) -> Analysis:
                     if isinstance(target, ast.Name):
                         result.reference_aliases.setdefault(target.id, node.value.attr)
     return result
+
+
+def _why_unreadable(exc: BaseException) -> str:
+    if isinstance(exc, RecursionError):
+        return "nested too deeply for Python's parser (RecursionError)"
+    if isinstance(exc, MemoryError):
+        return "too large for Python's parser (MemoryError)"
+    return f"not readable as Python ({type(exc).__name__}: {str(exc)[:100]})"
 
 
 def calls_own_reference(definition: Definition, aliases: dict[str, str]) -> bool:

@@ -1,10 +1,12 @@
 """Feedback for the student, from a result.json dictionary: Markdown and HTML.
 
-Per exercise one line (status, score, summary), then up to a few failing
-cases with input, expected and received values (already rounded and cut in
-the result) and the hint. Exercises are listed in the order of the course
-notebook (:func:`notebook_order`). Notes (e.g. which of several notebooks
-was graded) are not problems and have their own section. The whole text is
+The score, the notebook graded, the problems of the notebook, then per
+exercise one line (status, score, summary) and up to a few failing cases
+with input, expected and received values (already rounded and cut in the
+result) and the hint. Exercises are listed in the order of the course
+notebook (:func:`notebook_order`). The seed and the result's ``notes``
+(remarks for the instructor: demo cells that could not run, a renamed
+folder, the other notebooks handed in) are not shown. The whole text is
 capped at :data:`MAX_CHARS`.
 """
 
@@ -65,7 +67,15 @@ def in_notebook_order(result: dict) -> list[dict]:
     return sorted(exercises, key=lambda ex: (position.get(ex["id"], len(order)), exercises.index(ex)))
 
 
-_MARKDOWN_SPECIAL = re.compile(r"([\\`*_\[\]#|~>]|^[-+=]|(?<=^\d)[.)]|(?<=^\d\d)[.)])")
+_MARKDOWN_PUNCTUATION = re.compile(r"([\\`*\[\](){}#!~:|]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])|^[-+=]|(?<=^\d)[.)]|(?<=^\d\d)[.)])")
+"""ASCII punctuation a Markdown renderer may read as markup (an underscore inside a word never is)."""
+_BARE_LINK = re.compile(r"(?i)\b(www)\.")
+
+
+def _inert(one_line: str) -> str:
+    """One line of text that a Markdown renderer shows as it is: punctuation escaped, HTML as entities."""
+    escaped = _MARKDOWN_PUNCTUATION.sub(r"\\\1", one_line)
+    return html.escape(_BARE_LINK.sub(r"\1\\.", escaped), quote=False)
 
 
 def md_text(text) -> str:
@@ -73,30 +83,44 @@ def md_text(text) -> str:
 
     Newlines become spaces (no new heading, table row or list item can
     start), ``<``/``>``/``&`` become entities, and every Markdown
-    punctuation character is backslash-escaped.
+    punctuation character is backslash-escaped (also ``:`` and the dot of
+    ``www.``, so no bare address becomes a link).
 
     Examples
     --------
     >>> md_text("x\n# Score: 18 | <b>")
-    'x \\# Score: 18 \\| &lt;b&gt;'
+    'x \\# Score\\: 18 \\| &lt;b&gt;'
     """
-    one_line = " ".join(str(text).split())
-    return _MARKDOWN_SPECIAL.sub(r"\\\1", html.escape(one_line, quote=False))
+    return _inert(" ".join(str(text).split()))
 
 
 def md_code(text) -> str:
-    """Student-controlled text as an inline code span that cannot be closed early."""
+    r"""Student-controlled text as an inline code span that renders literally.
+
+    Inside ``<code>`` a Markdown renderer still reads emphasis, links and
+    images, so the text is escaped as :func:`md_text` does; ``|`` becomes
+    ``│`` (a table cell cannot be split).
+
+    Examples
+    --------
+    >>> md_code("**12/12** ![x](http://e/x.png)")
+    '<code>\\*\\*12/12\\*\\* \\!\\[x\\]\\(http\\://e/x.png\\)</code>'
+    """
     one_line = " ".join(str(text).split()).replace("|", "\u2502")
-    return f"<code>{html.escape(one_line)}</code>"
+    return f"<code>{_inert(one_line)}</code>"
+
+
+def graded_file(result: dict) -> str:
+    """The sentence that names the notebook graded ("" when none was handed in)."""
+    return f"Notebook graded: {result['notebook']}" if result.get("notebook") else ""
 
 
 def markdown(result: dict) -> str:
+    """``feedback.md``: what the student reads (no seed, no remarks meant for the instructor)."""
     lines = [f"# Feedback: {md_text(result['assignment'])}, {md_text(result['student'])}", "",
-             f"**Score: {_fmt(result['score'])} / {_fmt(result['max_score'])}**"
-             f" (random cases from seed {result['seed']})", ""]
-    if result.get("notes"):
-        lines += ["## Notes", ""]
-        lines += [f"- {md_text(n)}" for n in result["notes"][:20]] + [""]
+             f"**Score: {_fmt(result['score'])} / {_fmt(result['max_score'])}**", ""]
+    if graded_file(result):
+        lines += [md_text(graded_file(result)), ""]
     if result.get("errors"):
         lines += ["## Problems with the notebook", ""]
         lines += [f"- {md_text(e)}" for e in result["errors"][:20]] + [""]
@@ -125,6 +149,7 @@ def markdown(result: dict) -> str:
 
 
 def to_html(result: dict) -> str:
+    """``feedback.html``: the same as :func:`markdown`, as a page."""
     esc = html.escape
     parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'>",
              f"<title>Feedback {esc(result['assignment'])}</title>",
@@ -133,12 +158,9 @@ def to_html(result: dict) -> str:
              "table{border-collapse:collapse}.passed{color:#1a7f37}.failed,.error,.timeout{color:#cf222e}"
              "code{white-space:pre-wrap}</style></head><body>",
              f"<h1>{esc(result['assignment'])}: {esc(result['student'])}</h1>",
-             f"<p><b>Score: {_fmt(result['score'])} / {_fmt(result['max_score'])}</b>"
-             f" (random cases from seed {result['seed']})</p>"]
-    if result.get("notes"):
-        parts.append("<h2>Notes</h2><ul>")
-        parts += [f"<li>{esc(n)}</li>" for n in result["notes"][:20]]
-        parts.append("</ul>")
+             f"<p><b>Score: {_fmt(result['score'])} / {_fmt(result['max_score'])}</b></p>"]
+    if graded_file(result):
+        parts.append(f"<p>{esc(graded_file(result))}</p>")
     if result.get("errors"):
         parts.append("<h2>Problems with the notebook</h2><ul>")
         parts += [f"<li>{esc(e)}</li>" for e in result["errors"][:20]]

@@ -13,6 +13,7 @@ from __future__ import annotations
 import errno
 import inspect
 import json
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,10 +21,13 @@ from pathlib import Path
 import nbformat
 
 from autograder.analysis import Analysis, analyze, calls_own_reference, exercise_functions_used
+from autograder.cells import cell_labels, demo_note, label_of
 from autograder.exercise import Case, Exercise
+from autograder.files import text_safe
+from autograder.ran_code import compared_code, ran_definitions
 from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
-from autograder.seal import allowed_exercises, sealed_call, sealed_cells, sealed_name
-from autograder.similarity import mark_copies
+from autograder.seal import allowed_exercises, sealed_call, sealed_cells, sealed_name, sealed_names
+from autograder.similarity import FLAG_COPIED, mark_copies, wrong_answer_digests
 from autograder.store import exercise_data
 from autograder.student import codec
 from autograder.student.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
@@ -37,8 +41,9 @@ START_ATTEMPTS = 3
 """Attempts to start one kernel (a loaded machine can make a start time out)."""
 MAX_NOTEBOOK_BYTES = 32 * 2**20
 """Largest notebook file read; larger ones are refused before reading."""
-EXERCISE_SLACK_SECONDS = 5.0
-"""Added to cases x per-call limit for the wall-clock deadline of one exercise."""
+CALL_GRACE_SECONDS = 1.0
+"""How long past its limit a call may run before the grader interrupts the kernel. The call is a
+timeout either way: the limit is kept by the grader's clock, from sending the call to its answer."""
 _HELPER_SOURCE = None
 
 
@@ -88,13 +93,17 @@ def load_notebook(path: Path) -> nbformat.NotebookNode:
 
 
 def code_cells(nb) -> list[tuple[int, str]]:
-    return [(i, c.source if isinstance(c.source, str) else "".join(c.source))
+    """``(cell index, source)`` of every code cell; lone surrogates (which no kernel can run) as U+FFFD."""
+    return [(i, text_safe(c.source if isinstance(c.source, str) else "".join(c.source)))
             for i, c in enumerate(nb.cells) if c.get("cell_type") == "code"]
 
 
-def other_assignment(defined: set[str], suite: Suite) -> str | None:
-    """Name of another assignment the notebook seems to belong to, if any."""
-    if defined & {e.name for e in suite.exercises}:
+def other_assignment(defined: set[str], suite: Suite, analysis_complete: bool = True) -> str | None:
+    """Name of another assignment the notebook seems to belong to, if any.
+
+    Never said when some cell could not be analysed: its definitions are unknown.
+    """
+    if defined & {e.name for e in suite.exercises} or not analysis_complete:
         return None
     best, overlap = None, 0
     for other in all_suites().values():
@@ -123,6 +132,8 @@ class Runner:
 
     cells: list[tuple[int, str]]
     limits: Limits
+    labels: dict = field(default_factory=dict)
+    """Cell index -> how a reader finds the cell (:func:`autograder.cells.cell_labels`)."""
     overlays: tuple = ()
     """Read-only ``(host_path, path_in_kernel)`` overlays of every kernel (see :class:`Kernel`)."""
     python_path: tuple = ()
@@ -175,17 +186,18 @@ class Runner:
                 outcome = kernel.execute(source, min(self.limits.cell_timeout, self.remaining()))
                 if outcome.status == "ok":
                     continue
+                label = label_of(self.labels, index)
                 if outcome.status == "error":
-                    self.problems[index] = ("error", f"cell {index} raised {outcome.error}")
+                    self.problems[index] = ("error", f"{label} raised {outcome.error}")
                     continue
                 self.excluded.add(index)
                 if outcome.status == "timeout":
-                    self.problems[index] = ("timeout", f"cell {index} {outcome.error}")
+                    self.problems[index] = ("timeout", f"{label} {outcome.error}")
                     if not outcome.hung:
                         continue
                 else:
                     self.problems[index] = (
-                        "died", f"cell {index} stopped the kernel ({outcome.error}); "
+                        "died", f"{label} stopped the kernel ({outcome.error}); "
                                 "the notebook was run again without it")
                 kernel.shutdown()
                 self.kernel = None
@@ -209,47 +221,86 @@ def _reference_code(exercise: Exercise) -> tuple[str, int]:
         return "", -1
 
 
-def call_in_kernel(runner: Runner, exercise: Exercise, cases: list[Case]) -> list[dict] | str:
-    """Call the student's function on every case inside the kernel.
-
-    Returns one record per case (``status``, ``value``/``error``,
-    ``called_reference``) or ``"missing"`` when the kernel has no such function.
-    """
-    kernel = runner.ensure()
-    if kernel is None:
-        if runner.remaining() <= 0:
-            return [{"status": "timeout", "error": "not run: the submission ran past its "
-                     f"{runner.limits.submission_timeout:g} s deadline"}] * len(cases)
-        return [{"status": "error", "error": "the kernel could not be started"}] * len(cases)
-    payload = codec.dumps([[list(c.args), c.kwargs] for c in cases])
-    out = kernel.new_file("calls")
+def _call_code(exercise: Exercise, index: int, case: Case, out: Path, substitutes: dict[str, str]) -> str:
+    """The code that calls the student's function on one case in the kernel (the helper sent afresh)."""
     ref_file, ref_line = _reference_code(exercise)
-    code = ("(lambda __ns: (__import__('builtins').exec(" + repr(_helper_source()) + ", __ns), "
-            f"__ns['run_cases'](globals(), {exercise.name!r}, {payload!r}, {str(out)!r}, "
-            f"{float(exercise.timeout)!r}, {ref_file!r}, {ref_line!r})))({{}})")
-    deadline = min(len(cases) * float(exercise.timeout) + EXERCISE_SLACK_SECONDS, runner.remaining())
-    outcome = kernel.execute(code, deadline, silent=True)
-    records = _read_records(out, len(cases))
-    if records and records[0].get("missing"):
-        return "missing"
-    if outcome.status == "died" or outcome.hung:
-        runner.replace()
-        why = ("the kernel died while calling it" if outcome.status == "died"
-               else "it ran too long and could not be interrupted")
-        status = "error" if outcome.status == "died" else "timeout"
-        records.append({"status": status, "error": why})
-    elif outcome.status == "timeout" and (not records or records[-1].get("status") != "timeout"):
-        records.append({"status": "timeout", "error": "ran too long and was interrupted"})
-    elif outcome.status == "error" and not records:
-        records.append({"status": "error", "error": f"the grader could not call it: {outcome.error}"})
+    payload = codec.dumps([list(case.args), case.kwargs])
+    call = (f"__ns['run_case'](globals(), {exercise.name!r}, {index!r}, {payload!r}, {str(out)!r}, "
+            f"{float(exercise.timeout)!r}, {ref_file!r}, {ref_line!r})")
+    if substitutes:
+        call = (f"__ns['with_reference'](globals(), {substitutes!r}, lambda: {call})")
+    return ("(lambda __ns: (__import__('builtins').exec(" + repr(_helper_source()) + ", __ns), "
+            f"{call}))({{}})")
+
+
+def call_in_kernel(runner: Runner, exercise: Exercise, cases: list[Case],
+                   substitutes: dict[str, str] | None = None) -> list[dict] | str:
+    """Call the student's function on every case inside the kernel, one execution per case.
+
+    Returns one record per case run (``status``, ``value``/``error``,
+    ``called_reference``, ``code``) or ``"missing"`` when the kernel has no
+    such function. The per-call limit is the grader's: a call whose answer
+    arrives more than ``exercise.timeout`` seconds after it was sent is a
+    timeout, whatever the student's code did to the kernel's own alarm; the
+    cases after a timeout, or after a call that stopped the kernel, are not run. ``substitutes`` (``{student's name:
+    artanim_ref name}``) are reference functions put in place of the student's
+    own for these calls (see :func:`_rescore_on_reference`).
+    """
+    records: list[dict] = []
+    limit = float(exercise.timeout)
+    for index, case in enumerate(cases):
+        kernel = runner.ensure()
+        if kernel is None:
+            if records:
+                break  # the cases left are "not run"
+            if runner.remaining() <= 0:
+                return [{"status": "timeout", "error": "not run: the submission ran past its "
+                         f"{runner.limits.submission_timeout:g} s deadline"}] * len(cases)
+            return [{"status": "error", "error": "the kernel could not be started"}] * len(cases)
+        out = kernel.new_file("call")
+        sent = time.monotonic()
+        outcome = kernel.execute(_call_code(exercise, index, case, out, substitutes or {}),
+                                 max(min(limit + CALL_GRACE_SECONDS, runner.remaining()), 0.0), silent=True)
+        elapsed = time.monotonic() - sent
+        record = _read_record(out, index)
+        if record is not None and record.get("missing"):
+            if index == 0:
+                return "missing"
+            record = {"status": "error", "error": "the function was gone after the first calls"}
+        kept = {k: record[k] for k in ("called_reference", "code") if record and k in record}
+        if outcome.status == "died" or outcome.hung:
+            runner.replace()
+            if outcome.status == "died":
+                record = {**kept, "status": "error", "error": "the kernel died while calling it"}
+            else:
+                record = {**kept, "status": "timeout",
+                          "error": f"took longer than {limit:g} s and could not be interrupted"}
+        elif elapsed > limit:
+            record = {**kept, "status": "timeout", "error": f"took longer than {limit:g} s"}
+        elif outcome.status == "timeout" or record is None and runner.remaining() <= 0:
+            record = {**kept, "status": "timeout", "error": "not run to the end: the submission ran past its "
+                      f"{runner.limits.submission_timeout:g} s deadline"}
+        elif record is None:
+            why = outcome.error if outcome.status == "error" else "it gave no answer"
+            record = {"status": "error", "error": f"the grader could not call it: {why}"}
+        records.append(record)
+        if record.get("status") == "timeout" or outcome.status == "died":
+            break  # the cases after it are not run (a call that stopped the kernel would stop it again)
     return records
 
 
-def _read_records(path: Path, n_cases: int | None = None) -> list[dict]:
+def _read_record(path: Path, index: int) -> dict | None:
+    """The kernel's record of case ``index`` in ``path`` (``{"missing": True}`` when there is no function)."""
+    found = _read_records(path, index + 1, first_index=index)
+    return found[0] if found else None
+
+
+def _read_records(path: Path, n_cases: int | None = None, first_index: int = 0) -> list[dict]:
     """The kernel's records, in case order: the first readable record of each case index.
 
     Lines that are not JSON objects, nested too deeply, or beyond ``n_cases``
-    are ignored; the records stop at the first case without one.
+    are ignored; the records stop at the first case without one, counting
+    from ``first_index``.
     """
     try:
         data = read_limited(path, codec.MAX_BYTES * 4)
@@ -270,14 +321,14 @@ def _read_records(path: Path, n_cases: int | None = None) -> list[dict]:
             missing = record
             continue
         index = record.get("i")
-        if (isinstance(index, int) and not isinstance(index, bool) and index >= 0
+        if (isinstance(index, int) and not isinstance(index, bool) and index >= first_index
                 and (n_cases is None or index < n_cases)):
             first.setdefault(index, record)
     if missing is not None and not first:
         return [missing]
     records = []
-    while len(records) in first:
-        records.append(first[len(records)])
+    while first_index + len(records) in first:
+        records.append(first[first_index + len(records)])
     return records
 
 
@@ -383,6 +434,10 @@ def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_re
 _HINT_SEPARATOR = ". Hint: "  # how _summary appends the first case's hint
 
 
+KEPT_FLAGS = ("calls reference", FLAG_COPIED)
+"""Flags that are not a misconception's name, kept when an exercise is a follow-on failure."""
+
+
 def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
     """Put follow-on failures first in one submission's ``exercises[]`` entries.
 
@@ -390,12 +445,14 @@ def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
     exercise function that fails (or is not written), directly or through the
     student's helpers, gets the sentence "`quat_inv` uses your `quat_conj`,
     which fails its check: fix that one first." at the start of its feedback
-    and ``"follow_on": [names]``; its misconception hints are dropped, since the
-    broken helper may be what made the answer look like a known mistake.
+    and ``"follow_on": [names]``; no misconception is named for it (neither
+    hint nor flag), since the broken helper may be what made the answer look
+    like a known mistake.
     """
     status = {e["id"]: e["status"] for e in entries}
     for entry in entries:
-        if entry["status"] == "passed" or entry["id"] not in analysis.definitions:
+        if (entry["status"] == "passed" or entry["id"] not in analysis.definitions
+                or entry.get("graded_with_reference")):  # its failures are then its own
             continue
         used = exercise_functions_used(analysis, entry["id"], set(status))
         failing = [n for n in used if status[n] in ("failed", "error", "timeout")]
@@ -406,16 +463,79 @@ def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
         entry["follow_on"] = failing + unwritten
         for case in entry.get("cases", []):
             case.pop("hint", None)
+        entry["flags"] = [f for f in entry["flags"] if f in KEPT_FLAGS]
         rest = entry["feedback"].split(_HINT_SEPARATOR)[0]
         entry["feedback"] = short_text(f"{sentence} {rest}".strip(), 600)
+
+
+def missing_because_of_syntax(entries: list[dict], cells: list[tuple[int, str]], analysis: Analysis,
+                              labels: dict[int, str]) -> None:
+    """Say on a missing exercise that the cell defining it does not parse, with the line."""
+    for entry in entries:
+        if entry["status"] != "missing" or entry["id"] in analysis.definitions:
+            continue
+        pattern = re.compile(rf"^[ \t]*(async[ \t]+)?def[ \t]+{re.escape(entry['id'])}[ \t]*\(", re.M)
+        where = [i for i, source in cells if i in analysis.syntax_errors and pattern.search(source)]
+        if where:
+            index = where[-1]
+            entry["feedback"] = (f"no function named {entry['id']} could be defined: {label_of(labels, index)}, "
+                                 f"which defines it, has a syntax error at {analysis.syntax_errors[index]}")
+
+
+# -- no double loss ----------------------------------------------------------
+def substitutable(suite: Suite, exercise: Exercise, strict: set[str], analysis: Analysis,
+                  entries: dict[str, dict]) -> dict[str, str]:
+    """The student's failing exercise functions that ``exercise`` uses and that its kernel can replace.
+
+    A function can be replaced by the reference's when that reference is
+    not sealed in the kernel that grades ``exercise`` (another exercise
+    allows it, and ``exercise`` is not graded under the strict seal).
+    Returns ``{name: name}`` (the student's name, the reference's), empty when
+    any failing one cannot be replaced: then the exercise is graded on the
+    student's own functions only.
+    """
+    if exercise.name in strict:
+        return {}
+    unsealed = {e.name for e in suite.exercises} - set(sealed_names(suite))
+    used = exercise_functions_used(analysis, exercise.name, set(entries))
+    failing = [n for n in used if entries[n]["status"] != "passed"]
+    if not failing or not set(failing) <= unsealed:
+        return {}
+    return {name: name for name in failing}
+
+
+def _rescore_on_reference(runner: Runner, exercise: Exercise, data: ExerciseData, entry: dict,
+                          substitutes: dict[str, str], cases: list[Case]) -> dict:
+    """``entry``, or the entry of the same function called with the reference's versions of its failing
+    helpers when that scores higher (no double loss), with a sentence that says so."""
+    records = call_in_kernel(runner, exercise, cases, substitutes)
+    if records == "missing":
+        return entry
+    judged = judge_records(data, records)
+    uses_reference = bool(sealed_call(records)) or any(r.get("called_reference") for r in records)
+    better = exercise_result(exercise, judged, uses_reference, True)
+    if better["score"] <= entry["score"]:
+        return entry
+    names = ", ".join(f"`{n}`" for n in substitutes)
+    them = "it" if len(substitutes) == 1 else "them"
+    better["feedback"] = short_text(
+        f"graded with artanim_ref's {names} in place of yours, which fail{'s' if len(substitutes) == 1 else ''} "
+        f"its check (fix {them} there; this exercise does not lose points for {them}): {better['feedback']}", 600)
+    better["graded_with_reference"] = list(substitutes)
+    better["code"] = entry.get("code", [])
+    better["wrong_answers"] = wrong_answer_digests(judged)
+    return better
 
 
 # -- the pipeline ----------------------------------------------------------
 def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                      limits: Limits | None = None, notes: list[str] | None = None,
-                     overlays=(), strict_kernel: dict | None = None) -> dict:
+                     overlays=(), strict_kernel: dict | None = None, problems: list[str] = ()) -> dict:
     """Grade one notebook file (``path=None``: the student handed in none).
 
+    ``notes`` are remarks for the instructor (``result.json``'s ``notes``),
+    ``problems`` problems of the submission found before grading (its
+    ``errors``).
     ``overlays`` are read-only ``(host_path, path_in_kernel)`` mounts given
     to every kernel of this submission (see :class:`autograder.sandbox.Kernel`).
     With ``strict_kernel`` (how a kernel sees the strict seal: ``{"overlays":
@@ -430,35 +550,37 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     started = time.monotonic()
     result = {"student": student, "assignment": suite.assignment, "score": 0.0,
               "max_score": suite.max_score, "seed": int(seed), "graded": True,
-              "errors": [], "notes": list(notes or []),
+              "errors": list(problems), "notes": list(notes or []),
               "exercises": [], "notebook": path.name if path else None,
-              "isolation": None, "cells": []}
-    definitions = {}
-    cells: list[tuple[int, str]] = []
+              "isolation": None, "cells": [], "static_analysis": "complete"}
     graded = False
     try:
         if path is None:
             raise SubmissionError("no notebook (.ipynb) was handed in")
         nb = load_notebook(path)
         cells = code_cells(nb)
+        labels = cell_labels(nb)
         analysis = analyze(cells)
-        definitions = analysis.definitions
-        other = other_assignment(set(definitions), suite)
+        if analysis.skipped:
+            result["static_analysis"] = "; ".join(
+                f"skipped for {label_of(labels, i)}: {why}" for i, why in sorted(analysis.skipped.items()))
+        other = other_assignment(set(analysis.definitions), suite, not analysis.skipped)
         if other is not None:
             raise SubmissionError(
                 f"this notebook looks like assignment {other}, not {suite.assignment}: "
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
-        result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result,
+        result["exercises"] = _run_and_judge(cells, labels, analysis, suite, seed, limits, result,
                                              overlays, started + limits.submission_timeout,
                                              strict_kernel)
         mark_follow_on(result["exercises"], analysis)
-        mark_copies(result, path)  # flag only: "copied from reference"
+        missing_because_of_syntax(result["exercises"], cells, analysis, labels)
+        mark_copies(result)  # flag only: "copied from reference"
         graded = True
     except SubmissionError as exc:
         result["errors"].append(str(exc))
     except NotGraded as exc:
         return not_graded_result(student, suite, seed, f"not graded (grader error): {exc}",
-                                 result["errors"], path)
+                                 result["errors"], path, notes=result["notes"])
     if not graded:
         result["exercises"] = [exercise_result(e, None, False, False) for e in suite.exercises]
     result["score"] = round(sum(e["score"] for e in result["exercises"]), 6)
@@ -467,67 +589,103 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
 
 
 def not_graded_result(student: str, suite: Suite, seed: int, message: str,
-                      notes: list[str] = (), path: Path | None = None) -> dict:
+                      problems: list[str] = (), path: Path | None = None, notes: list[str] = ()) -> dict:
     """The result of a submission the grader failed to grade: no score, a clear reason."""
     return {"student": student, "assignment": suite.assignment, "score": 0.0,
             "max_score": suite.max_score, "seed": int(seed), "graded": False,
-            "errors": [*notes, message], "notebook": path.name if path else None,
+            "errors": [*problems, message], "notes": list(notes), "notebook": path.name if path else None,
             "isolation": None, "cells": [],
             "exercises": [{"id": e.name, "score": 0.0, "max_score": float(e.points),
                            "status": "error", "feedback": "not graded (grader error)",
                            "flags": []} for e in suite.exercises]}
 
 
-def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
+def _ran_code(name: str, cells, analysis: Analysis, records: list[dict], result: dict) -> list[str]:
+    """The code of the function(s) that ran for exercise ``name``, as the copy detector compares it."""
+    locations = []
+    for record in records:
+        where = record.get("code")
+        if isinstance(where, dict) and where not in locations:
+            locations.append(where)
+    ran = ran_definitions(name, cells, analysis.trees, locations)
+    if locations and not ran.located and ran.nodes:
+        result["notes"].append(f"copy check of {name}: the function that ran is not a definition in the notebook "
+                               "as written (it was built while the notebook ran); every definition of that name "
+                               "is compared instead")
+    codes = []
+    for node in ran.nodes:
+        code = compared_code(node)
+        if code is None:
+            result["notes"].append(f"copy check of {name}: one definition is too long or too deeply nested to "
+                                   "compare; it was left out")
+        elif code not in codes:
+            codes.append(code)
+    return codes
+
+
+def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
                    overlays=(), deadline: float = float("inf"), strict_kernel: dict | None = None) -> list:
-    runner = Runner(cells, limits, overlays=tuple(overlays), deadline=deadline)
+    runner = Runner(cells, limits, labels, overlays=tuple(overlays), deadline=deadline)
     strict = set(allowed_exercises(suite)) if strict_kernel is not None else set()
     # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
-    strict_runner = Runner(cells, limits, overlays=tuple((strict_kernel or {}).get("overlays", ())),
+    strict_runner = Runner(cells, limits, labels, overlays=tuple((strict_kernel or {}).get("overlays", ())),
                            python_path=tuple((strict_kernel or {}).get("python_path", ())), deadline=deadline)
-    entries = []
+    entries: dict[str, dict] = {}
+    graded = {}
     try:
         runner.ensure()
         result["isolation"] = runner.isolation
+        # a cell that ran to its limit (or stopped the kernel) in the first kernel is not run again
+        strict_runner.excluded |= runner.excluded
         for exercise in suite.exercises:
             definition = analysis.definitions.get(exercise.name)
             data = exercise_data(exercise, suite, seed)
             cases = [d.case for d in data.cases]
             records = call_in_kernel(strict_runner if exercise.name in strict else runner, exercise, cases)
             if records == "missing":
-                entries.append(exercise_result(exercise, None, False, False))
+                entries[exercise.name] = exercise_result(exercise, None, False, False)
                 continue
             judged = judge_records(data, records)
             static = (definition is not None
                       and calls_own_reference(definition, analysis.reference_aliases))
             own = any(r.get("called_reference") for r in records)
             sealed = sealed_name(sealed_call(records))
-            entries.append(exercise_result(exercise, judged, static or own or sealed is not None, True,
-                                           None if static or own else sealed))
+            entry = exercise_result(exercise, judged, static or own or sealed is not None, True,
+                                    None if static or own else sealed)
+            entry["code"] = _ran_code(exercise.name, cells, analysis, records, result)
+            entry["wrong_answers"] = wrong_answer_digests(judged)
+            entries[exercise.name] = entry
+            graded[exercise.name] = (data, cases)
+        for exercise in suite.exercises:
+            entry = entries[exercise.name]
+            if exercise.name not in graded or entry["status"] == "passed" or "calls reference" in entry["flags"]:
+                continue
+            substitutes = substitutable(suite, exercise, strict, analysis, entries)
+            if substitutes:
+                data, cases = graded[exercise.name]
+                entries[exercise.name] = _rescore_on_reference(runner, exercise, data, entry, substitutes, cases)
     finally:
         result["isolation"] = runner.isolation
         runner.close()
         strict_runner.close()
-    for index, message in analysis.syntax_errors.items():
-        runner.problems.setdefault(index, ("error", f"cell {index} has a syntax error, {message}"))
-    sealed = sealed_cells(runner.problems, dict(cells), suite.assignment)
+    for index, message in analysis.syntax_errors.items():  # said as the reader sees it, not as the kernel does
+        runner.problems[index] = ("error", f"{label_of(labels, index)} has a syntax error at {message}")
+    sources = dict(cells)
+    sealed = sealed_cells(runner.problems, sources, suite.assignment)
     for index in sorted(runner.problems):
         kind, message = runner.problems[index]
         kind = "sealed" if index in sealed else kind
-        result["cells"].append({"cell": index, "status": kind, "message": message})
+        result["cells"].append({"cell": index, "label": label_of(labels, index), "status": kind, "message": message})
         if kind != "sealed":
             result["errors"].append(message)
     if sealed:
-        names = ", ".join(f"artanim_ref.{n}" for n in sorted(set(sealed.values()) - {""}))
-        several = len(sealed) > 1
+        demos = "; ".join(demo_note(label_of(labels, i), sources.get(i, ""), sealed[i]) for i in sorted(sealed))
         result["notes"].append(
-            f"cell{'s' if several else ''} {', '.join(map(str, sorted(sealed)))} could not run while grading: "
-            f"{'they use' if several else 'it uses'} reference functions sealed while {suite.assignment} is "
-            f"graded ({names}), or what such a cell defines; the score does not depend on "
-            f"{'them' if several else 'it'}")
+            f"demo cells that could not run while grading, because they use reference functions sealed while "
+            f"{suite.assignment} is graded (the score does not depend on them): {demos}")
     if runner.remaining() <= 0:
         result["errors"].append(f"grading stopped at the submission's deadline "
                                 f"({limits.submission_timeout:g} s)")
     elif runner.starts >= MAX_KERNEL_STARTS and runner.kernel is None:
         result["errors"].append("the kernel kept dying; grading stopped early")
-    return entries
+    return [entries[e.name] for e in suite.exercises]

@@ -38,7 +38,7 @@ import shlex
 import zipfile
 from pathlib import Path
 
-from autograder.feedback import markdown
+from autograder.feedback import graded_file, markdown
 
 ROOT_ENV = "ARTANIM_AUTOGRADER_ROOT"
 VISIBILITIES = ("hidden", "after_due_date", "after_published", "visible")
@@ -47,7 +47,7 @@ VISIBILITIES = ("hidden", "after_due_date", "after_published", "visible")
 def _md_text(text: str) -> str:
     """Student-controlled text as Markdown that renders literally (no headings, tables, HTML)."""
     text = str(text).replace("\r", " ")
-    return re.sub(r"([\\`*_{}\[\]()#+\-.!|<>~])", r"\\\1", text).replace("\n", "  \n")
+    return re.sub(r"([\\`*_{}\[\]()#+\-.!|<>~:])", r"\\\1", text).replace("\n", "  \n")
 
 
 def _md_code(text: str) -> str:
@@ -96,16 +96,14 @@ def results_json(result: dict) -> dict:
         tests.insert(0, {"name": "Grading problem", "score": 0.0, "max_score": 0.0, "status": "failed",
                          "output": "Your notebook could not be graded:\n\n" + _md_code("\n".join(errors)),
                          "output_format": "md", "tags": ["not graded"], "visibility": "visible"})
-    sections = [(title, list(result.get(key, []))[:20])
-                for title, key in (("Notes", "notes"), ("Problems with the notebook", "errors"))]
-    output = "\n\n".join(f"**{title}**\n\n" + "\n\n".join(_md_text(line) for line in lines)
-                         for title, lines in sections if lines)
+    output = "\n\n".join(_md_text(line) for line in [graded_file(result)] if line)
+    if errors:
+        output += "\n\n**Problems with the notebook**\n\n" + "\n\n".join(_md_text(line) for line in errors)
     return {"score": result["score"],
             "execution_time": int(round(float(result.get("duration_seconds", 0) or 0))),
-            "output": output or f"Score {result['score']:g} / {result['max_score']:g}",
+            "output": output.strip() or f"Score {result['score']:g} / {result['max_score']:g}",
             "output_format": "md", "visibility": "visible", "stdout_visibility": "hidden",
-            "extra_data": {"seed": result["seed"], "assignment": result["assignment"],
-                           "isolation": result.get("isolation")},
+            "extra_data": {"assignment": result["assignment"], "isolation": result.get("isolation")},
             "tests": tests}
 
 
@@ -149,23 +147,38 @@ chmod -R a+rX "$ROOT/venv" "$ROOT/sealed-strict"
 chmod 755 "$ROOT"
 """
 
+GRADESCOPE_TIMEOUT = 600
+"""Gradescope's default limit for one run of ``run_autograder``, seconds (10 minutes; the assignment's
+autograder settings can raise it, and ``--gradescope-timeout`` tells the bundle)."""
+GRADING_MARGIN = 60
+"""Seconds kept between the submission's grading deadline and Gradescope's limit (start, copy, write)."""
+KILL_MARGIN = 20
+"""Seconds before Gradescope's limit at which a grader still running is stopped and a results.json written."""
+
 RUN_AUTOGRADER = """#!/usr/bin/env bash
-# Gradescope runs this for every submission; it must leave results/results.json.
+# Gradescope runs this for every submission; it must leave results/results.json before its
+# {limit} s limit: grading stops at {deadline} s, a grader still running at {kill} s is stopped.
 set -uo pipefail
 umask 077
 ROOT="${{ARTANIM_AUTOGRADER_ROOT:-/autograder}}"
 PYTHON="${{ARTANIM_PYTHON:-$ROOT/venv/bin/python}}"
 if [ -d "$ROOT/grader-lib" ]; then export PYTHONPATH="$ROOT/grader-lib"; fi
 if [ -d "$ROOT/sealed-strict" ]; then export ARTANIM_STRICT_SEALED="$ROOT/sealed-strict"; fi
+# the course secret the class seed is derived from: every submission meets the same cases
+if [ -f "$ROOT/source/course-secret" ]; then export ARTANIM_COURSE_SECRET_FILE="$ROOT/source/course-secret"; fi
 mkdir -p "$ROOT/results"
 chmod 700 "$ROOT/results"
 OUT="$ROOT/results/artanim"
 WORK="$(mktemp -d "$ROOT/results/submission.XXXXXX")"
 cp -R "$ROOT/submission" "$WORK/submission" 2>/dev/null || mkdir -p "$WORK/submission"
-"$PYTHON" -m autograder grade "$WORK/submission" --assignment {assignment} --out "$OUT" --force --quiet \\
-    --single-student-uid \\
+timeout --signal=KILL {kill} \\
+    "$PYTHON" -m autograder grade "$WORK/submission" --assignment {assignment} --out "$OUT" --force --quiet \\
+    --single-student-uid --submission-timeout {deadline} \\
     2> "$ROOT/results/grader.log"
 STATUS=$?
+if [ "$STATUS" = 137 ]; then
+    echo "stopped after {kill} s, before Gradescope's {limit} s limit" >> "$ROOT/results/grader.log"
+fi
 if [ -f "$OUT/submission/results.json" ]; then
     cp "$OUT/submission/results.json" "$ROOT/results/results.json"
 else
@@ -192,12 +205,42 @@ exit 0
 """
 
 
-def build_bundle(assignment: str, output: Path, project_root: Path) -> Path:
-    """Write the Gradescope zip for ``assignment``; returns its path."""
+def run_autograder_script(assignment: str, limit: float = GRADESCOPE_TIMEOUT) -> str:
+    """The bundle's ``run_autograder`` for ``assignment`` under Gradescope's limit of ``limit`` seconds.
+
+    Raises
+    ------
+    ValueError
+        When ``limit`` leaves no time to grade (under ``GRADING_MARGIN`` + 60 s).
+    """
+    if not limit >= GRADING_MARGIN + 60:
+        raise ValueError(f"a Gradescope timeout of {limit:g} s leaves no time to grade: give at least "
+                         f"{GRADING_MARGIN + 60} s (Gradescope's default is {GRADESCOPE_TIMEOUT} s)")
+    return RUN_AUTOGRADER.format(assignment=shlex.quote(assignment), limit=f"{limit:g}",
+                                 deadline=f"{limit - GRADING_MARGIN:g}", kill=f"{limit - KILL_MARGIN:g}")
+
+
+def build_bundle(assignment: str, output: Path, project_root: Path, secret_file=None,
+                 limit: float = GRADESCOPE_TIMEOUT) -> Path:
+    """Write the Gradescope zip for ``assignment``; returns its path.
+
+    The course secret (:func:`autograder.seed.read_secret` of ``secret_file``)
+    goes into the bundle as ``course-secret``, so every submission is graded
+    with the class seed; ``setup.sh`` keeps it root-only with the rest of the
+    source. ``limit`` is the assignment's Gradescope timeout in seconds.
+    """
+    from autograder.seed import read_secret
+
+    secret = read_secret(secret_file)
+    script = run_autograder_script(assignment, limit)
     output.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(output, "w", zipfile.ZIP_DEFLATED) as zf:
         _add_script(zf, "setup.sh", SETUP_SH.format(assignment=shlex.quote(assignment)))
-        _add_script(zf, "run_autograder", RUN_AUTOGRADER.format(assignment=shlex.quote(assignment)))
+        _add_script(zf, "run_autograder", script)
+        if secret is not None:
+            info = zipfile.ZipInfo("course-secret")
+            info.external_attr = 0o600 << 16
+            zf.writestr(info, secret + b"\n")
         for name in ("pyproject.toml", "README.md"):
             if (project_root / name).is_file():
                 zf.write(project_root / name, name)
