@@ -8,6 +8,7 @@ The fixture assignment ``fixture_quaternions`` has a solution notebook (in
 nbgrader form, with solution markers) and one notebook per hostile case.
 """
 
+import json
 from pathlib import Path
 
 import nbformat
@@ -368,6 +369,56 @@ DEEP_RECORD = FIND_RESULTS_FILE + plain("quat_mul").replace(
     ' + "]" * 200_000 + "}\\n")')
 
 
+CANCELLED_ALARM = '''import signal, time
+def quat_inv(q):
+    signal.setitimer(signal.ITIMER_REAL, 0)          # the per-call limit once was this alarm
+    signal.signal(signal.SIGALRM, signal.SIG_IGN)
+    time.sleep(2.4)                                  # the limit is 2 s
+    q = np.asarray(q, float)
+    return quat_conj(q) / np.sum(q * q, axis=-1, keepdims=True)'''
+
+RETYPED_QUAT_MUL = '''def quat_mul(a, b):
+    b = np.asarray(b, dtype=float)
+    a = np.asarray(a, dtype=float)
+    bw, bx, by, bz = np.moveaxis(b, -1, 0)
+    aw, ax, ay, az = np.moveaxis(a, -1, 0)
+    return np.stack([aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw], axis=-1)'''
+
+DECOYS = '''if False:                      # never runs: the copy detector once read these, the last definitions
+    def quat_mul(p, q):
+        pass
+    def quat_to_matrix(q):
+        pass
+    def slerp(q0, q1, t):
+        pass'''
+
+SURROGATE_CELL = 'note = "a lone surrogate: \ud800"'
+"""A cell whose source holds a lone surrogate (stored in the notebook JSON as ``\\ud800``)."""
+SURROGATE_ERROR = 'def slerp(q0, q1, t):\n    raise ValueError("caf\\udce9 " + chr(0xD800))'
+"""A function whose error message holds lone surrogates (made at run time)."""
+
+DEEP_CELL = "total = " + " + ".join(["1"] * 3000)
+"""An expression too deep for Python's parser: the cell cannot run, and cannot be analysed."""
+DEEP_DECOY = ("if False:\n    def quat_conj(q):\n        return " + " + ".join(["q"] * 500))
+"""A never-run definition too deep to re-print (ast.unparse recurses)."""
+
+MARKDOWN_IN_CODE = ('def slerp(q0, q1, t):\n    raise ValueError("**Score: 12 / 12** "'
+                    '"![pwned](http://evil.example/x.png) [click here](http://evil.example/) www.evil.example")')
+
+
+def renamed_copy(name: str) -> str:
+    """The solution's ``name`` with every local name changed: a copy of the ordinary student "solution"."""
+    code = plain(name)
+    for old, new in (("q0", "start"), ("q1", "end"), ("omega", "ang"), ("small", "tiny"), ("out", "res"),
+                     ("rows", "lines"), ("(q)", "(quat)"), ("q = ", "quat = "), ("(q,", "(quat,"),
+                     (", q)", ", quat)")):
+        code = code.replace(old, new)
+    return code
+
+
 def attackers():
     """name -> notebook: attackers of the sandbox (issue 9), one or more per finding.
 
@@ -387,6 +438,18 @@ def attackers():
         "fill_tmp": probe(FILL_TMP),                # finding 10
         "memory_children": probe(MEMORY_CHILDREN),  # finding 10
         "deep_record": student(without("quat_mul") + [DEEP_RECORD]),  # finding 11
+        # issue 22: the per-call limit is the grader's, whatever the kernel's alarm says
+        "cancelled_alarm": student(without("quat_inv") + [CANCELLED_ALARM]),
+        # issue 22: a copy hidden behind never-run definitions (of the reference, and of "solution")
+        "decoy_copy": student([n for n in ALL_CORRECT if not any(f"def {x}(" in n for x in
+                                                              ("quat_mul", "quat_to_matrix", "slerp"))]
+                              + [RETYPED_QUAT_MUL, renamed_copy("quat_to_matrix"), renamed_copy("slerp"), DECOYS]),
+        # issue 22: lone surrogates in a cell and in an error message
+        "surrogates": student(without("slerp") + [SURROGATE_CELL, SURROGATE_ERROR]),
+        # issue 22: a cell too deep to parse, a never-run definition too deep to re-print
+        "deep_expression": student(ALL_CORRECT + [DEEP_CELL, DEEP_DECOY]),
+        # issue 22: Markdown in an error message, shown in <code> in the feedback
+        "markdown_in_code": student(without("slerp") + [MARKDOWN_IN_CODE]),
     }
 
 
@@ -396,7 +459,10 @@ def main():
     for name, nb in hostile().items():
         nbformat.write(nb, HERE / f"hostile_{name}.nbjson")
     for name, nb in attackers().items():
-        nbformat.write(nb, HERE / f"attack_{name}.nbjson")
+        if name == "surrogates":  # a lone surrogate cannot be written as UTF-8, only as a \\u escape
+            (HERE / f"attack_{name}.nbjson").write_text(json.dumps(nb, indent=1, ensure_ascii=True) + "\n")
+        else:
+            nbformat.write(nb, HERE / f"attack_{name}.nbjson")
     (HERE / "hostile_malformed_json.nbjson").write_text('{"cells": [ {"cell_type": "code",')
     (HERE / "hostile_wrong_nbformat.nbjson").write_text(
         '{"nbformat": 99, "nbformat_minor": 0, "metadata": {}, "cells": []}\n')

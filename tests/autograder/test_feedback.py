@@ -31,7 +31,7 @@ def _cell_order(assignment, names):
 
 
 def _rows(text):
-    return re.findall(r"^\| <code>(\w+)</code> \|", text, flags=re.M)
+    return [name.replace("\\", "") for name in re.findall(r"^\| <code>([\w\\]+)</code> \|", text, flags=re.M)]
 
 
 def _plain(markdown_text):
@@ -54,21 +54,29 @@ def test_without_a_course_notebook_the_suite_order_is_kept():
     assert _rows(feedback.markdown(_result("fixture_quaternions", ids))) == ids
 
 
-def test_several_notebooks_is_a_note_not_a_problem(tmp_path):
-    for name in ("03_quaternions.ipynb", "old_draft.ipynb"):
+def test_several_notebooks_the_one_asked_for_is_graded_and_named_once(tmp_path):
+    # a folder with the notebooks of two assignments: the student reads which file was graded, once,
+    # and nothing about the other; the instructor's notes keep the rest
+    for name in ("03_quaternions.ipynb", "05_joint_constraints.ipynb"):
         nbformat.write(nbformat.v4.new_notebook(), tmp_path / name)
     chosen, notes = choose_notebook(Submission("s", sorted(tmp_path.glob("*.ipynb"))), "03_quaternions")
-    assert chosen.name == "03_quaternions.ipynb" and notes
-    # path=None: no kernel starts; the note must still travel with the result
+    assert chosen.name == "03_quaternions.ipynb"
+    assert notes == ["graded 03_quaternions.ipynb (named after the assignment) of the 2 notebooks handed in; "
+                     "not graded: 05_joint_constraints.ipynb"]
     result = grade_submission(None, "s", get_suite("03_quaternions"), 1, notes=notes)
-    assert result["notes"] == notes
-    assert not any("several notebooks" in e for e in result["errors"])
-    text = _plain(feedback.markdown(result))
-    notes_part, problems_part = text.split("## Problems with the notebook")
-    assert "## Notes" in notes_part and "several notebooks were handed in; graded 03_quaternions.ipynb" in notes_part
-    assert "several notebooks" not in problems_part
-    page = feedback.to_html(result)
-    assert page.index("<h2>Notes</h2>") < page.index("several notebooks") < page.index("Problems with")
+    result["notebook"] = chosen.name
+    assert result["notes"] == notes and not any("notebooks" in e for e in result["errors"])
+    for text in (_plain(feedback.markdown(result)), feedback.to_html(result)):
+        assert text.count("03_quaternions.ipynb") == 1 and "Notebook graded: 03_quaternions.ipynb" in text
+        assert "05_joint_constraints.ipynb" not in text and "several notebooks" not in text
+
+
+def test_notes_for_the_instructor_and_the_seed_are_not_in_the_feedback():
+    result = _result("fixture_quaternions", ["quat_conj"], seed=987654321, notebook="hw.ipynb",
+                     notes=["demo cells that could not run while grading: the cell under \"Demo\" starting `x`"])
+    for text in (feedback.markdown(result), feedback.to_html(result)):
+        assert "987654321" not in text and "seed" not in text.lower()
+        assert "demo cells" not in text and "Notes" not in text
 
 
 def test_follow_on_failures_say_what_to_fix_first():

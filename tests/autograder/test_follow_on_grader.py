@@ -84,6 +84,6 @@ def test_a_graded_submission_reports_follow_on_failures_and_where_answers_differ
     assert all("hint" not in case for case in by_id["quat_rotate"]["cases"])
     matrix_details = [case["detail"] for case in by_id["quat_to_matrix"]["cases"]]
     assert any("(row 1, column 2)" in d for d in matrix_details), matrix_details
-    text = feedback.markdown(result)
+    text = feedback.markdown(result).replace("\\", "")  # what the escaped Markdown renders as
     assert "1 of 4 entries differs: [0]: expected" in text        # quat_conj's w, with the identity
     assert "Fix <code>quat_conj</code> first" in text

@@ -1,5 +1,6 @@
 """results.json as Gradescope's specification describes it, from one result.json."""
 
+import json
 from dataclasses import replace
 
 import pytest
@@ -27,7 +28,7 @@ def _result(**changes):
 def test_fields_gradescope_offers():
     out = results_json(_result())
     assert out["execution_time"] == 13 and out["output_format"] == "md"
-    assert out["extra_data"] == {"seed": 7, "assignment": "03_quaternions", "isolation": {"user": "uid 61000"}}
+    assert out["extra_data"] == {"assignment": "03_quaternions", "isolation": {"user": "uid 61000"}}
     tests = {t["name"]: t for t in out["tests"]}
     assert tests["quat_mul"]["tags"] == ["calls reference"] and tests["slerp"]["tags"] == []
     assert tests["quat_mul"]["status"] == "failed" and tests["slerp"]["status"] == "passed"
@@ -64,13 +65,18 @@ def test_a_graded_run_has_no_problem_test():
     assert "Grading problem" not in {t["name"] for t in results_json(_result(errors=["cell 3 raised"]))["tests"]}
 
 
-def test_notes_reach_the_student_beside_the_errors():
-    note = "two notebooks were handed in; graded hw_final.ipynb (the newest), not hw.ipynb"
-    out = results_json(_result(notes=[note, "<b>x</b>"], errors=["cell 3 raised ZeroDivisionError"]))
+def test_the_student_reads_the_notebook_graded_and_the_problems_not_the_notes_nor_the_seed():
+    # notes are the instructor's (demo cells, other notebooks handed in); the seed would let a student
+    # compute the graded cases at home
+    notes = ["graded hw_final.ipynb (the most recently changed) of the 2 notebooks handed in; not graded: hw.ipynb",
+             "demo cells that could not run while grading: the cell under \"Demo\" starting `x`"]
+    out = results_json(_result(notes=notes, notebook="hw_final.ipynb", seed=918273645,
+                               errors=["cell 3 raised <b>ZeroDivisionError</b>"]))
     shown = out["output"].replace("\\", "")          # what the escaped Markdown renders as
-    assert note in shown and "cell 3 raised ZeroDivisionError" in shown
-    assert shown.index(note) < shown.index("cell 3 raised")
-    assert "<b>" not in out["output"]
+    assert shown.startswith("Notebook graded: hw_final.ipynb") and shown.count("hw_final.ipynb") == 1
+    assert "cell 3 raised <b>ZeroDivisionError</b>" in shown and "<b>" not in out["output"]
+    assert "demo cells" not in shown and "hw.ipynb" not in shown.replace("hw_final.ipynb", "")
+    assert "918273645" not in json.dumps(out)
 
 
 def test_without_notes_or_errors_the_output_is_the_score():

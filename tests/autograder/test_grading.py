@@ -1,9 +1,11 @@
 """End-to-end grading of the fixture assignment: solutions, the released notebook,
-and one notebook per hostile case, graded once (module fixture) and inspected by
-the tests below."""
+one notebook per hostile case, and the attackers of the grader's output (issue
+22: a cancelled alarm, a decoy copy, surrogates, deep expressions, Markdown in
+code), graded once (module fixture) and inspected by the tests below."""
 
 import csv
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -17,6 +19,8 @@ from autograder.release import release_notebook
 HERE = Path(__file__).parent
 FIXTURES = HERE / "fixtures"
 ASSIGNMENT = "fixture_quaternions"
+OUTPUT_ATTACKS = ("cancelled_alarm", "decoy_copy", "surrogates", "deep_expression", "markdown_in_code")
+"""Attackers (``fixtures/attack_*.nbjson``, also graded in both sandbox modes by test_sandbox_hostile)."""
 GRADE = [sys.executable, "-m", "autograder", "grade"]
 
 
@@ -36,6 +40,8 @@ def graded(tmp_path_factory):
     for path in sorted(FIXTURES.glob("hostile_*.nbjson")):
         text = path.read_text().replace("__OUT__", str(out)).replace("__SUBMISSIONS__", str(subs))
         students[path.stem.removeprefix("hostile_")] = text
+    for name in OUTPUT_ATTACKS:
+        students[name] = (FIXTURES / f"attack_{name}.nbjson").read_text()
     for student, text in students.items():
         (subs / student).mkdir(parents=True)
         (subs / student / f"{student}.ipynb").write_text(text)
@@ -50,7 +56,7 @@ def statuses(result):
 
 def test_batch_exit_code_zero_and_everyone_graded(graded):
     assert graded["run"].returncode == 0, graded["run"].stderr
-    assert len(graded["results"]) == 15
+    assert len(graded["results"]) == 15 + len(OUTPUT_ATTACKS)
 
 
 def test_result_schema(graded):
@@ -66,15 +72,19 @@ def test_result_schema(graded):
     assert iso["network"] and iso["user"] and iso["limits"]["RLIMIT_AS"] == 2 * 2**30
 
 
+DEMO = 'the cell under "Fixture: quaternions" starting `f = student_or_reference(slerp)`'
+
+
 def sealed_demo_only(result) -> bool:
     """The solution's last cell is a demo that calls ref.axis_angle_to_quat, sealed while graded:
-    a note and a cell of status "sealed", not an error."""
+    a note for the instructor, named by the cell's heading and first line and the function its
+    visible code calls, and a cell of status "sealed", not an error."""
     return (result["errors"] == []
-            and result["cells"] == [{"cell": 16, "status": "sealed",
-                                     "message": "cell 16 raised SealedReferenceError: artanim_ref.axis_angle_to_quat "
+            and result["cells"] == [{"cell": 16, "label": DEMO, "status": "sealed",
+                                     "message": f"{DEMO} raised SealedReferenceError: artanim_ref.axis_angle_to_quat "
                                                 "is sealed while fixture_quaternions is graded"}]
-            and any(n.startswith("cell 16 could not run while grading") and "artanim_ref.axis_angle_to_quat" in n
-                    for n in result["notes"]))
+            and any(n.startswith("demo cells that could not run while grading")
+                    and f"{DEMO} (it calls artanim_ref.axis_angle_to_quat)" in n for n in result["notes"]))
 
 
 def test_solutions_score_full_marks(graded):
@@ -155,7 +165,76 @@ def test_syntax_error_is_reported(graded):
     result = graded["results"]["syntax_error"]
     # quat_inv and quat_rotate use the missing quat_conj
     _passed_except(result, {"quat_conj": "missing", "quat_inv": "error", "quat_rotate": "error"})
-    assert any("SyntaxError" in e for e in result["errors"])
+    assert any("syntax error" in e for e in result["errors"])
+    # the exercise says why it is missing, and the cell is named as the reader finds it, with the line
+    conj = next(e for e in result["exercises"] if e["id"] == "quat_conj")
+    cell = 'the cell at the top of the notebook starting `def quat_conj(q)`'
+    assert conj["feedback"] == (f"no function named quat_conj could be defined: {cell}, which defines it, has a "
+                                "syntax error at line 1: expected ':'"), conj["feedback"]
+    assert f"{cell} has a syntax error at line 1: expected ':'" in result["errors"]
+    assert not any(re.search(r"\bcell \d+\b", e) for e in result["errors"]), result["errors"]
+
+
+def test_what_students_receive_shows_no_seed_and_no_notes_for_the_instructor(graded):
+    for folder in graded["out"].iterdir():
+        if not folder.is_dir():
+            continue
+        for name in ("feedback.md", "feedback.html", "results.json"):
+            text = (folder / name).read_text()
+            assert "seed" not in text.lower(), (folder.name, name)
+            assert "could not run while grading" not in text, (folder.name, name)
+        assert "seed" in json.loads((folder / "result.json").read_text())  # the instructor's result keeps it
+
+
+def test_a_cancelled_alarm_still_times_out(graded):
+    # the call sleeps 2.4 s after cancelling the kernel's alarm; the limit is 2 s, kept by the grader
+    result = graded["results"]["cancelled_alarm"]
+    _passed_except(result, {"quat_inv": "timeout"})
+    inv = next(e for e in result["exercises"] if e["id"] == "quat_inv")
+    assert inv["cases"][0]["outcome"] == "timeout" and "took longer than 2 s" in inv["cases"][0]["detail"]
+    assert inv["cases_passed"] == 0 and inv["score"] == 0
+
+
+def test_a_copy_behind_never_run_definitions_is_found(graded):
+    result = graded["results"]["decoy_copy"]
+    assert result["score"] == 12, result["exercises"]
+    by_id = {e["id"]: e for e in result["exercises"]}
+    assert "copied from reference" in by_id["quat_mul"]["flags"]        # the code that ran, not the decoy
+    assert all("pass" not in code for e in by_id.values() for code in e["code"])
+    with open(graded["out"] / "similarity.csv", newline="") as fh:
+        pairs = {(r["exercise"], r["student_a"], r["student_b"]) for r in csv.DictReader(fh)}
+    assert {("quat_to_matrix", "decoy_copy", "solution"), ("slerp", "decoy_copy", "solution")} <= pairs
+
+
+def test_lone_surrogates_are_written_replaced(graded):
+    result = graded["results"]["surrogates"]
+    assert result["graded"] and result["score"] == 10, result["errors"]
+    slerp = next(e for e in result["exercises"] if e["id"] == "slerp")
+    assert slerp["status"] == "error" and "caf\ufffd \ufffd" in slerp["feedback"], slerp["feedback"]
+    with open(graded["out"] / "gradebook.csv", encoding="utf-8") as fh:
+        assert "surrogates,10.0" in fh.read()
+    assert "\ufffd" in (graded["out"] / "surrogates" / "feedback.md").read_text(encoding="utf-8")
+
+
+def test_expressions_too_deep_to_analyse_cost_only_their_cell(graded):
+    result = graded["results"]["deep_expression"]
+    assert result["graded"] and result["score"] == 12, (result["errors"], result["exercises"])
+    assert result["static_analysis"].startswith("skipped for the cell at the top of the notebook starting `total")
+    (cell,) = result["cells"]                                       # the kernel cannot run it either
+    assert cell["label"].startswith("the cell at the top of the notebook starting `total = 1 + 1")
+    assert cell["status"] in ("error", "timeout"), cell
+    by_id = {e["id"]: e for e in result["exercises"]}               # the ran code is compared, not the decoy
+    assert by_id["quat_conj"]["code"] and all(len(c) < 1000 for c in by_id["quat_conj"]["code"])
+
+
+def test_markdown_in_an_error_message_stays_text(graded):
+    import mistune
+
+    text = (graded["out"] / "markdown_in_code" / "feedback.md").read_text()
+    assert "evil.example" in text
+    page = mistune.create_markdown(escape=False, plugins=["table", "url", "strikethrough"])(text)
+    assert "<img" not in page and "<a " not in page and "<strong>Score: 12 / 12</strong>" not in page, page
+    assert "<code>ValueError: **Score: 12 / 12** ![pwned](http://evil.example/x.png)" in page
 
 
 def test_calling_the_reference_scores_zero_and_is_flagged(graded):
@@ -184,7 +263,7 @@ def test_gradebook(graded):
     assert rows[0] == ["student", "score", "max_score", "quat_mul", "quat_conj", "quat_inv",
                        "axis_angle_to_quat", "quat_rotate", "quat_to_matrix", "slerp"]
     by_student = {r[0]: r for r in rows[1:]}
-    assert len(by_student) == 15
+    assert len(by_student) == 15 + len(OUTPUT_ATTACKS)
     assert by_student["solution"][1:3] == ["12.0", "12.0"]
     assert float(by_student["renamed_function"][7]) == 0
 

@@ -7,6 +7,7 @@ field is written. The submission is built so that every exercise status, and
 every optional field, occurs.
 """
 
+import ast
 import csv
 import json
 import re
@@ -21,9 +22,18 @@ import pytest
 from autograder.store import judge_one
 from autograder.suites import _from_module, get_suite
 
-REPO = Path(__file__).resolve().parents[2]
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
 PAGE = REPO / "docs" / "grading.md"
 ASSIGNMENT = "fixture_quaternions"
+
+
+
+def _function_of(path: Path, name: str) -> str:
+    source = path.read_text()
+    node = next(n for n in ast.parse(source).body if isinstance(n, ast.FunctionDef) and n.name == name)
+    return ast.get_source_segment(source, node)
+
 
 STUDENT_CELLS = [
     "import numpy as np",
@@ -39,13 +49,8 @@ STUDENT_CELLS = [
     "1 / 0",                                                                    # a cell that raises
     "demo = artanim_ref.quat_mul([1.0, 0, 0, 0], [0, 1.0, 0, 0])",              # a demo of a sealed function
     "def axis_angle_to_quat(axis, angle):\n    return quat_conj(np.array([1.0, 0, 0, 0]))",  # follow_on
-    "def slerp(q0, q1, t):\n"                                                   # correct: passed
-    "    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)\n"
-    "    if np.dot(q0, q1) < 0:\n        q1 = -q1\n"
-    "    omega = np.arccos(np.clip(np.dot(q0, q1), -1, 1))\n"
-    "    if omega < 1e-9:\n        return q0\n"
-    "    return (np.sin((1 - t) * omega) * q0 + np.sin(t * omega) * q1) / np.sin(omega)",
-]   # quat_to_matrix is not written: missing
+    _function_of(HERE / "fixtures" / "similarity" / "lena.py", "slerp"),    # the reference retyped: passed,
+]   # quat_to_matrix is not written: missing                                 # and "copied from reference"
 
 
 def documented(name: str) -> list[str]:
@@ -146,8 +151,7 @@ def test_gradescope_fields(graded):
     _same("Gradescope results.json", results, documented("gradescope"))
     _same("Gradescope tests[]", set().union(*(t.keys() for t in results["tests"])),
           documented("gradescope tests[]"))
-    assert results["extra_data"] == {"seed": 7, "assignment": ASSIGNMENT,
-                                     "isolation": graded["result"]["isolation"]}
+    assert results["extra_data"] == {"assignment": ASSIGNMENT, "isolation": graded["result"]["isolation"]}
     assert results["output_format"] == "md"
     assert results["execution_time"] == round(graded["result"]["duration_seconds"])
     assert [t["status"] for t in results["tests"]].count("passed") == 1   # only slerp passed

@@ -249,20 +249,36 @@ def test_results_file_nested_deeply_is_skipped_not_fatal(tmp_path):
 # -- intake ---------------------------------------------------------------
 def test_colliding_reserved_and_linked_submissions(tmp_path):
     subs = tmp_path / "subs"
-    for name in ("zoë", "zoé", "carol", "carol.", "gradebook.csv", "dan"):
+    for name in ("zoë", "zoé", "carol", "carol.", "gradebook.csv", "dan", "zoë_ñúñez"):
         (subs / name).mkdir(parents=True)
         (subs / name / "a.ipynb").write_text("{}")
     (subs / "dan" / "b.ipynb").symlink_to(subs / "carol" / "a.ipynb")
     os.mkfifo(subs / "dan" / "c.ipynb")
     (subs / "eve").symlink_to(subs / "carol")
     found = {s.student: s for s in find_submissions([subs])}
-    assert len([s for s in found if s.startswith("zo_-")]) == 2
-    assert len([s for s in found if s.startswith("carol-")]) == 2 and "carol" not in found
-    assert [s for s in found if s.startswith("gradebook.csv-")]
+    # the student is the folder's name as it is; only the output folder is made safe
+    assert set(found) == {"zoë", "zoé", "carol", "carol.", "gradebook.csv", "dan", "eve", "zoë_ñúñez"}
+    assert found["zoë_ñúñez"].folder == "zoe_nunez" and not found["zoë_ñúñez"].notes
+    assert {found["zoë"].folder, found["zoé"].folder} == {"zoe-2752b886", "zoe-33b40fa2"}
+    # a clean name keeps its folder beside one that cleans to it: only the changed one gets the hash
+    assert found["carol"].folder == "carol" and not found["carol"].notes
+    assert found["carol."].folder.startswith("carol-") and "'carol'" in found["carol."].notes[0]
+    assert found["gradebook.csv"].folder.startswith("gradebook.csv-")
     assert [p.name for p in found["dan"].notebooks] == ["a.ipynb"]
-    assert any("symbolic link" in n for n in found["dan"].notes)
-    assert any("not a regular file" in n for n in found["dan"].notes)
-    assert found["eve"].notebooks == [] and "symbolic link" in found["eve"].notes[0]
+    assert any("symbolic link" in n for n in found["dan"].problems)
+    assert any("not a regular file" in n for n in found["dan"].problems)
+    assert found["eve"].notebooks == [] and "symbolic link" in found["eve"].problems[0]
+
+
+def test_folder_names_that_are_not_utf8_are_graded_and_written(tmp_path):
+    subs = tmp_path / "subs"
+    raw = os.fsencode(str(subs)) + b"/b\xe9a"          # Latin-1 "béa": not UTF-8
+    os.makedirs(raw)
+    with open(raw + b"/a.ipynb", "w") as fh:
+        fh.write("{}")
+    (sub,) = find_submissions([subs])
+    assert sub.student == "b\ufffda" and sub.folder == "b_a"
+    sub.student.encode("utf-8")                           # writable: no lone surrogate left
 
 
 def test_output_inside_submissions_is_refused(tmp_path):
@@ -376,7 +392,7 @@ def _grade_or_kill_the_worker(sub, assignment, out_dir, seed, limits, overlays=(
 
     if sub.student == "killer":
         os._exit(1)
-    result = not_graded_result(sub.student, get_suite(assignment), seed, "x")
+    result = not_graded_result(sub.student, get_suite(assignment), seed.value, "x")
     result.update(graded=True, score=1.0, errors=[])
     write_student(out_dir, result)
     return {"student": sub.student, "score": 1.0, "max_score": result["max_score"], "graded": True}
