@@ -10,7 +10,8 @@ Subcommands::
     cases ASSIGNMENT --out DIR [--seed S] [--secret-file FILE]
                                  the stored cases of the class seed, for nbgrader (ARTANIM_CASES_PATH)
     handout ASSIGNMENT --out DIR [--force]
-    gradescope --assignment NAME -o autograder.zip [--secret-file FILE]
+    gradescope --assignment NAME -o autograder.zip [--secret-file FILE] [--gradescope-timeout SECONDS]
+    lock [--check]               the versions the Gradescope bundle installs (gradescope-constraints.txt)
 
 Exit status 0 means every submission got a result (whatever its score);
 2 means the grader itself could not run.
@@ -180,8 +181,37 @@ def _gradescope(args) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_GRADER_ERROR
     _warn_without_secret(seed.origin)
-    path = build_bundle(args.assignment, Path(args.output), _project_root(), secret_file=args.secret_file)
+    from autograder.gradescope import GRADESCOPE_TIMEOUT
+
+    try:
+        path = build_bundle(args.assignment, Path(args.output), _project_root(), secret_file=args.secret_file,
+                            limit=args.gradescope_timeout or GRADESCOPE_TIMEOUT)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
     print(f"wrote {path} (every submission graded with seed {seed.value}, the {seed.origin})")
+    return EXIT_OK
+
+
+def _lock(args) -> int:
+    from autograder.lock import LOCK, LockError, compute, render, stale
+
+    try:
+        problems = stale()
+        if args.check:
+            if problems:
+                print(f"{LOCK} does not pin this environment; run `python -m autograder lock`:")
+                for line in problems:
+                    print(f"  {line}")
+                return EXIT_STALE
+            print(f"{LOCK} pins this environment's versions")
+            return EXIT_OK
+        text = render(compute())
+    except LockError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_GRADER_ERROR
+    LOCK.write_text(text)
+    print(f"wrote {LOCK} ({sum(1 for line in text.splitlines() if '==' in line)} pins)")
     return EXIT_OK
 
 
@@ -249,7 +279,14 @@ def build_parser() -> argparse.ArgumentParser:
     gs.add_argument("--assignment", required=True)
     gs.add_argument("-o", "--output", default="autograder.zip")
     gs.add_argument("--secret-file", help="the course secret, copied into the bundle (as for grade)")
+    gs.add_argument("--gradescope-timeout", type=float, default=None,
+                    help="the assignment's autograder timeout on Gradescope, seconds (default 600, Gradescope's "
+                         "own default): grading stops 60 s before it, and a results.json is always written")
     gs.set_defaults(run=_gradescope)
+
+    lo = sub.add_parser("lock", help="write the versions the Gradescope bundle installs (from this environment)")
+    lo.add_argument("--check", action="store_true", help="only say whether the file pins this environment (exit 1)")
+    lo.set_defaults(run=_lock)
     return parser
 
 

@@ -67,7 +67,7 @@ def in_notebook_order(result: dict) -> list[dict]:
     return sorted(exercises, key=lambda ex: (position.get(ex["id"], len(order)), exercises.index(ex)))
 
 
-_MARKDOWN_PUNCTUATION = re.compile(r"([\\`*\[\](){}#!~:|]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])|^[-+=]|(?<=^\d)[.)]|(?<=^\d\d)[.)])")
+_MARKDOWN_PUNCTUATION = re.compile(r"([\\`*\[\](){}#!~:|]|(?<![^\W_])_|_(?![^\W_])|^[-+=]|(?<=^\d)[.)]|(?<=^\d\d)[.)])")
 """ASCII punctuation a Markdown renderer may read as markup (an underscore inside a word never is)."""
 _BARE_LINK = re.compile(r"(?i)\b(www)\.")
 

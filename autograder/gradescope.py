@@ -14,12 +14,19 @@ and ``run_autograder``. ``setup.sh`` works on a bare image with only
 ``python3``: it installs ``python3-venv`` and ``python3-pip`` with apt when
 they are missing (as Gradescope's own samples do), installs the project into
 a virtual environment ``/autograder/venv`` (no system-wide pip, which newer
-Ubuntu images refuse), then moves the real reference package to
+Ubuntu images refuse) with the versions pinned in
+``autograder/gradescope-constraints.txt`` (:mod:`autograder.lock`), so a term's
+images hold the same packages whenever they are built, then moves the real reference package to
 ``/autograder/grader-lib`` (readable by root only) and puts the sealed copy
 of the assignment (:mod:`autograder.seal`) where the kernel imports it, and
 the strict copy (every exercise sealed) in ``/autograder/sealed-strict`` for
 the kernel that grades the exercises other exercises allow.
-``run_autograder`` grades ``/autograder/submission`` as root; the grader
+``run_autograder`` grades ``/autograder/submission`` as root, with the class
+seed (the course secret travels in the bundle, root-only) and a deadline
+below Gradescope's limit (:data:`GRADESCOPE_TIMEOUT`, or ``limit``): grading
+stops :data:`GRADING_MARGIN` seconds before it, and a grader still running
+:data:`KILL_MARGIN` seconds before it is stopped, so a ``results.json`` is
+always written; the grader
 starts the student's kernel under bubblewrap (mode ``root-uid``) where the
 container allows namespaces, and otherwise (``--single-student-uid``) as an
 unprivileged uid without capabilities and without namespaces (one student
@@ -123,7 +130,9 @@ if [ -n "$NEEDED" ]; then
     apt-get install -y -q --no-install-recommends $NEEDED
 fi
 python3 -m venv "$ROOT/venv"
-"$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check "$ROOT/source[grade]"
+# the versions the course was tested with (autograder/gradescope-constraints.txt, `python -m autograder lock`)
+"$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check \\
+    -c "$ROOT/source/autograder/gradescope-constraints.txt" "$ROOT/source[grade]"
 SITE="$("$ROOT/venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
 # the real reference goes where only root can read it; the kernel imports the sealed copy, and the
 # kernel that grades the exercises other exercises allow imports the strict copy (every exercise sealed)

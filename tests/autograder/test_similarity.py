@@ -13,7 +13,7 @@ import pytest
 
 from autograder import similarity
 from autograder.ran_code import compared_code
-from autograder.similarity import FLAG_COPIED, mark_copies, wrong_answer_digests, write_similarity_report
+from autograder.similarity import FLAG_COPIED, mark_copies, write_similarity_report, wrong_answer_digests
 from autograder.student.case import Case
 from autograder.student.judge import CaseResult
 from autograder.student.stored import MisconceptionHint
