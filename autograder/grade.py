@@ -632,6 +632,9 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
                            python_path=tuple((strict_kernel or {}).get("python_path", ())), deadline=deadline)
     entries: dict[str, dict] = {}
     graded = {}
+    for index, why in analysis.skipped.items():  # the kernel's compiler fails on them as the parser did
+        runner.excluded.add(index)
+        runner.problems[index] = ("error", f"{label_of(labels, index)} could not run: its code is {why}")
     try:
         runner.ensure()
         result["isolation"] = runner.isolation

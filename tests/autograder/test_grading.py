@@ -222,7 +222,8 @@ def test_expressions_too_deep_to_analyse_cost_only_their_cell(graded):
     assert result["static_analysis"].startswith("skipped for the cell at the top of the notebook starting `total")
     (cell,) = result["cells"]                                       # the kernel cannot run it either
     assert cell["label"].startswith("the cell at the top of the notebook starting `total = 1 + 1")
-    assert cell["status"] in ("error", "timeout"), cell
+    assert cell["status"] == "error" and "nested too deeply for Python's parser" in cell["message"], cell
+    assert result["duration_seconds"] < 30, "the cell is not sent to a kernel it would break"
     by_id = {e["id"]: e for e in result["exercises"]}               # the ran code is compared, not the decoy
     assert by_id["quat_conj"]["code"] and all(len(c) < 1000 for c in by_id["quat_conj"]["code"])
 
