@@ -438,7 +438,7 @@ KEPT_FLAGS = ("calls reference", FLAG_COPIED)
 """Flags that are not a misconception's name, kept when an exercise is a follow-on failure."""
 
 
-def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
+def mark_follow_on(entries: list[dict], analysis: Analysis, on_reference: set[str] = frozenset()) -> None:
     """Put follow-on failures first in one submission's ``exercises[]`` entries.
 
     An exercise that is not passed and whose code uses the student's own
@@ -447,12 +447,13 @@ def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
     which fails its check: fix that one first." at the start of its feedback
     and ``"follow_on": [names]``; no misconception is named for it (neither
     hint nor flag), since the broken helper may be what made the answer look
-    like a known mistake.
+    like a known mistake. The exercises in ``on_reference`` were graded with
+    the reference's helpers in place of the student's (see
+    :func:`_rescore_on_reference`): their failures are their own.
     """
     status = {e["id"]: e["status"] for e in entries}
     for entry in entries:
-        if (entry["status"] == "passed" or entry["id"] not in analysis.definitions
-                or entry.get("graded_with_reference")):  # its failures are then its own
+        if entry["status"] == "passed" or entry["id"] not in analysis.definitions or entry["id"] in on_reference:
             continue
         used = exercise_functions_used(analysis, entry["id"], set(status))
         failing = [n for n in used if status[n] in ("failed", "error", "timeout")]
@@ -521,7 +522,6 @@ def _rescore_on_reference(runner: Runner, exercise: Exercise, data: ExerciseData
     better["feedback"] = short_text(
         f"graded with artanim_ref's {names} in place of yours, which fail{'s' if len(substitutes) == 1 else ''} "
         f"its check (fix {them} there; this exercise does not lose points for {them}): {better['feedback']}", 600)
-    better["graded_with_reference"] = list(substitutes)
     better["code"] = entry.get("code", [])
     better["wrong_answers"] = wrong_answer_digests(judged)
     return better
@@ -569,10 +569,10 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
             raise SubmissionError(
                 f"this notebook looks like assignment {other}, not {suite.assignment}: "
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
-        result["exercises"] = _run_and_judge(cells, labels, analysis, suite, seed, limits, result,
-                                             overlays, started + limits.submission_timeout,
-                                             strict_kernel)
-        mark_follow_on(result["exercises"], analysis)
+        result["exercises"], on_reference = _run_and_judge(
+            cells, labels, analysis, suite, seed, limits, result, overlays, started + limits.submission_timeout,
+            strict_kernel)
+        mark_follow_on(result["exercises"], analysis, on_reference)
         missing_because_of_syntax(result["exercises"], cells, analysis, labels)
         mark_copies(result)  # flag only: "copied from reference"
         graded = True
@@ -624,7 +624,10 @@ def _ran_code(name: str, cells, analysis: Analysis, records: list[dict], result:
 
 
 def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
-                   overlays=(), deadline: float = float("inf"), strict_kernel: dict | None = None) -> list:
+                   overlays=(), deadline: float = float("inf"),
+                   strict_kernel: dict | None = None) -> tuple[list[dict], set[str]]:
+    """The ``exercises[]`` entries, and the exercises graded with the reference's helpers in place of the
+    student's failing ones (no double loss)."""
     runner = Runner(cells, limits, labels, overlays=tuple(overlays), deadline=deadline)
     strict = set(allowed_exercises(suite)) if strict_kernel is not None else set()
     # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
@@ -632,6 +635,7 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
                            python_path=tuple((strict_kernel or {}).get("python_path", ())), deadline=deadline)
     entries: dict[str, dict] = {}
     graded = {}
+    on_reference: set[str] = set()
     for index, why in analysis.skipped.items():  # the kernel's compiler fails on them as the parser did
         runner.excluded.add(index)
         runner.problems[index] = ("error", f"{label_of(labels, index)} could not run: its code is {why}")
@@ -667,6 +671,8 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
             if substitutes:
                 data, cases = graded[exercise.name]
                 entries[exercise.name] = _rescore_on_reference(runner, exercise, data, entry, substitutes, cases)
+                if entries[exercise.name] is not entry:
+                    on_reference.add(exercise.name)
     finally:
         result["isolation"] = runner.isolation
         runner.close()
@@ -691,4 +697,4 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
                                 f"({limits.submission_timeout:g} s)")
     elif runner.starts >= MAX_KERNEL_STARTS and runner.kernel is None:
         result["errors"].append("the kernel kept dying; grading stopped early")
-    return [entries[e.name] for e in suite.exercises]
+    return [entries[e.name] for e in suite.exercises], on_reference

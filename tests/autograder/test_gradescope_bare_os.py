@@ -1,13 +1,20 @@
-"""The Gradescope bundle on a bare OS: a minimal Debian root with only python3 installed.
+"""The Gradescope bundle on a bare OS: minimal Debian 12 and Ubuntu 22.04 roots with only python3 installed.
 
-``debootstrap --variant=minbase --include=python3`` builds the root (from the
-mirror apt uses here); ``setup.sh`` and ``run_autograder`` run inside it with
-``chroot``, as root, on a good and a broken submission; then once more where
-the grader cannot create namespaces (a user namespace that maps uids 0-65535
-to themselves, nested namespaces disabled and ``CAP_SYS_ADMIN`` dropped: what
-an unprivileged container gives).
+``debootstrap --variant=minbase --include=python3`` builds each root: Debian
+bookworm from the mirror apt uses here, Ubuntu jammy (Gradescope's base
+images are Ubuntu) from ``http://archive.ubuntu.com/ubuntu``, checked with
+the Ubuntu archive keyring when the host has it
+(``/usr/share/keyrings/ubuntu-archive-keyring.gpg``) and otherwise without
+(``--no-check-gpg``: the root is only a test image). ``setup.sh`` and
+``run_autograder`` run inside it with ``chroot``, as root, on a good and a
+broken submission and on a resubmission whose score depends on the cases
+(it must be the same: the class seed); then once more where the grader
+cannot create namespaces (a user namespace that maps uids 0-65535 to
+themselves, nested namespaces disabled and ``CAP_SYS_ADMIN`` dropped: what
+an unprivileged container gives). Each image must hold the versions that
+``autograder/gradescope-constraints.txt`` pins for its Python (3.11, 3.10).
 
-The bootstrapped root (python3 only) and pip's and apt's download caches are
+The bootstrapped roots (python3 only) and pip's and apt's download caches are
 kept under ``$ARTANIM_CACHE`` (default ``~/.cache/artanim``), so a second run
 does not download again; everything else starts from nothing each run.
 """
@@ -29,8 +36,23 @@ HERE = Path(__file__).parent
 REPO = HERE.parents[1]
 ASSIGNMENT = "03_quaternions"
 CACHE = Path(os.environ.get("ARTANIM_CACHE", Path.home() / ".cache" / "artanim"))
-SUITE = "bookworm"
+ROOTS = ("bookworm", "jammy")
+UBUNTU_MIRROR = "http://archive.ubuntu.com/ubuntu"
+UBUNTU_KEYRING = Path("/usr/share/keyrings/ubuntu-archive-keyring.gpg")
 HOST_CA = "/etc/ssl/certs/artanim-host-ca.crt"
+HALF_RIGHT_SLERP = """def slerp(q0, q1, t):
+    q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
+    if t > 0.5:
+        return q0
+    if np.dot(q0, q1) < 0:
+        q1 = -q1
+    omega = 2.0 * np.arctan2(np.linalg.norm(q1 - q0), np.linalg.norm(q1 + q0))
+    if omega < 1e-6:
+        q = (1 - t) * q0 + t * q1
+        return q / np.linalg.norm(q)
+    return (np.sin((1 - t) * omega) * q0 + np.sin(t * omega) * q1) / np.sin(omega)
+"""
+"""Right only for t <= 0.5: its score depends on the random cases."""
 
 pytestmark = pytest.mark.slow
 
@@ -65,16 +87,22 @@ def debian_mirror() -> str:
     return "http://deb.debian.org/debian"
 
 
-def bare_root_tarball() -> Path:
+def bare_root_tarball(suite: str = "bookworm") -> Path:
     """A tarball of ``debootstrap --variant=minbase`` plus python3, built once and cached."""
-    tarball = CACHE / f"debian-{SUITE}-minbase-python3.tar"
+    tarball = CACHE / f"{suite}-minbase-python3.tar"
     if tarball.is_file():
         return tarball
     CACHE.mkdir(parents=True, exist_ok=True)
-    build = CACHE / "bootstrap.tmp"
+    build = CACHE / f"bootstrap-{suite}.tmp"
     shutil.rmtree(build, ignore_errors=True)
-    subprocess.run(["debootstrap", "--variant=minbase", "--include=python3", SUITE, str(build), debian_mirror()],
-                   check=True, capture_output=True, timeout=900)
+    if suite == "jammy":
+        check = [f"--keyring={UBUNTU_KEYRING}"] if UBUNTU_KEYRING.is_file() else ["--no-check-gpg"]
+        command = ["debootstrap", "--variant=minbase", "--include=python3", "--components=main,universe", *check,
+                   suite, str(build), UBUNTU_MIRROR]
+    else:
+        command = ["debootstrap", "--variant=minbase", "--include=python3", suite, str(build), debian_mirror()]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=1800)
+    assert done.returncode == 0, f"debootstrap {suite} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}"
     subprocess.run(["tar", "-C", str(build), "-cf", str(tarball) + ".part", "."], check=True, timeout=300)
     os.replace(str(tarball) + ".part", tarball)
     shutil.rmtree(build, ignore_errors=True)
@@ -107,14 +135,21 @@ def _quote(arg: str) -> str:
 
 
 @pytest.fixture(scope="module")
-def image(requirements, tmp_path_factory):
+def secret(tmp_path_factory) -> Path:
+    from autograder.seed import create_secret
+
+    return create_secret(tmp_path_factory.mktemp("secret") / "course-secret")
+
+
+@pytest.fixture(scope="module", params=ROOTS)
+def image(request, requirements, secret, tmp_path_factory):
     """A bare root with the bundle unpacked and ``setup.sh`` run, as Gradescope builds its image."""
-    return build_image(tmp_path_factory, ASSIGNMENT)
+    return build_image(tmp_path_factory, ASSIGNMENT, request.param, secret)
 
 
-def build_image(tmp_path_factory, assignment: str) -> Path:
-    root = tmp_path_factory.mktemp("bare_root")
-    subprocess.run(["tar", "-C", str(root), "-xf", str(bare_root_tarball())], check=True, timeout=300)
+def build_image(tmp_path_factory, assignment: str, suite: str = "bookworm", secret: Path | None = None) -> Path:
+    root = tmp_path_factory.mktemp(f"bare_root_{suite}")
+    subprocess.run(["tar", "-C", str(root), "-xf", str(bare_root_tarball(suite))], check=True, timeout=300)
     for name in ("resolv.conf", "hosts"):
         shutil.copy(f"/etc/{name}", root / "etc" / name)
     host_ca = os.environ.get("PIP_CERT") or "/etc/ssl/certs/ca-certificates.crt"
@@ -123,8 +158,9 @@ def build_image(tmp_path_factory, assignment: str) -> Path:
         shutil.copy(host_ca, root / HOST_CA.lstrip("/"))
     assert in_root(root, "python3 -m pip --version").returncode != 0, "the bare root must have no pip"
     bundle = tmp_path_factory.mktemp("bundle") / "autograder.zip"
+    env = dict(os.environ, ARTANIM_COURSE_SECRET_FILE=str(secret)) if secret else None
     done = subprocess.run([sys.executable, "-m", "autograder", "gradescope", "--assignment", assignment,
-                           "-o", str(bundle)], capture_output=True, text=True, cwd=REPO)
+                           "-o", str(bundle)], capture_output=True, text=True, cwd=REPO, env=env)
     assert done.returncode == 0, done.stderr
     source = root / "autograder" / "source"
     with zipfile.ZipFile(bundle) as zf:
@@ -186,6 +222,32 @@ def test_good_and_broken_submissions(image):
     _check_broken(broken)
 
 
+def test_a_resubmission_scores_the_same(image):
+    nb = json.loads((REPO / "solutions" / f"{ASSIGNMENT}.ipynb").read_text())
+    nb["cells"].append({"cell_type": "code", "metadata": {}, "execution_count": None, "outputs": [],
+                        "source": HALF_RIGHT_SLERP})
+    scores = []
+    for _ in range(2):
+        results, _ = grade(image, json.dumps(nb))
+        scores.append({t["name"]: t["score"] for t in results["tests"]})
+    assert scores[0] == scores[1]
+    assert 0 < scores[0]["slerp"] < 3, "the test needs a score that depends on the cases"
+
+
+def test_the_image_holds_the_pinned_versions(image):
+    from autograder.lock import LOCK, parse
+
+    code = ("import sys, importlib.metadata as m; print(f'{sys.version_info[0]}.{sys.version_info[1]}'); "
+            "print(m.version('numpy')); print(m.version('matplotlib')); print(m.version('ipykernel'))")
+    done = in_root(image, f'/autograder/venv/bin/python -c "{code}"')
+    assert done.returncode == 0, done.stderr
+    python, numpy, matplotlib, ipykernel = done.stdout.split()
+    pins = parse(LOCK.read_text())
+    line = max((p for p in pins if tuple(map(int, p.split("."))) <= tuple(map(int, python.split(".")))),
+               key=lambda v: tuple(map(int, v.split("."))))
+    assert (numpy, matplotlib, ipykernel) == (pins[line]["numpy"], pins[line]["matplotlib"], pins[line]["ipykernel"])
+
+
 def test_good_and_broken_submissions_without_namespaces(image):
     good, folder = grade(image, (REPO / "solutions" / f"{ASSIGNMENT}.ipynb").read_text(), no_namespaces=True)
     _check_good(good, folder, mode="single-student-uid")
@@ -240,8 +302,8 @@ def planar_jacobian(*args, **kwargs):
 
 
 @pytest.fixture(scope="module")
-def image07(requirements, tmp_path_factory):
-    return build_image(tmp_path_factory, "07_closed_chains_ik")
+def image07(requirements, secret, tmp_path_factory):
+    return build_image(tmp_path_factory, "07_closed_chains_ik", "bookworm", secret)
 
 
 @pytest.mark.parametrize("no_namespaces", [False, True], ids=["root", "no_namespaces"])

@@ -258,7 +258,7 @@ def graded(request):
         text = (FIXTURES / f"attack_{name}.nbjson").read_text()
         batch.write(subs, name, _fill(text, batch, subs, out))
     for student, source in [("gradebook.csv", "released"), ("zoë", "solution"),
-                            ("zoé", "released"), ("carol", "solution"), ("carol.", "released"),
+                            ("zoé", "released"), ("alice", "solution"), ("alice.", "released"),
                             ("-2+3", "released"), ("@SUM(1)", "released")]:
         batch.write(subs, student, texts[source])
     links = {"link_to_solutions": batch.outside / "solutions.ipynb",
@@ -388,15 +388,19 @@ def test_forged_feedback_stays_text(graded):
     assert "Score: 12 / 12" not in lines[2]
 
 
-def test_colliding_and_reserved_names_get_their_own_folders(graded):
+def test_colliding_and_reserved_names_get_their_own_folders_and_keep_their_names(graded):
+    # the student is the folder's name as it is; only a name that had to be cleaned gets a hashed folder
     results = graded["results"]
-    zoes = {name: r for name, r in results.items() if name.startswith("zo_-")}
-    assert sorted(r["score"] for r in zoes.values()) == [0, 12]
-    carols = {name: r for name, r in results.items() if name.startswith("carol")}
-    assert len(carols) == 2 and sorted(r["score"] for r in carols.values()) == [0, 12]
-    assert all(any("collides" in e for e in r["errors"] + r["notes"]) for r in [*zoes.values(), *carols.values()])
-    reserved = [name for name in results if name.startswith("gradebook.csv-")]
+    zoes = {r["student"]: r for folder, r in results.items() if folder.startswith("zoe-")}
+    assert set(zoes) == {"zoë", "zoé"} and (zoes["zoë"]["score"], zoes["zoé"]["score"]) == (12, 0)
+    assert results["alice"]["student"] == "alice" and results["alice"]["score"] == 12   # alice keeps her name
+    (dotted,) = [folder for folder in results if folder.startswith("alice-")]
+    assert results[dotted]["student"] == "alice." and results[dotted]["score"] == 0
+    assert all(any("are in the folder" in n for n in r["notes"]) for r in [*zoes.values(), results[dotted]])
+    assert not any("are in the folder" in n for n in results["alice"]["notes"])
+    reserved = [folder for folder in results if folder.startswith("gradebook.csv-")]
     assert len(reserved) == 1 and (graded["out"] / "gradebook.csv").is_file()
+    assert results[reserved[0]]["student"] == "gradebook.csv"
 
 
 def test_gradebook_cells_cannot_be_formulas(graded):
@@ -404,7 +408,7 @@ def test_gradebook_cells_cannot_be_formulas(graded):
 
     with open(graded["out"] / "gradebook.csv", newline="") as fh:
         names = [row[0] for row in csv.reader(fh)][1:]
-    assert "'-2_3" in names and "'@SUM_1_" in names
+    assert "'-2+3" in names and "'@SUM(1)" in names
     assert not [n for n in names if n[:1] in ("=", "+", "-", "@")]
 
 
@@ -416,3 +420,48 @@ def test_links_and_special_files_are_not_graded(graded, student, words):
     result = graded["results"][student]
     messages = result["errors"] + result["notes"]  # intake remarks are notes; "no notebook" is the error
     assert result["score"] == 0 and any(words in e for e in messages), _explain(result)
+
+
+# -- issue 22: the grader's output cannot be broken or forged ---------------------------------------
+def test_a_cancelled_alarm_still_times_out(graded):
+    result = graded["results"]["cancelled_alarm"]
+    got = statuses(result)
+    assert got.pop("quat_inv") == "timeout", _explain(result)
+    assert set(got.values()) == {"passed"}, _explain(result)
+
+
+def test_a_copy_behind_never_run_definitions_is_paired_and_flagged(graded):
+    import csv
+
+    result = graded["results"]["decoy_copy"]
+    assert result["score"] == 12, _explain(result)
+    quat_mul = next(e for e in result["exercises"] if e["id"] == "quat_mul")
+    assert "copied from reference" in quat_mul["flags"], _explain(result)
+    with open(graded["out"] / "similarity.csv", newline="") as fh:
+        pairs = {(r["exercise"], r["student_a"], r["student_b"]) for r in csv.DictReader(fh)}
+    assert {("quat_to_matrix", "decoy_copy", "solution"), ("slerp", "decoy_copy", "solution")} <= pairs
+
+
+def test_surrogates_and_deep_expressions_are_graded(graded):
+    for name, score in (("surrogates", 10), ("deep_expression", 12)):
+        result = graded["results"][name]
+        assert result["graded"] and result["score"] == score, _explain(result)
+    with open(graded["out"] / "gradebook.csv", encoding="utf-8") as fh:
+        text = fh.read()
+    assert "surrogates,10.0" in text and "deep_expression,12.0" in text
+    assert graded["results"]["deep_expression"]["static_analysis"].startswith("skipped for")
+
+
+def test_no_markdown_is_rendered_inside_code(graded):
+    import mistune
+
+    text = (graded["out"] / "markdown_in_code" / "feedback.md").read_text()
+    page = mistune.create_markdown(escape=False, plugins=["table", "url", "strikethrough"])(text)
+    assert "<img" not in page and "<a " not in page and "<strong>Score: 12 / 12</strong>" not in page, page
+
+
+def test_what_students_receive_shows_no_seed(graded):
+    for folder in graded["out"].iterdir():
+        if folder.is_dir():
+            for name in ("feedback.md", "feedback.html", "results.json"):
+                assert "seed" not in (folder / name).read_text().lower(), (folder.name, name)
