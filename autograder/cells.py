@@ -50,8 +50,8 @@ def cell_labels(nb) -> dict[int, str]:
     >>> nb = new_notebook(cells=[new_markdown_cell("# Products\\n## Exercise 1"), new_code_cell(""),
     ...                          new_code_cell("\\n# compute\\nx = 1 / 0"), new_code_cell("y = 2")])
     >>> labels = cell_labels(nb)
-    >>> labels[2]
-    'the cell under "Exercise 1" starting `# compute`'
+    >>> labels[2]                                   # its first line of code, not a comment
+    'the cell under "Exercise 1" starting `x = 1 / 0`'
     >>> labels[1], labels[3]
     ('the empty cell under "Exercise 1"', 'the cell under "Exercise 1" starting `y = 2`')
     """
@@ -64,7 +64,8 @@ def cell_labels(nb) -> dict[int, str]:
             continue
         if kind != "code":
             continue
-        first = next((line for line in _source(cell).splitlines() if line.strip()), "")
+        lines = [line for line in _source(cell).splitlines() if line.strip()]
+        first = next((line for line in lines if not line.lstrip().startswith("#")), lines[0] if lines else "")
         where = f' under "{_shortened(heading, MAX_HEADING_CHARS)}"' if heading else " at the top of the notebook"
         labels[index] = (f"the cell{where} starting `{_shortened(first, MAX_LINE_CHARS)}`" if first
                          else f"the empty cell{where}")

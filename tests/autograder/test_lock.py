@@ -26,7 +26,7 @@ def test_every_python_of_a_gradescope_image_has_every_requirement_pinned():
 
 def test_the_file_is_what_the_command_writes():
     pins = lock.parse(lock.LOCK.read_text())
-    assert lock.render(pins).splitlines()[3:] == lock.LOCK.read_text().splitlines()[3:]
+    assert lock.render(pins) == lock.LOCK.read_text()
 
 
 def test_setup_installs_with_the_constraints_and_the_bundle_carries_them(tmp_path):
@@ -34,3 +34,21 @@ def test_setup_installs_with_the_constraints_and_the_bundle_carries_them(tmp_pat
     bundle = build_bundle("fixture_quaternions", tmp_path / "autograder.zip", REPO)
     with zipfile.ZipFile(bundle) as zf:
         assert zf.read("autograder/gradescope-constraints.txt") == lock.LOCK.read_bytes()
+
+
+def test_a_version_that_needs_a_newer_python_than_the_image_has_is_not_pinned_for_it():
+    import importlib.metadata as metadata
+
+    from packaging.specifiers import SpecifierSet
+
+    pins = lock.parse(lock.LOCK.read_text())
+
+    for line, oldest in lock.PYTHONS.items():
+        for name, version in pins[line].items():
+            try:
+                dist = metadata.distribution(name)
+            except metadata.PackageNotFoundError:
+                continue
+            needs = dist.metadata.get("Requires-Python")
+            if dist.version == version and needs:
+                assert SpecifierSet(needs).contains(oldest), (line, name, version, needs)
