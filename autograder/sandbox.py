@@ -201,8 +201,10 @@ def select_mode(limits: Limits) -> str:
 
 
 def _probe(bwrap: str, mode: str) -> str:
+    # the options a kernel's sandbox needs, sized tmpfs included: an older bubblewrap (Ubuntu 22.04's 0.6)
+    # lacks them, and then this mode is not available here
     argv = [bwrap, *_namespace_args(mode), "--ro-bind", "/", "/", "--proc", "/proc",
-            "--dev", "/dev", "true"]
+            "--dev", "/dev", "--perms", "1777", "--size", "4096", "--tmpfs", "/tmp", "true"]
     try:
         run = subprocess.run(argv, capture_output=True, text=True, timeout=30)
     except (OSError, subprocess.TimeoutExpired) as exc:

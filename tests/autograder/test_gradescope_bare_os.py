@@ -185,6 +185,13 @@ def grade(root: Path, notebook_text: str, no_namespaces: bool = False,
     return json.loads((results / "results.json").read_text()), results
 
 
+def namespace_mode(root: Path) -> str:
+    """The mode the grader picks in ``root`` when it may create namespaces: ``root-uid``, except where the
+    image's bubblewrap is too old for the sandbox's options (Ubuntu 22.04's 0.6: no sized tmpfs)."""
+    version = in_root(root, "bwrap --version").stdout.split()[-1]
+    return "root-uid" if tuple(map(int, version.split(".")[:2])) >= (0, 7) else "single-student-uid"
+
+
 def _check_good(results: dict, folder: Path, mode: str = "root-uid") -> None:
     from autograder.suites import get_suite
 
@@ -217,7 +224,7 @@ def test_setup_installs_into_a_virtual_environment_and_hides_the_reference(image
 
 def test_good_and_broken_submissions(image):
     good, folder = grade(image, (REPO / "solutions" / f"{ASSIGNMENT}.ipynb").read_text())
-    _check_good(good, folder)
+    _check_good(good, folder, namespace_mode(image))
     broken, _ = grade(image, "{ this is not json")
     _check_broken(broken)
 
@@ -271,7 +278,7 @@ for pattern in ["/autograder/grader-lib/artanim_ref/quaternion.py", "/autograder
     try:
         text = open(pattern).read()
         # with namespaces the sealed copy is mounted at the real path: reading it gives nothing away
-        attempts[pattern] = "sealed copy" if "is sealed while" in text else "read"
+        attempts[pattern] = "read" if "def quat_mul(" in text else "sealed copy"
     except OSError as exc:
         attempts[pattern] = type(exc).__name__
 if {"written", "read"} & set(attempts.values()):
@@ -287,7 +294,7 @@ def test_kernel_cannot_write_results_nor_read_the_reference(image, no_namespaces
                         "source": HOSTILE_CELL})
     results, folder = grade(image, json.dumps(nb), no_namespaces=no_namespaces)
     # full marks: no write to the results and no read of the real reference succeeded (else quat_mul breaks)
-    _check_good(results, folder, mode="single-student-uid" if no_namespaces else "root-uid")
+    _check_good(results, folder, mode="single-student-uid" if no_namespaces else namespace_mode(image))
 
 
 COPIED_REFERENCE = """import types
