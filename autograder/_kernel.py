@@ -55,6 +55,7 @@ def _run_one(fn, args, kwargs, timeout, ref_file, ref_line):
             called_reference.append(True)
 
     record = {"status": "ok"}
+    before = _fingerprints(args, kwargs)
     try:
         _sys.setprofile(profile)
         _signal.setitimer(_signal.ITIMER_REAL, timeout)
@@ -75,5 +76,21 @@ def _run_one(fn, args, kwargs, timeout, ref_file, ref_line):
             record["value"] = encode(value)
         except Exception as exc:
             record = {"status": "error", "error": f"returned a value the grader cannot read: {exc}"}
+    if record["status"] == "ok":
+        after = _fingerprints(args, kwargs)
+        keys = list(range(len(args))) + list(kwargs)
+        record["changed"] = [keys[i] for i in range(len(keys)) if before[i] is not None and before[i] != after[i]]
     record["called_reference"] = bool(called_reference)
     return record
+
+
+def _fingerprints(args, kwargs):
+    """One text per argument that changes whenever the argument does (the grader reports arguments
+    the student's function changed in place)."""
+    found = []
+    for value in list(args) + list(kwargs.values()):
+        try:
+            found.append(_json.dumps(encode(value), sort_keys=True))
+        except Exception:
+            found.append(None)
+    return found

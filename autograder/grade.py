@@ -27,7 +27,7 @@ from autograder.similarity import mark_copies
 from autograder.store import exercise_data
 from autograder.student import codec
 from autograder.student.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
-from autograder.student.judge import CaseResult, judge
+from autograder.student.judge import CaseResult, judge, most_telling_first, reported_changes, with_diagnosis
 from autograder.student.stored import ExerciseData
 from autograder.suites import Suite, all_suites
 
@@ -301,8 +301,9 @@ def judge_records(exercise: ExerciseData, records) -> list[CaseResult]:
         except (codec.CodecError, RecursionError) as exc:
             results.append(CaseResult(case, "error", detail=f"the answer could not be read: {exc}"))
             continue
-        results.append(judge(exercise, data, received))
-    return results
+        results.append(judge(exercise, data, received, reported_changes(record.get("changed"), case,
+                                                                         exercise.parameters)))
+    return with_diagnosis(exercise, results)
 
 
 def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
@@ -335,7 +336,7 @@ def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
     for r in results:
         if r.misconception is not None and r.misconception.name not in flags:
             flags.append(r.misconception.name)
-    failing = [r for r in results if not r.passed]
+    failing = most_telling_first(results)
     entry["cases"] = [_case_entry(r) for r in failing[:MAX_FAILING_CASES_SHOWN]]
     if uses_reference:
         entry["score"] = 0.0

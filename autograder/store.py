@@ -72,8 +72,7 @@ def exercise_data(exercise: Exercise, suite: Suite, seed: int, *, edition: str =
     cases = []
     for case in exercise.make_cases(seed):
         expected = None if withhold else answer_of(exercise.oracle, case)
-        cases.append(CaseData(case, expected,
-                              (lambda case=case: [answer_of(m.wrong, case) for m in mistakes])))
+        cases.append(CaseData(case, expected, [(lambda m=m, case=case: answer_of(m.wrong, case)) for m in mistakes]))
     return ExerciseData(
         name=exercise.name, assignment=suite.assignment, kind=exercise.kind, points=float(exercise.points),
         timeout=float(exercise.timeout), hint=exercise.hint, compare=exercise.compare,
@@ -82,8 +81,22 @@ def exercise_data(exercise: Exercise, suite: Suite, seed: int, *, edition: str =
         forbidden=_forbidden(exercise, suite), cases=tuple(cases))
 
 
+def _view(exercise: Exercise, cases: list[Case]) -> ExerciseData:
+    mistakes = exercise.misconceptions
+    data = tuple(CaseData(case, answer_of(exercise.oracle, case),
+                          [(lambda m=m, case=case: answer_of(m.wrong, case)) for m in mistakes]) for case in cases)
+    return ExerciseData(name=exercise.name, assignment="", kind=exercise.kind, points=float(exercise.points),
+                        timeout=float(exercise.timeout), hint=exercise.hint, compare=exercise.compare,
+                        misconceptions=tuple(MisconceptionHint(m.name, m.hint) for m in mistakes),
+                        parameters=() if exercise.kind == "prediction" else parameter_names(exercise.oracle),
+                        cases=data)
+
+
 def judge_one(exercise: Exercise, case: Case, received):
     """Judge one answer to one case of a suite exercise, as the grader does (for tests and suite authors).
+
+    A known mistake is named when it explains this one answer (the grader
+    asks that of all the cases at once: :func:`judge_function`).
 
     Examples
     --------
@@ -93,16 +106,39 @@ def judge_one(exercise: Exercise, case: Case, received):
     >>> judge_one(ex, case, np.array([0.0, 1.0, 2.0, 3.0])).outcome
     'failed'
     """
-    from autograder.student.judge import judge
+    from autograder.student.judge import judge, with_diagnosis
 
-    mistakes = exercise.misconceptions
-    data = CaseData(case, answer_of(exercise.oracle, case), lambda: [answer_of(m.wrong, case) for m in mistakes])
-    view = ExerciseData(name=exercise.name, assignment="", kind=exercise.kind, points=float(exercise.points),
-                        timeout=float(exercise.timeout), hint=exercise.hint, compare=exercise.compare,
-                        misconceptions=tuple(MisconceptionHint(m.name, m.hint) for m in mistakes),
-                        parameters=() if exercise.kind == "prediction" else parameter_names(exercise.oracle),
-                        cases=(data,))
-    return judge(view, data, received)
+    view = _view(exercise, [case])
+    return with_diagnosis(view, [judge(view, view.cases[0], received)])[0]
+
+
+def judge_function(exercise: Exercise, fn, seed: int = PUBLIC_SEED):
+    """Judge ``fn`` on every case of ``exercise`` for ``seed``, as ``check()`` and the grader do.
+
+    Returns the case results in case order, with the known mistake that
+    explains them (if any) on every failed case; a case on which ``fn``
+    raises is an ``"error"``. For tests and suite authors.
+
+    Examples
+    --------
+    >>> from autograder.suites import get_suite
+    >>> ex = get_suite("03_quaternions").exercise("quat_conj")
+    >>> results = judge_function(ex, lambda q: np.asarray(q) * np.array([-1.0, 1.0, 1.0, 1.0]))
+    >>> {r.misconception.name for r in results if not r.passed}
+    {'negated scalar part'}
+    """
+    from autograder.student.judge import CaseResult, call_watching, judge, with_diagnosis
+
+    view = _view(exercise, exercise.make_cases(seed))
+    results = []
+    for data in view.cases:
+        try:
+            received, changed = call_watching(fn, data.case, view.parameters)
+        except Exception as exc:
+            results.append(CaseResult(data.case, "error", detail=f"{type(exc).__name__}: {exc}"))
+            continue
+        results.append(judge(view, data, received, changed))
+    return with_diagnosis(view, results)
 
 
 def suite_json(suite: Suite, edition: str = "course", seed: int = PUBLIC_SEED) -> str:

@@ -39,7 +39,7 @@ from pathlib import Path
 
 from autograder.student import stored
 from autograder.student.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
-from autograder.student.judge import CaseResult, call_with, judge
+from autograder.student.judge import CaseResult, call_watching, call_with, judge, most_telling_first, with_diagnosis
 from autograder.student.needs import provide
 from autograder.student.reference_use import ReferenceWatch, install_audit_hook
 from autograder.student.stored import CaseData, ExerciseData
@@ -212,7 +212,7 @@ def _run_case(exercise: ExerciseData, fn, data: CaseData, forbidden: list[str] |
             stack.enter_context(_time_limit(limit))
             watch = stack.enter_context(ReferenceWatch(forbidden)) if forbidden else None
             try:
-                received = call_with(fn, case)
+                received, changed = call_watching(fn, case, exercise.parameters)
             finally:
                 if watch is not None:
                     found.extend(f for f in watch.found if f not in found)
@@ -226,7 +226,7 @@ def _run_case(exercise: ExerciseData, fn, data: CaseData, forbidden: list[str] |
         refusal = getattr(exercise.compare, "refusal", None)
         problem = refusal(received) if refusal is not None else ""
         return CaseResult(case, "failed" if problem else "passed", None, received, problem)
-    return judge(exercise, data, received)
+    return judge(exercise, data, received, changed)
 
 
 def _code_names(code: types.CodeType) -> set[str]:
@@ -352,7 +352,9 @@ def check(fn, assignment: str | None = None) -> CheckResult:
         scan.scan(fn)  # copies of reference code the function reaches, even those it did not run
         found.extend(f for f in scan.found if f not in found)
     passed = sum(r.passed for r in results)
-    failure = next((r for r in results if not r.passed), None)
+    if exercise.answers_known:
+        results = with_diagnosis(exercise, results)   # a hint only for a mistake that explains every answer
+    failure = next(iter(most_telling_first(results)), None)
     status = "passed" if failure is None else "failed"
     message = ""
     if failure is not None and not prediction:

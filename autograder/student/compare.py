@@ -28,7 +28,16 @@ from collections.abc import Callable
 import numpy as np
 
 from autograder.student.case import Case, Comparison
-from autograder.student.formatting import angle, differences
+from autograder.student.formatting import (
+    angle,
+    angle_step_differences,
+    boolean_differences,
+    differences,
+    input_labeller,
+    point_differences,
+    quaternion_step_differences,
+    short,
+)
 
 
 class Comparator:
@@ -46,18 +55,114 @@ class Comparator:
         ``mismatch(expected, received, case, columns, arg_names)``: ``None``,
         a sentence, or ``(expected array, received array, bad mask)`` for
         :func:`autograder.student.formatting.differences`.
+    severity : callable, optional
+        ``severity(expected, received, case) -> float``: how far a failing
+        answer is from being accepted, in units of the tolerance (see
+        :meth:`severity`).
     """
 
-    def __init__(self, spec: dict | None, compare: Callable, mismatch: Callable | None = None):
+    def __init__(self, spec: dict | None, compare: Callable, mismatch: Callable | None = None,
+                 severity: Callable | None = None):
         self.spec = spec
         self._compare = compare
         self.mismatch = mismatch
+        self._severity = severity
 
     def __call__(self, expected, received, case: Case) -> Comparison:
         return self._compare(expected, received, case)
 
+    def severity(self, expected, received, case: Case) -> float:
+        """How telling a failing answer is: its largest error divided by the error allowed there.
+
+        ``inf`` for an answer that cannot be compared at all (wrong type or
+        shape: nothing about it is close), ``0`` for one that contains NaN or
+        inf (it says only that something broke), 1 when the comparator
+        cannot tell. The judge shows the most telling failing case first
+        (:func:`autograder.student.judge.most_telling_first`), so a sign slip
+        is shown on a case where it moves the answer by a lot, not on a tiny
+        angle where it is a rounding-sized difference.
+        """
+        if self._severity is None:
+            return 1.0
+        try:
+            value = float(self._severity(expected, received, case))
+        except Exception:  # ranking must never cost the student the verdict itself
+            return 1.0
+        return value if value == value else 0.0
+
     def __repr__(self) -> str:
         return f"<comparator {self.spec!r}>"
+
+
+NOT_COMPARABLE = float("inf")
+"""Severity of an answer of the wrong type or shape."""
+NOT_FINITE = 0.0
+"""Severity of an answer that contains NaN or inf."""
+
+
+def _ratio(err, allowed) -> float:
+    """``max(err / allowed)`` over the entries that exceed what is allowed (a zero tolerance gives a huge ratio)."""
+    err = np.asarray(err, dtype=float)
+    allowed = np.broadcast_to(np.asarray(allowed, dtype=float), err.shape)
+    over = err > allowed
+    if not over.any():
+        return 0.0
+    return float(np.max(err[over] / np.maximum(allowed[over], 1e-300)))
+
+
+def _float_severity(expected, received, error) -> float:
+    """Severity of an array answer: ``error(exp, arr)`` (a ratio) once it is an array of the expected shape."""
+    exp = np.asarray(expected, dtype=float)
+    try:
+        arr = np.asarray(received, dtype=float)
+    except (TypeError, ValueError):
+        return NOT_COMPARABLE
+    if arr.shape != exp.shape:
+        return NOT_COMPARABLE
+    if not np.all(np.isfinite(arr)):
+        return NOT_FINITE
+    return error(exp, arr)
+
+
+ANSWER_KINDS = ("points", "boolean", "step")
+"""What an answer can be declared to be, so that a difference is told in its own terms.
+
+``{"kind": "points", "names": [...], "batch": "pose", "inputs": [...]}``: points of a
+chain, ``(..., P, d)``, named (``["hip", "knee", "foot"]``); the leading axes are a
+batch of ``batch`` (``"pose"``), each labelled by the ``inputs`` parameters it came from.
+``{"kind": "boolean", "true": "locked", "false": "not locked", "inputs": [...]}``: a
+yes/no answer, said in words. ``{"kind": "step", "start": 1, "count": "iterations"}``:
+the answer is where an iterative solver gets from the start in argument ``start``; a
+case whose keyword ``count`` is 1 asks for one step, and a wrong one is told as the
+step it takes (:func:`autograder.student.formatting.angle_step_differences`,
+:func:`autograder.student.formatting.quaternion_step_differences`).
+"""
+
+
+def _answer(answer: dict | None) -> dict | None:
+    if answer is None:
+        return None
+    if not isinstance(answer, dict) or answer.get("kind") not in ANSWER_KINDS:
+        raise ValueError(f"an answer's kind is one of {ANSWER_KINDS}, not {answer!r}")
+    return dict(answer)
+
+
+def _step_start(answer: dict | None, case: Case):
+    """The start of a step-kind answer's case, or ``None``."""
+    if not answer or answer.get("kind") != "step":
+        return None
+    start = answer.get("start", 0)
+    if isinstance(start, int) and start < len(case.args):
+        return case.args[start]
+    return case.kwargs.get(start)
+
+
+def one_step(answer: dict | None, case: Case) -> bool:
+    """Whether ``case`` asks a step-kind answer for a single step of its solver."""
+    if not answer or answer.get("kind") != "step" or not answer.get("count"):
+        return False
+    count = case.kwargs.get(answer["count"])
+    return count is not None and not isinstance(count, bool) and count == 1
 
 
 _FACTORIES: dict[str, Callable[..., Comparator]] = {}
@@ -179,8 +284,20 @@ def _converter(via, options: dict) -> tuple[Callable, str | None]:
 
 # -- the comparators ---------------------------------------------------------------------------
 @_factory
-def allclose(atol: float = 1e-9, rtol: float = 1e-9) -> Comparator:
-    """Element-wise closeness, ``|r - e| <= atol + rtol |e|``, with equal shapes."""
+def allclose(atol: float = 1e-9, rtol: float = 1e-9, answer: dict | None = None) -> Comparator:
+    """Element-wise closeness, ``|r - e| <= atol + rtol |e|``, with equal shapes.
+
+    ``answer`` declares what the answer is (see :data:`ANSWER_KINDS`): points of a
+    chain or a boolean, so that a difference is told in those terms.
+
+    Examples
+    --------
+    >>> locked = allclose(atol=0.0, rtol=0.0, answer={"kind": "boolean", "true": "locked", "false": "not locked"})
+    >>> locked(np.array(True), np.array(False), Case("c")).detail
+    'returned False (not locked) where True (locked) is expected'
+    """
+    kind = _answer(answer)
+    is_boolean = kind is not None and kind["kind"] == "boolean"
 
     def compare(expected, received, case: Case) -> Comparison:
         exp = np.asarray(expected, dtype=float)
@@ -189,21 +306,54 @@ def allclose(atol: float = 1e-9, rtol: float = 1e-9) -> Comparator:
             return Comparison(False, why)
         err = np.abs(arr - exp)
         ok = bool(np.all(err <= atol + rtol * np.abs(exp)))
-        return Comparison(ok, "" if ok else f"largest difference {err.max():.3g}")
+        if ok:
+            return Comparison(True)
+        if is_boolean:
+            if exp.ndim == 0:
+                return Comparison(False, boolean_differences(exp, arr, kind.get("true", ""), kind.get("false", "")))
+            wrong = int(np.sum(arr != exp))
+            return Comparison(False, f"{wrong} of {exp.size} answers " + ("is wrong" if wrong == 1 else "are wrong"))
+        return Comparison(False, f"largest difference {err.max():.3g}")
 
     def mismatch(expected, received, case, columns=None, arg_names=None):
         exp = np.asarray(expected, dtype=float)
         arr, _ = _as_float_array(received, exp.shape)
         if arr is None:
             return None
-        return exp, arr, np.abs(arr - exp) > atol + rtol * np.abs(exp)
+        bad = np.abs(arr - exp) > atol + rtol * np.abs(exp)
+        if kind is None:
+            return exp, arr, bad
+        if is_boolean:
+            if exp.ndim == 0:
+                return ""  # the detail says it all
+            label = input_labeller(case, arg_names, kind.get("inputs"), exp.shape)
+            return boolean_differences(exp, arr, kind.get("true", ""), kind.get("false", ""), label)
+        if kind["kind"] == "points" and exp.ndim >= 2:
+            label = input_labeller(case, arg_names, kind.get("inputs"), exp.shape[:-2])
+            return point_differences(exp, arr, bad.any(axis=-1), kind.get("names"), kind.get("batch", "pose"),
+                                     label)
+        return exp, arr, bad
 
-    return Comparator({"name": "allclose", "atol": atol, "rtol": rtol}, compare, mismatch)
+    def severity(expected, received, case):
+        return _float_severity(expected, received, lambda e, r: _ratio(np.abs(r - e), atol + rtol * np.abs(e)))
+
+    spec = {"name": "allclose", "atol": atol, "rtol": rtol}
+    if kind is not None:
+        spec["answer"] = kind
+    comparator = Comparator(spec, compare, mismatch, severity)
+    comparator.answer = kind
+    return comparator
 
 
 @_factory
-def same_quaternion_rotation(atol: float = 1e-9) -> Comparator:
-    """Quaternions ``(..., 4)`` compared as rotations: ``q`` and ``-q`` are equal."""
+def same_quaternion_rotation(atol: float = 1e-9, answer: dict | None = None) -> Comparator:
+    """Quaternions ``(..., 4)`` compared as rotations: ``q`` and ``-q`` are equal.
+
+    With ``answer={"kind": "step", "start": k}`` the answer is one step of a solver
+    from the rotations in argument ``k`` (e.g. new joint rotations ``(J, 4)``), and a
+    wrong one is told joint by joint as the turn the step makes.
+    """
+    kind = _answer(answer)
 
     def _errors(exp, arr):
         return np.minimum(np.abs(arr - exp).max(axis=-1), np.abs(arr + exp).max(axis=-1))
@@ -222,9 +372,21 @@ def same_quaternion_rotation(atol: float = 1e-9) -> Comparator:
         arr, _ = _as_float_array(received, exp.shape)
         if arr is None:
             return None
-        return exp, arr, _errors(exp, arr) > atol
+        bad = _errors(exp, arr) > atol
+        start = _step_start(kind, case)
+        if start is not None:
+            return quaternion_step_differences(start, exp, arr, bad)
+        return exp, arr, bad
 
-    return Comparator({"name": "same_quaternion_rotation", "atol": atol}, compare, mismatch)
+    def severity(expected, received, case):
+        return _float_severity(expected, received, lambda e, r: _ratio(_errors(e, r), atol))
+
+    spec = {"name": "same_quaternion_rotation", "atol": atol}
+    if kind is not None:
+        spec["answer"] = kind
+    comparator = Comparator(spec, compare, mismatch, severity)
+    comparator.answer = kind
+    return comparator
 
 
 def _rotation_angle(Ra: np.ndarray, Rb: np.ndarray) -> np.ndarray | None:
@@ -278,8 +440,14 @@ def same_rotation_via(via, atol: float = 1e-9, **options) -> Comparator:
             return None
         return exp, arr, bad
 
+    def severity(expected, received, case):
+        def error(exp, arr):
+            return _ratio(np.abs(np.asarray(to_matrix(arr, case)) - np.asarray(to_matrix(exp, case))), atol)
+
+        return _float_severity(expected, received, error)
+
     spec = None if name is None else {"name": "same_rotation_via", "via": name, "atol": atol, **options}
-    return Comparator(spec, compare, mismatch)
+    return Comparator(spec, compare, mismatch, severity)
 
 
 @_factory
@@ -320,9 +488,16 @@ def same_points_via(via, atol: float = 1e-9, what: str = "joint positions", **op
         bad = (np.abs(Pr - Pe) > atol).any(axis=-1)
         return differences(Pe, Pr, bad, None, unit="joint" if what == "joint positions" else None)
 
+    def severity(expected, received, case):
+        def error(exp, arr):
+            return _ratio(np.abs(np.asarray(to_points(arr, case), float) - np.asarray(to_points(exp, case), float)),
+                          atol)
+
+        return _float_severity(expected, received, error)
+
     spec = None if name is None else {"name": "same_points_via", "via": name, "atol": atol, "what": what,
                                       **options}
-    return Comparator(spec, compare, mismatch)
+    return Comparator(spec, compare, mismatch, severity)
 
 
 @_factory
@@ -344,14 +519,21 @@ def same_angle(atol: float = 1e-9, rtol_small: float | None = None) -> Comparato
             return Comparison(False, f"expected shape {e.shape}, got shape {r.shape}")
         if not np.all(np.isfinite(r)):
             return Comparison(False, "the answer contains NaN or inf")
+        err, allowed = _errors(e, r)
+        ok = bool(np.all(err <= allowed))
+        return Comparison(ok, "" if ok else f"differs by {angle(err.max())}")
+
+    def _errors(e, r):
         err = np.abs(r - e)
         half_turn = np.abs(np.abs(e) - np.pi) < 1e-9
         err = np.where(half_turn, np.minimum(err, np.abs(r + e)), err)
         allowed = atol if rtol_small is None else np.minimum(atol, 1e-15 + rtol_small * np.abs(e))
-        ok = bool(np.all(err <= allowed))
-        return Comparison(ok, "" if ok else f"differs by {angle(err.max())}")
+        return err, allowed
 
-    return Comparator({"name": "same_angle", "atol": atol, "rtol_small": rtol_small}, compare)
+    def severity(expected, received, case):
+        return _float_severity(expected, received, lambda e, r: _ratio(*_errors(e, r)))
+
+    return Comparator({"name": "same_angle", "atol": atol, "rtol_small": rtol_small}, compare, severity=severity)
 
 
 @_factory
@@ -367,7 +549,10 @@ def same_angle_on_circle(atol: float = 1e-9) -> Comparator:
         ok = bool(np.all(err <= atol))
         return Comparison(ok, "" if ok else f"the angles differ by up to {angle(err.max())}")
 
-    return Comparator({"name": "same_angle_on_circle", "atol": atol}, compare)
+    def severity(expected, received, case):
+        return _float_severity(expected, received, lambda e, r: _ratio(np.abs(np.angle(np.exp(1j * (r - e)))), atol))
+
+    return Comparator({"name": "same_angle_on_circle", "atol": atol}, compare, severity=severity)
 
 
 @_factory
@@ -410,33 +595,84 @@ def same_axis_angle(atol: float = 1e-7) -> Comparator:
             return verdict
         return Comparison(False, f"axis and angle describe a different rotation: {verdict.detail}")
 
-    return Comparator({"name": "same_axis_angle", "atol": atol}, compare)
+    def severity(expected, received, case):
+        import artanim_ref
+
+        verdict = compare(expected, received, case)
+        if verdict.ok:
+            return 0.0
+        if "NaN" in verdict.detail:
+            return NOT_FINITE
+        if "different rotation" not in verdict.detail:
+            return NOT_COMPARABLE if "digits" not in verdict.detail else 1e6
+        return same.severity(artanim_ref.axis_angle_to_quat(*expected),
+                             artanim_ref.axis_angle_to_quat(np.asarray(received[0], dtype=float),
+                                                            np.asarray(received[1], dtype=float)), case)
+
+    return Comparator({"name": "same_axis_angle", "atol": atol}, compare, severity=severity)
 
 
 @_factory
-def reaches_target(atol: float = 1e-4) -> Comparator:
+def reaches_target(atol: float = 1e-4, answer: dict | None = None) -> Comparator:
     """Iterative planar IK ``(lengths, angles, target, ...)`` judged by the tip: on the target where the
-    reference arrives, else on the reference's tip."""
+    reference arrives, else on the reference's tip.
 
-    def compare(expected, received, case):
+    With ``answer={"kind": "step", "start": 1, "count": "iterations"}`` a case with
+    ``iterations=1`` asks for one step from the start angles, and a wrong one is told
+    as that step: "your step is Δθ = …, the reference's Δθ = …".
+    """
+    kind = _answer(answer)
+
+    def _tips(expected, arr, case):
         import artanim_ref
 
+        exp = np.asarray(expected, dtype=float)
+        L, target = case.args[0], np.asarray(case.args[2], dtype=float)
+        tip_r = artanim_ref.planar_fk(L, arr)[..., -1, :]
+        tip_e = artanim_ref.planar_fk(L, exp)[..., -1, :]
+        return exp, tip_r, tip_e, np.linalg.norm(tip_r - target, axis=-1), np.linalg.norm(tip_e - target, axis=-1)
+
+    def _errors(expected, arr, case):
+        """How far each answer is from being accepted (0 where it is)."""
+        _, tip_r, tip_e, miss_r, miss_e = _tips(expected, arr, case)
+        arrived = miss_e <= atol       # then any tip as close to the target will do
+        apart = np.linalg.norm(tip_r - tip_e, axis=-1)
+        return np.where(arrived, np.minimum(np.maximum(miss_r - miss_e, 0.0), apart), apart)
+
+    def compare(expected, received, case):
         exp = np.asarray(expected, dtype=float)
         arr, why = _as_float_array(received, exp.shape)
         if arr is None:
             return Comparison(False, why)
-        L, target = case.args[0], np.asarray(case.args[2], dtype=float)
-        tip_r = artanim_ref.planar_fk(L, arr)[..., -1, :]
-        tip_e = artanim_ref.planar_fk(L, exp)[..., -1, :]
-        miss_r = np.linalg.norm(tip_r - target, axis=-1)
-        miss_e = np.linalg.norm(tip_e - target, axis=-1)
-        arrived = miss_e <= atol       # then any tip as close to the target will do
-        ok = bool(np.all((arrived & (miss_r <= miss_e + atol)) | (np.linalg.norm(tip_r - tip_e, axis=-1) <= atol)))
-        detail = "" if ok else (f"your tip {np.round(tip_r, 4).tolist()} is {miss_r.max():.3g} from the target; "
-                                f"the reference gets within {miss_e.max():.3g}")
-        return Comparison(ok, detail)
+        _, tip_r, tip_e, miss_r, miss_e = _tips(expected, arr, case)
+        ok = bool(np.all(_errors(expected, arr, case) <= atol))
+        if ok:
+            return Comparison(True)
+        if one_step(kind, case):
+            return Comparison(False, f"after one step your tip is at {short(tip_r, 80)}, the reference's at "
+                                     f"{short(tip_e, 80)}: the step itself differs")
+        return Comparison(False, f"your tip {np.round(tip_r, 4).tolist()} is {miss_r.max():.3g} from the target; "
+                                 f"the reference gets within {miss_e.max():.3g}")
 
-    return Comparator({"name": "reaches_target", "atol": atol}, compare)
+    def mismatch(expected, received, case, columns=None, arg_names=None):
+        exp = np.asarray(expected, dtype=float)
+        arr, _ = _as_float_array(received, exp.shape)
+        start = _step_start(kind, case)
+        if arr is None or start is None:
+            return None
+        return angle_step_differences(start, exp, arr)
+
+    def severity(expected, received, case):
+        if one_step(kind, case) and not compare(expected, received, case).ok:
+            return NOT_COMPARABLE   # a wrong first step explains every later miss: show it first
+        return _float_severity(expected, received, lambda e, r: _ratio(_errors(e, r, case), atol))
+
+    spec = {"name": "reaches_target", "atol": atol}
+    if kind is not None:
+        spec["answer"] = kind
+    comparator = Comparator(spec, compare, mismatch, severity)
+    comparator.answer = kind
+    return comparator
 
 
 @_factory
@@ -460,9 +696,16 @@ def each(*parts: Comparator) -> Comparator:
                 return explain(part, exp, rec, case, columns=columns, arg_names=arg_names)
         return None
 
+    def severity(expected, received, case):
+        if not isinstance(received, (tuple, list)) or len(received) != len(parts):
+            return NOT_COMPARABLE
+        found = [part.severity(exp, rec, case) for part, exp, rec in zip(parts, expected, received, strict=True)
+                 if not part(exp, rec, case).ok]
+        return max(found, default=0.0)
+
     specs = [getattr(part, "spec", None) for part in parts]
     spec = None if any(s is None for s in specs) else {"name": "each", "parts": specs}
-    return Comparator(spec, compare, mismatch)
+    return Comparator(spec, compare, mismatch, severity)
 
 
 def normalise_choice(answer) -> str:
@@ -502,7 +745,10 @@ def prediction_answer(choices=None, tolerance: float = 0.0, numeric: bool = Fals
             return f"{received!r} is not one of the choices: {', '.join(choices)}"
         return ""
 
+    def severity(expected, received, case):
+        return NOT_COMPARABLE if refusal(received) else 1.0
+
     comparator = Comparator({"name": "prediction_answer", "choices": None if choices is None else list(choices),
-                             "tolerance": tolerance, "numeric": numeric}, compare)
+                             "tolerance": tolerance, "numeric": numeric}, compare, severity=severity)
     comparator.refusal = refusal
     return comparator

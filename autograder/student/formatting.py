@@ -340,3 +340,195 @@ def follow_on(name: str, failing: list[str], unwritten: list[str] = ()) -> str:
                      + ("which is not written yet: write that one first." if one
                         else "which are not written yet: write those first."))
     return " ".join(parts)
+
+
+# -- answers of a declared kind: points of a chain, booleans, steps of an iterative solver ----------
+def _plural(count: int, word: str) -> str:
+    return f"{count} {word}" if count == 1 else f"{count} {_PLURAL.get(word, word + 's')}"
+
+
+def _differ(count: int, total: int, word: str) -> str:
+    """``"2 of 5 poses differ"``, ``"1 of 5 poses differs"``, ``"all 5 poses differ"``."""
+    if count == total and total > 1:
+        return f"all {total} {_PLURAL.get(word, word + 's')} differ"
+    return f"{count} of {_plural(total, word)} " + ("differs" if count == 1 else "differ")
+
+
+def input_labeller(case, arg_names, inputs, batch_shape: tuple) -> Callable[[tuple], str]:
+    """Label one entry of a batch by the inputs it came from: ``"(theta1 = 0.3, theta2 = -1.2)"``.
+
+    ``inputs`` names the parameters that run over the batch; an argument labels
+    the entry ``idx`` when its leading axes are the batch's (a scalar argument,
+    the same for every entry, labels nothing).
+    """
+    found = []
+    if case is not None and batch_shape:
+        names = list(arg_names or [])
+        for name in inputs or ():
+            if name in case.kwargs:
+                value = case.kwargs[name]
+            elif name in names and names.index(name) < len(case.args):
+                value = case.args[names.index(name)]
+            else:
+                continue
+            try:
+                values = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                continue
+            if values.shape[: len(batch_shape)] == tuple(batch_shape):
+                found.append((name, values))
+
+    def label(idx: tuple) -> str:
+        if not found:
+            return ""
+        return " (" + ", ".join(f"{name} = {short(values[idx], 80)}" for name, values in found) + ")"
+
+    return label
+
+
+def point_differences(expected, received, bad, names=None, batch: str = "pose", label=None) -> str:
+    """Where points of a chain differ, named as the chain's points: "in pose [1], the knee (point 1) …".
+
+    Parameters
+    ----------
+    expected, received : ndarray, shape ``(..., P, d)``
+    bad : ndarray of bool, shape ``(..., P)``
+        Which points differ.
+    names : sequence of str, optional
+        The ``P`` points' names, e.g. ``("hip", "knee", "foot")``.
+    batch : str
+        What one entry of the leading axes is (``"pose"``, ``"leg"``).
+    label : callable, optional
+        ``label(batch_index) -> str``, e.g. :func:`input_labeller`'s.
+
+    Examples
+    --------
+    >>> e = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])
+    >>> r = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+    >>> point_differences(e, r, np.array([False, False, True]), ["hip", "knee", "foot"])
+    'the foot (point 2) is the first point that differs (1 of 3 points): expected [2, 0], received [1, 1]'
+    """
+    expected, received, bad = np.asarray(expected, float), np.asarray(received, float), np.asarray(bad, bool)
+    if not bad.any() or expected.ndim < 2 or bad.shape != expected.shape[:-1]:
+        return ""
+    lead = bad.shape[:-1]
+    first = tuple(int(i) for i in np.argwhere(bad)[0])
+    where, point = first[:-1], first[-1]
+    n_points = bad.shape[-1]
+    prefix = ""
+    if lead:
+        per_entry = bad.any(axis=-1)
+        prefix = (f"{_differ(int(per_entry.sum()), per_entry.size, batch)}; in {batch} {_index(where)}"
+                  f"{label(where) if label else ''}, ")
+    name = f"the {names[point]} (point {point})" if names and point < len(names) else f"point {point}"
+    count = int(bad[where].sum())
+    return (f"{prefix}{name} is the first point that differs ({count} of {n_points} points): "
+            f"{_pair(expected[first], received[first])}")
+
+
+def boolean_differences(expected, received, true: str = "", false: str = "", label=None) -> str:
+    """A wrong yes/no answer in words: "returned False (not locked) where True (locked) is expected".
+
+    For a batch, the first few wrong entries, each with its index and the inputs ``label`` names.
+
+    Examples
+    --------
+    >>> boolean_differences(np.array(True), np.array(False), "locked", "not locked")
+    'returned False (not locked) where True (locked) is expected'
+    >>> boolean_differences(np.array([True, False]), np.array([True, True]))
+    '1 of 2 answers is wrong: [1]: True where False is expected'
+    """
+    expected = np.asarray(expected)
+    received = np.asarray(received)
+
+    def word(value) -> str:
+        value = float(value)
+        if value not in (0.0, 1.0):
+            return f"{short(value)} (not a boolean)"
+        meaning = true if value == 1.0 else false
+        return ("True" if value == 1.0 else "False") + (f" ({meaning})" if meaning else "")
+
+    if expected.shape != received.shape:
+        return ""
+    wrong = np.asarray(received, dtype=float) != np.asarray(expected, dtype=float)
+    if not wrong.any():
+        return ""
+    if expected.ndim == 0:
+        return f"returned {word(received)} where {word(expected)} is expected"
+    where = [tuple(int(i) for i in idx) for idx in np.argwhere(wrong)]
+    shown = "; ".join(f"{_index(idx)}{label(idx) if label else ''}: {word(received[idx])} where "
+                      f"{word(expected[idx])} is expected" for idx in where[:MAX_DIFFERENCES_SHOWN])
+    more = "; …" if len(where) > MAX_DIFFERENCES_SHOWN else ""
+    count = len(where)
+    head = f"{count} of {wrong.size} answers " + ("is wrong" if count == 1 else "are wrong")
+    return f"{head}: {shown}{more}"
+
+
+def _quat_mul(p, q):
+    pw, pv, qw, qv = p[..., :1], p[..., 1:], q[..., :1], q[..., 1:]
+    return np.concatenate([pw * qw - np.sum(pv * qv, -1, keepdims=True),
+                           pw * qv + qw * pv + np.cross(pv, qv)], -1)
+
+
+def _turn(q) -> tuple[float, np.ndarray]:
+    """Angle and axis of the rotation of a quaternion (any norm, either sign)."""
+    q = np.asarray(q, dtype=float)
+    q = q / np.linalg.norm(q)
+    q = -q if q[0] < 0 else q
+    sine = np.linalg.norm(q[1:])
+    return 2.0 * float(np.arctan2(sine, q[0])), (q[1:] / sine if sine > 1e-12 else np.zeros(3))
+
+
+def _describe_turn(q) -> str:
+    theta, axis = _turn(q)
+    if theta < 1e-12:
+        return "does not turn it"
+    return f"turns it by {angle(theta)} about {short(axis, 60, 3)}"
+
+
+def quaternion_step_differences(start, expected, received, bad, unit: str = "joint") -> str:
+    """One step of a solver on rotations, ``(..., J, 4)``: how the student's step turns each joint.
+
+    The step of joint ``j`` is ``start_j* ⊗ new_j``, the change of its rotation.
+
+    Examples
+    --------
+    >>> start = np.array([[1.0, 0.0, 0.0, 0.0]])
+    >>> right = np.array([[np.cos(0.1), 0.0, 0.0, np.sin(0.1)]])
+    >>> point = quaternion_step_differences(start, right, start, np.array([True]))
+    >>> point.startswith("joint 0: your step does not turn it; the reference's step turns it by 11.5°")
+    True
+    """
+    start, expected, received = (np.asarray(x, dtype=float) for x in (start, expected, received))
+    bad = np.asarray(bad, dtype=bool)
+    if start.shape != expected.shape or received.shape != expected.shape or not bad.any():
+        return ""
+    conj = start * np.array([1.0, -1.0, -1.0, -1.0])
+    mine, theirs = _quat_mul(conj, received), _quat_mul(conj, expected)
+    where = [tuple(int(i) for i in idx) for idx in np.argwhere(bad)]
+    head = _differ(len(where), bad.size, unit) + ": " if bad.size > 1 else ""
+    parts = []
+    for idx in where[:MAX_DIFFERENCES_SHOWN - 1]:
+        name = f"{unit} {_index(idx) if len(idx) > 1 else idx[-1]}"
+        parts.append(f"{name}: your step {_describe_turn(mine[idx])}; the reference's step "
+                     f"{_describe_turn(theirs[idx])}")
+    more = "; …" if len(where) > MAX_DIFFERENCES_SHOWN - 1 else ""
+    return head + "; ".join(parts) + more
+
+
+def angle_step_differences(start, expected, received) -> str:
+    """One step of a solver on joint angles: the student's step and the reference's, joint by joint.
+
+    Examples
+    --------
+    >>> print(angle_step_differences(np.zeros(3), np.array([0.1, 0.2, 0.0]), np.array([0.1, -0.2, 0.0])))
+    from the start angles [0, 0, 0] your step is Δθ = [0.1, -0.2, 0], the reference's Δθ = [0.1, 0.2, 0]:
+    joint 1 differs most
+    """
+    start, expected, received = (np.asarray(x, dtype=float) for x in (start, expected, received))
+    if start.shape != expected.shape or received.shape != expected.shape or start.ndim != 1:
+        return ""
+    mine, theirs = received - start, expected - start
+    gap = np.abs(np.angle(np.exp(1j * (mine - theirs))))
+    return (f"from the start angles {short(start, 80)} your step is Δθ = {short(mine, 80)}, the reference's "
+            f"Δθ = {short(theirs, 80)}: joint {int(np.argmax(gap))} differs most")

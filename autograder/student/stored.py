@@ -81,22 +81,42 @@ class CaseData:
     expected : Answer or None
         The reference's answer; ``None`` when it is not known here (a
         prediction in a class handout).
-    wrong : tuple of Answer, or a callable returning one
+    wrong : sequence of Answer, a callable returning one, or a sequence of callables
         Each known mistake's answer, in the order of the exercise's
-        misconceptions; a callable is called once, when a diagnosis first
-        needs them (the grader computes them only for failing exercises).
+        misconceptions. A callable (of all of them, or one per mistake) is
+        called once, when a diagnosis first needs that answer: the grader
+        computes the wrong answers only for failing exercises, and only those
+        a diagnosis asks for (:func:`autograder.student.judge.diagnose`).
     """
 
-    def __init__(self, case: Case, expected: Answer | None, wrong: Sequence[Answer] | Callable[[], Sequence[Answer]]):
+    def __init__(self, case: Case, expected: Answer | None,
+                 wrong: Sequence[Answer | Callable[[], Answer]] | Callable[[], Sequence[Answer]]):
         self.case = case
         self.expected = expected
         self._wrong = wrong
 
+    def _resolve_all(self) -> list:
+        if callable(self._wrong):
+            self._wrong = list(self._wrong())
+        elif not isinstance(self._wrong, list):
+            self._wrong = list(self._wrong)
+        return self._wrong
+
+    def wrong_answer(self, index: int) -> Answer:
+        """The answer of the exercise's misconception ``index`` on this case (computed on first use)."""
+        answers = self._resolve_all()
+        if callable(answers[index]):
+            answers[index] = answers[index]()
+        return answers[index]
+
+    @property
+    def n_wrong(self) -> int:
+        """How many misconceptions' answers this case holds."""
+        return len(self._resolve_all())
+
     @property
     def wrong(self) -> tuple[Answer, ...]:
-        if callable(self._wrong):
-            self._wrong = tuple(self._wrong())
-        return tuple(self._wrong)
+        return tuple(self.wrong_answer(i) for i in range(self.n_wrong))
 
     def to_json(self) -> dict:
         return {"name": self.case.name, "args": codec.encode(tuple(self.case.args)),
