@@ -25,7 +25,8 @@ import numpy as np
 from autograder.student.case import PUBLIC_SEED, Case, Comparison
 from autograder.student.compare import Comparator, normalise_choice, prediction_answer
 
-__all__ = ["KINDS", "PUBLIC_SEED", "Case", "Comparator", "Comparison", "Exercise", "Misconception", "prediction"]
+__all__ = ["KINDS", "PUBLIC_SEED", "Case", "CaseRandom", "Comparator", "Comparison", "Exercise", "Misconception",
+           "case_random", "prediction"]
 
 KINDS = ("function", "prediction")
 """What an exercise asks for: an implementation, or a committed answer."""
@@ -106,8 +107,36 @@ class Exercise:
             raise ValueError(f"exercise {self.name!r}: kind must be one of {KINDS}, not {self.kind!r}")
 
     def make_cases(self, seed: int) -> list[Case]:
-        """The exercise's cases for ``seed``, as a list."""
-        return list(self.cases(np.random.default_rng(seed)))
+        """The exercise's cases for ``seed``, as a list (drawn from :func:`case_random` of ``seed``)."""
+        return list(self.cases(case_random(seed)))
+
+
+class CaseRandom(np.random.Generator):
+    """The generator a suite's ``cases(rng)`` draws from: numpy's default one, plus ``public``.
+
+    ``public`` is true for :data:`PUBLIC_SEED`, the cases every student sees in
+    ``check()``: there the named edge cases keep their teaching inputs (i ⊗ j,
+    90° about z), and for any other seed each is varied (a random rotation of
+    the same pose, a random axis for the same angle), so that no input of a
+    graded case is known beforehand (see :mod:`autograder.suites._vary`).
+    """
+
+    public: bool = False
+
+
+def case_random(seed: int) -> CaseRandom:
+    """``numpy.random.default_rng(seed)``'s stream, with ``public`` set for the public seed.
+
+    Examples
+    --------
+    >>> case_random(PUBLIC_SEED).public, case_random(7).public
+    (True, False)
+    >>> float(case_random(7).normal()) == float(np.random.default_rng(7).normal())
+    True
+    """
+    rng = CaseRandom(np.random.PCG64(seed))
+    rng.public = int(seed) == PUBLIC_SEED
+    return rng
 
 
 def prediction(name: str, answer, *, points: float = 1.0, choices=None, tolerance: float = 0.0,

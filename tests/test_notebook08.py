@@ -15,9 +15,14 @@ NOTEBOOK = ROOT / "solutions" / "08_motion_capture_ik.ipynb"
 
 
 def _mistakes_table() -> list[tuple[str, str]]:
+    """The rows of section 9's tables: its heading cell and the Markdown cells after it, up to the next code cell."""
     nb = nbformat.read(NOTEBOOK, as_version=4)
-    cell = next(c for c in nb.cells if c.cell_type == "markdown" and "## 9. Common mistakes" in c.source)
-    rows = re.findall(r"^\| ([^|`]+?) \| `([^`]+)` \|", cell.source, flags=re.MULTILINE)  # mistake, exercise
+    start = next(i for i, c in enumerate(nb.cells) if c.cell_type == "markdown" and "## 9. Common mistakes" in c.source)
+    rows = []
+    for cell in nb.cells[start:]:
+        if cell.cell_type != "markdown" or (cell is not nb.cells[start] and cell.source.lstrip().startswith("#")):
+            break
+        rows += re.findall(r"^\| ([^|`]+?) \| `([^`]+)` \|", cell.source, flags=re.MULTILINE)  # mistake, exercise
     assert rows, "no rows found in the common mistakes table"
     return rows
 

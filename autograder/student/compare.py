@@ -191,7 +191,7 @@ def from_spec(spec: dict) -> Comparator:
         raise ValueError(f"unknown comparator {name!r} (known: {', '.join(sorted(_FACTORIES))})")
     arguments = {k: v for k, v in spec.items() if k != "name"}
     if spec["name"] == "each":
-        return each(*(from_spec(part) for part in arguments["parts"]))
+        return each(*(from_spec(part) for part in arguments["parts"]), names=arguments.get("names"))
     return _FACTORIES[spec["name"]](**arguments)
 
 
@@ -203,8 +203,19 @@ def _as_float_array(received, expected_shape) -> tuple[np.ndarray | None, str]:
     if arr.shape != tuple(expected_shape):
         return None, f"expected shape {tuple(expected_shape)}, got shape {arr.shape}"
     if not np.all(np.isfinite(arr)):
-        return None, "the answer contains NaN or inf"
+        return None, f"the answer contains NaN or inf ({_non_finite_entries(arr)})"
     return arr, ""
+
+
+def _non_finite_entries(arr: np.ndarray) -> str:
+    """``"entry [1] is nan"`` or ``"3 entries are NaN or inf, the first [0, 2] (nan)"``."""
+    where = np.argwhere(~np.isfinite(arr))
+    first = tuple(int(i) for i in where[0])
+    label = "[" + ", ".join(map(str, first)) + "]" if first else "the value"
+    value = arr[first] if first else arr
+    if len(where) == 1:
+        return f"{'entry ' if first else ''}{label} is {value}"
+    return f"{len(where)} entries are NaN or inf, the first {label} ({value})"
 
 
 def explain(comparator: Comparator, expected, received, case: Case, *, columns: str | None = None,
@@ -676,16 +687,33 @@ def reaches_target(atol: float = 1e-4, answer: dict | None = None) -> Comparator
 
 
 @_factory
-def each(*parts: Comparator) -> Comparator:
-    """Compare a tuple answer element by element, one comparator per element."""
+def each(*parts: Comparator, names=None) -> Comparator:
+    """Compare a tuple answer element by element, one comparator per element.
+
+    ``names`` says what each element is (``("the new middle joint", "the new tip")``), so
+    that a failure names it; without them it is "element 0".
+
+    Examples
+    --------
+    >>> pair = each(allclose(), allclose(), names=("the body", "the legs"))
+    >>> pair((np.zeros(3), np.ones(2)), (np.zeros(3), np.zeros(2)), Case("c")).detail
+    'the legs: largest difference 1'
+    """
+    names = None if names is None else [str(n) for n in names]
+    if names is not None and len(names) != len(parts):
+        raise ValueError(f"each: {len(parts)} parts but {len(names)} names")
+
+    def label(i: int) -> str:
+        return names[i] if names else f"element {i}"
 
     def compare(expected, received, case: Case) -> Comparison:
         if not isinstance(received, (tuple, list)) or len(received) != len(parts):
-            return Comparison(False, f"expected a tuple of {len(parts)} values")
+            return Comparison(False, f"expected a tuple of {len(parts)} values"
+                                     + (f" ({', '.join(names)})" if names else ""))
         for i, (part, exp, rec) in enumerate(zip(parts, expected, received, strict=True)):
             result = part(exp, rec, case)
             if not result.ok:
-                return Comparison(False, f"element {i}: {result.detail}")
+                return Comparison(False, f"{label(i)}: {result.detail}")
         return Comparison(True)
 
     def mismatch(expected, received, case, columns=None, arg_names=None):
@@ -705,6 +733,8 @@ def each(*parts: Comparator) -> Comparator:
 
     specs = [getattr(part, "spec", None) for part in parts]
     spec = None if any(s is None for s in specs) else {"name": "each", "parts": specs}
+    if spec is not None and names is not None:
+        spec["names"] = names
     return Comparator(spec, compare, mismatch, severity)
 
 

@@ -240,23 +240,32 @@ def explains(exercise: ExerciseData, index: int, pairs: list[tuple[CaseData, Cas
     It must give the student's answer on every case whose answer was wrong
     (and not be right there), and be right on every case whose answer was
     right. Cases that raised, ran out of time or were not run say nothing
-    (their message says what happened), nor does a case on which the mistake's
-    own wrong variant raised while the student's answer was right; at least one
+    (their message says what happened); so does an answer that broke down
+    into NaN or inf, unless the mistake breaks down in the same entries
+    (an unclipped arcsin does), and so does a case on which the mistake's own
+    wrong variant raised while the student's answer was right. At least one
     wrong answer must be explained.
     """
-    failed = [(d, r) for d, r in pairs if r.outcome == "failed" and not _value_passed(exercise, d, r)]
-    if not failed:
-        return False
-    for data, result in failed:  # cheap refusals first: most mistakes fail on the first wrong answer
+    explained = 0
+    for data, result in pairs:  # the wrong answers first: most mistakes are refused on the first one
+        if result.outcome != "failed" or _value_passed(exercise, data, result):
+            continue
         if data.expected is None or data.expected.error is not None:
             return False
+        broke_down = not _finite(result.received)
         wrong = data.wrong_answer(index)
         if wrong.error is not None:
+            if broke_down:
+                continue
             return False
         if compare_safely(exercise, data.expected.value, wrong.value, data.case).ok:
             return False    # the mistake would have been right where the student was wrong
-        if not reproduces(exercise, wrong.value, result.received, data.case):
+        if reproduces(exercise, wrong.value, result.received, data.case):
+            explained += 1
+        elif not broke_down:
             return False
+    if not explained:
+        return False
     for data, result in pairs:
         if not _value_passed(exercise, data, result) or data.expected is None or data.expected.error is not None:
             continue

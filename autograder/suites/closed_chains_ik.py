@@ -17,6 +17,8 @@ import artanim_ref as ref
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import DEGREES_HINT
 from autograder.student.compare import allclose, reaches_target, same_angle_on_circle, same_points_via
+from autograder.suites._steps import with_first_steps
+from autograder.suites._vary import Vary
 
 ASSIGNMENT = "07_closed_chains_ik"
 
@@ -31,19 +33,53 @@ def _cross(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
+def _pt(p) -> str:
+    return "(" + ", ".join(f"{c:.2g}" for c in np.asarray(p, dtype=float)) + ")"
+
+
+def _turn2(points, angle):
+    """2D points ``(..., 2)`` turned about the origin by ``angle``."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.asarray(points, dtype=float) @ np.array([[c, -s], [s, c]]).T
+
+
 # --------------------------------------------------------------------------- two_link_ik
 
 
 def _two_link_cases(rng):
-    yield Case("target (-0.6, 0.7), behind the base (x < 0), elbow up", (0.7, 0.5, np.array([-0.6, 0.7]), "up"))
-    yield Case("same target, elbow down", (0.7, 0.5, np.array([-0.6, 0.7]), "down"))
-    yield Case("l1 = l2 = 1, target (1, 1), elbow down: right angle", (1.0, 1.0, np.array([1.0, 1.0]), "down"))
-    yield Case("l1 = l2 = 1, target (1, 1), elbow up", (1.0, 1.0, np.array([1.0, 1.0]), "up"))
-    yield Case("target below and behind the base", (0.6, 0.5, np.array([-0.4, -0.8]), "down"))
-    yield Case("fully stretched: |t| = l1 + l2", (1.0, 0.5, np.array([0.0, 1.5]), "up"))
-    yield Case("out of reach: stretch towards the target", (1.0, 0.5, np.array([3.0, 4.0]), "up"))
-    yield Case("too close (|t| < l1 - l2): folded towards it", (1.0, 0.5, np.array([0.0, 0.3]), "down"))
-    yield Case("batch of 3 targets", (0.7, 0.5, np.array([[0.8, 0.2], [-0.3, 0.9], [0.1, -1.0]]), "up"))
+    def scaled(v, l1, l2, target, small_turn=0.25):
+        """The same arm and target, scaled and turned a little about the base (keeping its quadrant)."""
+        k, turn = v.scale(0.6, 1.6), v.angle(0.0, -small_turn, small_turn)
+        return k * l1, k * l2, _turn2(np.asarray(target, dtype=float) * k, turn)
+
+    v = Vary(rng)
+    l1, l2, t = scaled(v, 0.7, 0.5, [-0.6, 0.7])
+    yield Case(f"target {_pt(t)}, behind the base (x < 0), elbow up", (l1, l2, t, "up"))
+    yield Case("same target, elbow down", (l1, l2, t, "down"))
+    v = Vary(rng)
+    k = v.scale(0.5, 2.0)
+    yield Case(v.name("l1 = l2 = 1, target (1, 1), elbow down: right angle",
+                      f"l1 = l2 = {k:.3g}, target ({k:.3g}, {k:.3g}), elbow down: right angle"),
+               (k, k, np.array([k, k]), "down"))
+    yield Case(v.name("l1 = l2 = 1, target (1, 1), elbow up",
+                      f"l1 = l2 = {k:.3g}, target ({k:.3g}, {k:.3g}), elbow up"),
+               (k, k, np.array([k, k]), "up"))
+    v = Vary(rng)
+    yield Case("target below and behind the base", scaled(v, 0.6, 0.5, [-0.4, -0.8]) + ("down",))
+    v = Vary(rng)
+    l1, l2 = v.uniform(1.0, 0.3, 1.5), v.uniform(0.5, 0.3, 1.5)
+    yield Case("fully stretched: |t| = l1 + l2", (l1, l2, (l1 + l2) * _turn2([0.0, 1.0], v.angle(0.0)), "up"))
+    v = Vary(rng)
+    yield Case("out of reach: stretch towards the target", (1.0, 0.5, v.uniform(np.array([3.0, 4.0]), -5, 5, 2)
+                                                            * (1.0 if v.public else 2.0), "up"))
+    v = Vary(rng)
+    l1, l2 = v.uniform(1.0, 0.8, 1.5), v.uniform(0.5, 0.2, 0.6)
+    close = v.uniform(0.3, 0.05, 0.9) * (l1 - l2) / (0.5 if v.public else 1.0)
+    yield Case("too close (|t| < l1 - l2): folded towards it",
+               (l1, l2, close * _turn2([0.0, 1.0], v.angle(0.0)), "down"))
+    v = Vary(rng)
+    l1, l2, targets = scaled(v, 0.7, 0.5, np.array([[0.8, 0.2], [-0.3, 0.9], [0.1, -1.0]]), small_turn=np.pi)
+    yield Case("batch of 3 targets", (l1, l2, targets, "up"))
     for k in range(5):
         l1, l2 = rng.uniform(0.3, 1.0, size=2)
         r = rng.uniform(abs(l1 - l2) + 0.05, l1 + l2 - 0.05)
@@ -98,17 +134,40 @@ BODY = [0.5, 0.33, 0.3]
 
 
 def _close_cases(rng):
-    hip = np.array([0.16, 0.0])
-    yield Case("torso upright, hand on the hip (the notebook's body), elbow down",
-               (BODY, np.array([np.pi / 2, 0.0, 0.0]), hip, "down"))
-    yield Case("torso leaning by 0.4 rad, elbow up", (BODY, np.array([np.pi / 2 + 0.4, 0.3, -0.2]), hip, "up"))
-    frames = np.c_[np.pi / 2 + np.linspace(-0.4, 0.4, 4), np.zeros((4, 2))]
-    yield Case("batch of 4 frames (angles (4, 3))", (BODY, frames, hip, "down"))
+    def body(v):
+        """The notebook's body (public seed), or one with other proportions."""
+        return list(BODY) if v.public else [float(x) for x in np.array(BODY) * rng.uniform(0.7, 1.4, size=3)]
+
+    v = Vary(rng)
+    lengths = body(v)
+    hip = np.array([0.16, 0.0]) * (1.0 if v.public else lengths[0] / BODY[0])
+    lean = v.angle(0.0, -0.3, 0.3)
+    yield Case(v.name("torso upright, hand on the hip (the notebook's body), elbow down",
+                      "torso upright, hand on the hip (another body), elbow down"),
+               (lengths, np.array([np.pi / 2 + lean, 0.0, 0.0]), hip, "down"))
+    v = Vary(rng)
+    lean = v.uniform(0.4, 0.2, 0.6) * v.sign()
+    yield Case(f"torso leaning by {lean:.2g} rad, elbow up", (body(v), np.array([np.pi / 2 + lean, v.angle(0.3),
+                                                                                 v.angle(-0.2)]), hip, "up"))
+    v = Vary(rng)
+    sway = v.uniform(0.4, 0.2, 0.6)
+    frames = np.c_[np.pi / 2 + np.linspace(-sway, sway, 4), np.zeros((4, 2))]
+    yield Case("batch of 4 frames (angles (4, 3))", (body(v), frames, hip, "down"))
+    v = Vary(rng)
+    k = v.scale(0.7, 1.4)
     yield Case("4 links: the first two move, the last two close the loop",
-               ([0.4, 0.3, 0.35, 0.3], np.array([1.2, -0.5, 0.0, 0.0]), np.array([0.5, 0.2]), "up"))
-    yield Case("2 links: the whole chain is solved", ([0.6, 0.5], np.array([0.3, 0.3]), np.array([-0.4, 0.7]), "down"))
+               ([float(k * x) for x in (0.4, 0.3, 0.35, 0.3)], np.array([v.angle(1.2), v.angle(-0.5), 0.0, 0.0]),
+                k * _turn2([0.5, 0.2], v.angle(0.0, -0.3, 0.3)), "up"))
+    v = Vary(rng)
+    k = v.scale(0.7, 1.4)
+    yield Case("2 links: the whole chain is solved",
+               ([float(k * x) for x in (0.6, 0.5)], v.uniform(np.array([0.3, 0.3]), -np.pi, np.pi, 2),
+                k * _turn2([-0.4, 0.7], v.angle(0.0, -0.5, 0.5)), "down"))
+    v = Vary(rng)
+    lengths = body(v)
     yield Case("anchor out of the last two links' reach: stretched towards it",
-               (BODY, np.array([np.pi / 2, 0.0, 0.0]), np.array([1.5, 0.0]), "up"))
+               (lengths, np.array([np.pi / 2, 0.0, 0.0]),
+                np.array([1.5, 0.0]) * (1.0 if v.public else rng.uniform(1.0, 1.3)), "up"))
     for k in range(3):
         n = int(rng.integers(3, 6))
         L = rng.uniform(0.2, 0.6, size=n)
@@ -126,8 +185,8 @@ def _close_variant(lengths, angles, anchor, elbow="up", mistake=""):
     n = L.size
     P = ref.planar_fk(L, a)
     frame = a[..., : n - 2].sum(axis=-1)
-    d = np.asarray(anchor, dtype=float) - (0.0 if mistake == "from the base" else P[..., n - 2, :])
-    turn = {"not turned": 0.0, "turned the wrong way": frame}.get(mistake, -frame)
+    d = np.asarray(anchor, dtype=float) - (0.0 if mistake in ("from the base", "world") else P[..., n - 2, :])
+    turn = {"not turned": 0.0, "world": 0.0, "turned the wrong way": frame}.get(mistake, -frame)
     c, s = np.cos(turn), np.sin(turn)
     local = np.stack([c * d[..., 0] - s * d[..., 1], s * d[..., 0] + c * d[..., 1]], axis=-1)
     out = np.broadcast_to(a, np.broadcast_shapes(a.shape, local.shape[:-1] + (n,))).copy()
@@ -158,6 +217,9 @@ CLOSE_CHAIN = Exercise(
                       "frame's rotation), not +Θ.", _cls("turned the wrong way")),
         Misconception("anchor taken from the base", "The last two links start at joint n − 2, not at the base: "
                       "subtract p_{n−2} from the anchor.", _cls("from the base")),
+        Misconception("anchor in world coordinates", "two_link_ik solves an arm whose base is at the origin and whose "
+                      "angles are measured from +x; the last two links start at p_{n−2} and hang from the direction "
+                      "of link n − 3. Give it the anchor as seen from there: R(−Θ) (a − p_{n−2}).", _cls("world")),
     ),
 )
 
@@ -166,10 +228,16 @@ CLOSE_CHAIN = Exercise(
 
 
 def _jacobian_cases(rng):
-    yield Case("bent 3-link arm (30°, 45°, -60°)", (LENGTHS, np.array([30, 45, -60]) * DEG))
-    yield Case("straight arm: rank 1", (LENGTHS, np.zeros(3)))
-    yield Case("one link at 90°", ([2.0], np.array([np.pi / 2])))
-    yield Case("folded 2-link arm", ([1.0, 1.0], np.array([0.3, np.pi])))
+    v = Vary(rng)
+    bent = v.uniform(np.array([30, 45, -60]) * DEG, -2.5, 2.5, 3)
+    yield Case(f"bent 3-link arm ({', '.join(f'{np.degrees(a):.3g}°' for a in bent)})",
+               (v.uniform(LENGTHS, 0.2, 1.0, 3), bent))
+    v = Vary(rng)
+    yield Case("straight arm: rank 1", (v.uniform(LENGTHS, 0.2, 1.0, 3), np.array([v.angle(0.0), 0.0, 0.0])))
+    v = Vary(rng)
+    yield Case("one link at 90°", ([2.0 * v.scale()], np.array([np.pi / 2])))
+    v = Vary(rng)
+    yield Case("folded 2-link arm", (v.uniform([1.0, 1.0], 0.3, 1.5, 2), np.array([v.angle(0.3), np.pi])))
     yield Case("batch of 4 poses", (LENGTHS, rng.uniform(-np.pi, np.pi, size=(4, 3))))
     for k in range(4):
         n = int(rng.integers(2, 7))
@@ -221,13 +289,26 @@ PLANAR_JACOBIAN = Exercise(
 
 
 def _wheel_cases(rng):
-    yield Case("wheel to the left of the pivot, φ = 60°", (np.array([0.0, 0.0]), np.array([-1.0, 0.2]), 0.5, 60 * DEG))
-    yield Case("pin straight right of the pivot, φ = 0", (np.array([0.0, 0.0]), np.array([2.0, 0.0]), 1.0, 0.0))
-    yield Case("φ = 90°", (np.array([0.0, 0.0]), np.array([2.0, 0.0]), 1.0, np.pi / 2))
-    yield Case("pin straight below the pivot", (np.array([0.0, 1.0]), np.array([0.0, -1.0]), 0.5, np.pi / 2))
-    yield Case("pin behind the pivot, φ = 180°", (np.array([0.0, 0.0]), np.array([-2.0, 0.0]), 1.0, np.pi))
-    yield Case("a full turn of phases", (np.array([-0.5, 0.3]), np.array([0.4, -0.1]), 0.3,
-                                         np.linspace(-np.pi, np.pi, 13)))
+    def moved(v, pivot, center, radius, phase):
+        """The same linkage moved and scaled (its left and right, above and below keep)."""
+        shift, k = v.uniform(np.zeros(2), -2, 2, 2), v.scale(0.5, 2.0)
+        return (shift + k * np.asarray(pivot, dtype=float), shift + k * np.asarray(center, dtype=float), k * radius,
+                phase)
+
+    v = Vary(rng)
+    phase = v.angle(60 * DEG, 0.3, 1.3)
+    yield Case(f"wheel to the left of the pivot, φ = {np.degrees(phase):.3g}°", moved(v, [0.0, 0.0], [-1.0, 0.2], 0.5,
+                                                                                     phase))
+    v = Vary(rng)
+    yield Case("pin straight right of the pivot, φ = 0", moved(v, [0.0, 0.0], [2.0, 0.0], 1.0, 0.0))
+    v = Vary(rng)
+    yield Case("φ = 90°", moved(v, [0.0, 0.0], [2.0, 0.0], 1.0, np.pi / 2))
+    v = Vary(rng)
+    yield Case("pin straight below the pivot", moved(v, [0.0, 1.0], [0.0, -1.0], 0.5, np.pi / 2))
+    v = Vary(rng)
+    yield Case("pin behind the pivot, φ = 180°", moved(v, [0.0, 0.0], [-2.0, 0.0], 1.0, np.pi))
+    v = Vary(rng)
+    yield Case("a full turn of phases", moved(v, [-0.5, 0.3], [0.4, -0.1], 0.3, np.linspace(-np.pi, np.pi, 13)))
     for k in range(4):
         c = rng.uniform(-1, 1, size=2)
         pivot = c + rng.uniform(0.8, 1.5) * np.array([np.cos(a := rng.uniform(-np.pi, np.pi)), np.sin(a)])
@@ -244,6 +325,8 @@ def _wheel_variant(pivot, center, radius, phase, mistake):
         return np.asarray(phase, dtype=float) + 0.0
     if mistake == "swapped":
         return np.arctan2(d[..., 0], d[..., 1])
+    if mistake == "reversed":
+        return np.arctan2(-d[..., 1], -d[..., 0])
     return np.degrees(np.arctan2(d[..., 1], d[..., 0]))
 
 
@@ -266,6 +349,8 @@ ARM_ANGLE_ON_WHEEL = Exercise(
                       _whl("from the centre")),
         Misconception("atan2 arguments swapped", "np.arctan2 takes (y, x), in that order.", _whl("swapped")),
         Misconception("degrees for radians", DEGREES_HINT, _whl("degrees")),
+        Misconception("bar reversed (pivot − pin)", "The bar points from its pivot to the pin: d = w − p. With "
+                      "p − w every angle is off by 180°.", _whl("reversed")),
     ),
 )
 
@@ -273,16 +358,35 @@ ARM_ANGLE_ON_WHEEL = Exercise(
 # --------------------------------------------------------------------------- ccd_ik
 
 
+def _varied_problem(v, lengths, angles, target):
+    """An IK problem as it is (public seed), or turned a little about the base and scaled: the start's first
+    angle turns with the target, so the target stays in front, behind or out of reach."""
+    if v.public:
+        return lengths, np.array(angles, dtype=float), np.array(target, dtype=float)
+    k, turn = v.scale(0.7, 1.4), v.angle(0.0, -0.3, 0.3)
+    angles = np.array(angles, dtype=float)
+    angles[0] += turn
+    return [float(k * x) for x in lengths], angles, k * _turn2(target, turn)
+
+
 def _iterative_cases(rng, extra=(), unreachable=True):
-    """Cases of both iterative solvers; ``extra`` come after the named ones."""
-    yield Case("3 links, target (0.6, 0.5)", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([0.6, 0.5])))
-    yield Case("target behind the base", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([-0.5, -0.6])))
-    yield Case("from a straight arm", (LENGTHS, np.zeros(3), np.array([0.3, 0.8])))
-    yield Case("target near the base", (LENGTHS, np.array([0.4, 0.4, 0.4]), np.array([0.1, 0.05])))
+    """Cases of both iterative solvers; ``extra`` come after the named ones (varied by :func:`_varied_problem`)."""
+    varied = _varied_problem
+    v = Vary(rng)
+    L, a, t = varied(v, LENGTHS, [0.1, 0.2, 0.3], [0.6, 0.5])
+    yield Case(f"3 links, target {_pt(t)}", (L, a, t))
+    v = Vary(rng)
+    yield Case("target behind the base", varied(v, LENGTHS, [0.1, 0.2, 0.3], [-0.5, -0.6]))
+    v = Vary(rng)
+    yield Case("from a straight arm", varied(v, LENGTHS, np.zeros(3), [0.3, 0.8]))
+    v = Vary(rng)
+    yield Case("target near the base", varied(v, LENGTHS, [0.4, 0.4, 0.4], [0.1, 0.05]))
     if unreachable:   # DLS near a stretched arm depends on rounding: only CCD is graded there
-        yield Case("target out of reach", (LENGTHS, np.array([0.3, 0.2, 0.1]), np.array([-3.0, 4.0])))
-    yield Case("5 links, target (-0.4, 0.9)", ([0.4, 0.35, 0.3, 0.25, 0.2], np.full(5, 0.2),
-                                               np.array([-0.4, 0.9])))
+        v = Vary(rng)
+        yield Case("target out of reach", varied(v, LENGTHS, [0.3, 0.2, 0.1], [-3.0, 4.0]))
+    v = Vary(rng)
+    L, a, t = varied(v, [0.4, 0.35, 0.3, 0.25, 0.2], np.full(5, 0.2), [-0.4, 0.9])
+    yield Case(f"5 links, target {_pt(t)}", (L, a, t))
     yield from extra
     for k in range(4):
         n = int(rng.integers(2, 6))
@@ -312,6 +416,9 @@ def _ccd_variant(lengths, angles, target, iterations=100, tol=1e-6, mistake=""):
                 step = np.arctan2(_cross(v, u), u @ v)
             elif mistake == "stale positions":
                 step = np.arctan2(_cross(u, v), u @ v)
+            elif mistake == "arccos":
+                nu, nv = np.linalg.norm(u), np.linalg.norm(v)
+                step = 0.0 if nu < 1e-12 or nv < 1e-12 else np.arccos(np.clip(u @ v / (nu * nv), -1.0, 1.0))
             else:
                 step = np.degrees(np.arctan2(_cross(u, v), u @ v))
             a[i] += step
@@ -322,11 +429,17 @@ def _ccd(mistake):
     return lambda *args, **kw: _ccd_variant(*args, **kw, mistake=mistake)
 
 
+STEP = {"kind": "step", "start": 1, "count": "iterations"}
+"""The iterative solvers' answer: angles reached from the start angles (argument 1), ``iterations`` steps."""
+
+
 def _ccd_cases(rng):
-    yield from _iterative_cases(rng, extra=(
+    v = Vary(rng)
+    start = v.uniform(np.array([0.4, 0.4, 0.4]), -1, 1, 3)
+    yield from with_first_steps(_iterative_cases(rng, extra=(
         Case("one sweep only (iterations=1): the tip after it",
-             (LENGTHS, np.array([0.4, 0.4, 0.4]), np.array([0.2, 0.7])), {"iterations": 1, "tol": 0.0}),
-    ))
+             (LENGTHS, start, v.uniform(np.array([0.2, 0.7]), -0.7, 0.7, 2)), {"iterations": 1, "tol": 0.0}),
+    )), count=3, unit="sweep")
 
 
 CCD_IK = Exercise(
@@ -334,7 +447,7 @@ CCD_IK = Exercise(
     points=3,
     oracle=ref.ccd_ik,
     cases=_ccd_cases,
-    compare=reaches_target(atol=1e-4),
+    compare=reaches_target(atol=1e-4, answer=STEP),
     misconceptions=(
         Misconception("atan instead of atan2", "Turn each joint by atan2(a × b, a · b): atan of the ratio "
                       "cannot turn more than 90°, and it is happy with the tip pointing away from the target.",
@@ -347,6 +460,9 @@ CCD_IK = Exercise(
                       "(planar_fk) before turning joint i − 1, or each turn aims with a stale tip.",
                       _ccd("stale positions")),
         Misconception("degrees for radians", DEGREES_HINT, _ccd("degrees")),
+        Misconception("turn angle from arccos (sign lost)", "arccos(â · b̂) is the size of the turn, never its "
+                      "direction: every joint turns counter-clockwise, also where the target is clockwise. Take the "
+                      "signed angle atan2(a × b, a · b) (a × b = a_x b_y − a_y b_x).", _ccd("arccos")),
     ),
 )
 
@@ -367,6 +483,7 @@ def _dls_variant(lengths, angles, target, damping=0.05, iterations=100, tol=1e-6
     a = np.array(angles, dtype=float)
     t = np.asarray(target, dtype=float)
     mu = {"no damping": 0.0, "lambda": damping}.get(mistake, damping ** 2)
+    transpose = mistake == "transpose"
     for _ in range(iterations):
         e = t - ref.planar_fk(L, a)[-1]
         if np.linalg.norm(e) <= tol:
@@ -376,7 +493,7 @@ def _dls_variant(lengths, angles, target, damping=0.05, iterations=100, tol=1e-6
         if mistake == "error reversed":
             e = -e
         J = ref.planar_jacobian(L, a)
-        a = a + J.T @ np.linalg.solve(J @ J.T + mu * np.eye(2), e)
+        a = a + (J.T @ e if transpose else J.T @ np.linalg.solve(J @ J.T + mu * np.eye(2), e))
     return a
 
 
@@ -385,13 +502,19 @@ def _dls(mistake):
 
 
 def _dls_cases(rng):
-    yield from _iterative_cases(rng, unreachable=False, extra=(
-        Case("strong damping 0.3", (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([0.2, 0.9])), {"damping": 0.3}),
-        Case("3 steps from a nearly straight arm to (1.15, 0.1): the tip after them",
-             (LENGTHS, np.full(3, 1e-3), np.array([1.15, 0.1])), {"iterations": 3, "tol": 0.0}),
-        Case("2 steps towards a far target (-0.8, -0.6): the error is clamped",
-             (LENGTHS, np.array([0.1, 0.2, 0.3]), np.array([-0.8, -0.6])), {"iterations": 2, "tol": 0.0}),
-    ))
+    v = Vary(rng)
+    far = v.uniform(np.array([-0.8, -0.6]), -0.9, -0.6, 2)
+    strong = _varied_problem(Vary(rng), LENGTHS, [0.1, 0.2, 0.3], [0.2, 0.9])
+    v3 = Vary(rng)
+    straight = _varied_problem(v3, LENGTHS, np.full(3, 1e-3), [1.15, 0.1])
+    yield from with_first_steps(_iterative_cases(rng, unreachable=False, extra=(
+        Case("strong damping 0.3", strong, {"damping": 0.3}),
+        Case(f"3 steps from a nearly straight arm to {_pt(straight[2]) if not v3.public else '(1.15, 0.1)'}: "
+             "the tip after them", straight, {"iterations": 3, "tol": 0.0}),
+        Case(v.name("2 steps towards a far target (-0.8, -0.6): the error is clamped",
+                    f"2 steps towards a far target {_pt(far)}: the error is clamped"),
+             (LENGTHS, np.array([0.1, 0.2, 0.3]), far), {"iterations": 2, "tol": 0.0}),
+    )), count=3)
 
 
 DLS_IK = Exercise(
@@ -400,7 +523,7 @@ DLS_IK = Exercise(
     points=2,
     oracle=textbook_dls_ik,
     cases=_dls_cases,
-    compare=reaches_target(atol=1e-4),
+    compare=reaches_target(atol=1e-4, answer=STEP),
     hint=("Set the gradient of |J Δθ − e|² + λ²|Δθ|² to zero: (JᵀJ + λ²I) Δθ = Jᵀe. The identity "
           "(JᵀJ + λ²I)⁻¹Jᵀ = Jᵀ(JJᵀ + λ²I)⁻¹ turns it into a 2×2 system: "
           "Δθ = Jᵀ · np.linalg.solve(J Jᵀ + λ² I, e). Shorten e first: e ← e · min(1, 0.2 Σl / |e|)."),
@@ -415,6 +538,9 @@ DLS_IK = Exercise(
         Misconception("error not clamped", "Shorten the error before the step, e ← e · min(1, 0.2 Σl / |e|): the "
                       "linearisation only holds for small moves, and a far target asks for a huge one.",
                       _dls("no clamp")),
+        Misconception("Jacobian-transpose step (Jᵀe)", "Δθ = Jᵀ e is the Jacobian-transpose method: it points "
+                      "downhill but its length is not the least-squares one. The damped step solves "
+                      "(J Jᵀ + λ² I) y = e first: Δθ = Jᵀ · np.linalg.solve(J Jᵀ + λ² I, e).", _dls("transpose")),
     ),
 )
 

@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from artanim_ref.euler import EULER_SEQUENCES, euler_to_matrix, matrix_to_euler
+from artanim_ref.euler import EULER_SEQUENCES, euler_to_matrix, euler_to_quat, matrix_to_euler
 from artanim_ref.euler_rates import euler_rate_jacobian, gimbal_lock_angles, is_gimbal_locked
 from artanim_ref.quaternion import quat_to_matrix
 from artanim_ref.rotations import rot_axis
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.student.compare import allclose, same_rotation_via
 from autograder.student.formatting import angle
+from autograder.suites._vary import Vary
 
 ASSIGNMENT = "02_euler_angles"
 
@@ -45,17 +46,48 @@ def _lock(seq) -> float:
     return float(gimbal_lock_angles(seq)[1])
 
 
+TAIT_BRYAN = [seq for seq in EULER_SEQUENCES if seq[0] != seq[2]]
+PROPER = [seq for seq in EULER_SEQUENCES if seq[0] == seq[2]]
+
+
+def _deg(a) -> str:
+    return f"{np.degrees(a):.3g}°"
+
+
 def _edge_angle_cases(rng):
-    """Angle triples shared by the exercises that take angles."""
-    yield Case("identity", (np.zeros(3), "xyz"))
-    yield Case("XYZ(30°, 45°, 60°)", (np.array([30.0, 45.0, 60.0]) * DEG, "xyz"))
-    yield Case("slides' object XYZ(0, +90°, 0): gimbal lock", (np.array([0.0, 90 * DEG, 0.0]), "xyz"))
-    yield Case("slides' object XYZ(0, -90°, 0): gimbal lock", (np.array([0.0, -90 * DEG, 0.0]), "xyz"))
-    yield Case("XYZ(0, 90°, 0), extrinsic", (np.array([0.0, 90 * DEG, 0.0]), "xyz"), {"extrinsic": True})
-    yield Case("zxz at lock (middle 0)", (np.array([0.7, 0.0, -0.4]), "zxz"))
-    yield Case("yzy at lock (middle π)", (np.array([-1.2, np.pi, 0.5]), "yzy"))
-    yield Case("1e-9 from lock", (np.array([0.3, 90 * DEG - 1e-9, -0.8]), "zyx"))
-    yield Case("angles near ±π", (np.array([np.pi - 1e-7, -np.pi + 1e-7, 179.9 * DEG]), "yxz"))
+    """Angle triples shared by the exercises that take angles (varied with the seed, see ``_vary``)."""
+    v = Vary(rng)
+    if v.public:
+        yield Case("identity", (np.zeros(3), "xyz"))
+    else:   # R_i(a) R_j(0) R_i(-a) is the identity for every a
+        seq, a = v.choice("zxz", PROPER), v.angle()
+        yield Case(f"identity: {seq}({_deg(a)}, 0, {_deg(-a)})", (np.array([a, 0.0, -a]), seq))
+    v = Vary(rng)
+    general = v.uniform(np.array([30.0, 45.0, 60.0]) * DEG, -1.4, 1.4, 3)
+    yield Case(f"XYZ({', '.join(_deg(a) for a in general)})", (general, "xyz"))
+    v = Vary(rng)
+    yield Case(v.name("slides' object XYZ(0, +90°, 0): gimbal lock", "XYZ(a, +90°, c): gimbal lock"),
+               (np.array([v.angle(0.0), 90 * DEG, v.angle(0.0)]), "xyz"))
+    v = Vary(rng)
+    yield Case(v.name("slides' object XYZ(0, -90°, 0): gimbal lock", "XYZ(a, -90°, c): gimbal lock"),
+               (np.array([v.angle(0.0), -90 * DEG, v.angle(0.0)]), "xyz"))
+    v = Vary(rng)
+    yield Case(v.name("XYZ(0, 90°, 0), extrinsic", "XYZ(a, 90°, c), extrinsic"),
+               (np.array([v.angle(0.0), 90 * DEG, v.angle(0.0)]), "xyz"), {"extrinsic": True})
+    v = Vary(rng)
+    seq = v.choice("zxz", PROPER)
+    yield Case(f"{seq} at lock (middle 0)", (np.array([v.angle(0.7), 0.0, v.angle(-0.4)]), seq))
+    v = Vary(rng)
+    seq = v.choice("yzy", PROPER)
+    yield Case(f"{seq} at lock (middle π)", (np.array([v.angle(-1.2), np.pi, v.angle(0.5)]), seq))
+    v = Vary(rng)
+    seq = v.choice("zyx", TAIT_BRYAN)
+    yield Case(v.name("1e-9 from lock", f"1e-9 from lock ({seq})"),
+               (np.array([v.angle(0.3), v.sign() * (90 * DEG - 1e-9), v.angle(-0.8)]), seq))
+    v = Vary(rng)
+    seq = v.choice("yxz", TAIT_BRYAN)
+    near = np.array([np.pi - v.uniform(1e-7, 1e-8, 1e-6), -np.pi + v.uniform(1e-7, 1e-8, 1e-6), 179.9 * DEG])
+    yield Case(v.name("angles near ±π", f"angles near ±π ({seq})"), (near * v.sign(), seq))
     for seq in EULER_SEQUENCES:
         yield Case(f"{seq} intrinsic", (_angles(rng), seq))
     for seq in EULER_SEQUENCES:
@@ -125,18 +157,62 @@ EULER_TO_MATRIX = Exercise(
 # --------------------------------------------------------------------------- matrix_to_euler
 
 
+def _rounded_past_one(rng, seq: str):
+    """A gimbal-lock matrix built from a quaternion whose sin(middle) entry rounds to beyond ±1 (by 2e-16):
+    ``np.arcsin`` of it is NaN. About one random lock pose in eight is so."""
+    i, j = "xyz".index(seq[0]), "xyz".index(seq[1])
+    k = 3 - i - j
+    while True:
+        angles = np.array([rng.uniform(-np.pi, np.pi), rng.choice([-1.0, 1.0]) * np.pi / 2, rng.uniform(-np.pi, np.pi)])
+        R = quat_to_matrix(euler_to_quat(angles, seq))
+        if abs(R[i, k]) > 1.0:
+            return R
+
+
 def _m2e_cases(rng):
     for case in _edge_angle_cases(rng):
         angles, seq = case.args
         R = euler_to_matrix(angles, seq, _extrinsic(case))
-        yield Case(case.name, (R, seq), dict(case.kwargs))
-    yield Case("exact lock, xzy at -90°, from a rotation", (euler_to_matrix([1.0, -90 * DEG, 2.0], "xzy"), "xzy"))
-    yield Case("180° about x, zyz", (np.diag([1.0, -1.0, -1.0]), "zyz"))
+        if case.name == "identity" or not case.name.startswith("identity"):
+            yield Case(case.name, (R, seq), dict(case.kwargs))
+        else:   # one identity matrix only: beside a random rotation, so the input is new
+            pair = [np.eye(3), _rotation(rng)][:: int(rng.choice([-1, 1]))]
+            yield Case(f"identity, beside a random rotation (a batch of 2), {seq}", (np.array(pair), seq))
+    v = Vary(rng)
+    seq = v.choice("xzy", TAIT_BRYAN)
+    yield Case(v.name("exact lock, xzy at -90°, from a rotation", f"exact lock, {seq} at -90°, from a rotation"),
+               (euler_to_matrix([v.angle(1.0), -90 * DEG, v.angle(2.0)], seq), seq))
+    v = Vary(rng)
+    axis = v.perpendicular([1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
+    yield Case(v.name("180° about x, zyz", "180° about an axis ⟂ z, zyz (lock: middle π)"),
+               (2.0 * np.outer(axis, axis) - np.eye(3), "zyz"))
+    search = np.random.default_rng(2) if v.public else rng   # the public cases stay put
+    for seq in (v.choice("xyz", TAIT_BRYAN), v.choice("zyx", TAIT_BRYAN)):
+        yield Case(f"lock pose from a quaternion, {seq}: sin(middle) rounds to ±(1 + 2e-16)",
+                   (_rounded_past_one(search, seq), seq))
     for k in range(4):
         seq = EULER_SEQUENCES[rng.integers(12)]
         yield Case(f"random rotation {k + 1} ({seq})", (_rotation(rng), seq), {"extrinsic": bool(rng.integers(2))})
     yield Case("a batch of 3 rotations, shape (3, 3, 3)",
                (np.stack([_rotation(rng) for _ in range(3)]), "xzx"))
+
+
+def _m2e_unclipped_arcsin(R, seq, extrinsic=False):
+    """The textbook formulas with the Tait-Bryan middle angle read as arcsin(ε R_ik), not clipped."""
+    R = np.asarray(R, dtype=float)
+    if extrinsic:
+        return _m2e_unclipped_arcsin(R, seq[::-1])[..., ::-1]
+    if seq[0] == seq[2]:
+        return matrix_to_euler(R, seq)
+    i, j = "xyz".index(seq[0]), "xyz".index(seq[1])
+    k = 3 - i - j
+    eps = 1.0 if (i, j, k) in ((0, 1, 2), (1, 2, 0), (2, 0, 1)) else -1.0
+    with np.errstate(invalid="ignore"):
+        a1 = np.arcsin(eps * R[..., i, k])
+    locked = np.abs(np.cos(a1)) < 1e-9
+    a0 = np.where(locked, np.arctan2(eps * R[..., k, j], R[..., j, j]), np.arctan2(-eps * R[..., j, k], R[..., k, k]))
+    a2 = np.where(locked, 0.0, np.arctan2(-eps * R[..., i, j], R[..., i, i]))
+    return np.stack([a0, a1, a2], axis=-1)
 
 
 def _m2e_swapped(R, seq, extrinsic=False):
@@ -194,6 +270,13 @@ MATRIX_TO_EULER = Exercise(
             "Return the angles in the order of seq: angles[..., n] turns about seq[n].",
             _m2e_angles_reversed,
         ),
+        Misconception(
+            "arcsin not clipped",
+            "At gimbal lock the entry that holds sin(a1) can round to 1 + 2e-16, and np.arcsin of it is NaN: "
+            "clip it, np.arcsin(np.clip(x, -1, 1)), or read a1 with np.arctan2 of that entry and the hypotenuse "
+            "of the other two.",
+            _m2e_unclipped_arcsin,
+        ),
     ),
 )
 
@@ -235,6 +318,11 @@ def _jac_swapped(angles, seq, extrinsic=False):
 
 def _jac_transposed(angles, seq, extrinsic=False):
     return np.swapaxes(euler_rate_jacobian(angles, seq, extrinsic), -1, -2)
+
+
+def _jac_world_axes(angles, seq, extrinsic=False):
+    a = np.asarray(angles, dtype=float)
+    return np.stack([np.broadcast_to(np.eye(3)["xyz".index(letter)], a.shape) for letter in seq], axis=-1)
 
 
 def _jac_degrees(angles, seq, extrinsic=False):
@@ -282,6 +370,12 @@ EULER_RATE_JACOBIAN = Exercise(
             "degrees for radians",
             "The angles are already in radians: do not convert them with np.radians / np.deg2rad.",
             _jac_degrees,
+        ),
+        Misconception(
+            "world axes for every column",
+            "Only one axis stays where it is (e_i for intrinsic ijk): the second turns about e_j after the first "
+            "turn has moved it, R_i(a0) @ e_j, and the third after two turns, R_i(a0) @ R_j(a1) @ e_k.",
+            _jac_world_axes,
         ),
     ),
 )
@@ -332,16 +426,42 @@ GIMBAL_LOCK_ANGLES = Exercise(
 
 
 def _locked_cases(rng):
-    yield Case("identity, xyz (not locked)", (np.zeros(3), "xyz"))
-    yield Case("identity, zxz (locked: middle 0)", (np.zeros(3), "zxz"))
-    yield Case("slides' object XYZ(0, 90°, 0)", (np.array([0.0, 90 * DEG, 0.0]), "xyz"))
-    yield Case("XYZ(0, -90°, 0)", (np.array([0.0, -90 * DEG, 0.0]), "xyz"))
-    yield Case("1e-9 from lock (locked within tol 1e-6)", (np.array([0.2, 90 * DEG + 1e-9, 0.1]), "yxz"))
-    yield Case("1e-3 from lock, tol 1e-6 (not locked)", (np.array([0.2, 90 * DEG + 1e-3, 0.1]), "yxz"))
-    yield Case("1e-3 from lock, tol 1e-2 (locked)", (np.array([0.2, 90 * DEG + 1e-3, 0.1]), "yxz"), {"tol": 1e-2})
-    yield Case("middle angle 90° + 360°", (np.array([0.0, 450 * DEG, 0.0]), "zxy"))
-    yield Case("middle angle -π (proper Euler, locked)", (np.array([1.0, -np.pi, 2.0]), "xzx"))
-    yield Case("middle angle near π, Tait-Bryan (not locked)", (np.array([1.0, np.pi - 1e-7, 2.0]), "zyx"))
+    v = Vary(rng)
+    seq = v.choice("xyz", TAIT_BRYAN)
+    yield Case(v.name("identity, xyz (not locked)", f"middle angle 0, {seq} (not locked)"),
+               (np.array([v.angle(0.0), 0.0, v.angle(0.0)]), seq))
+    v = Vary(rng)
+    seq = v.choice("zxz", PROPER)
+    yield Case(v.name("identity, zxz (locked: middle 0)", f"middle angle 0, {seq} (locked)"),
+               (np.array([v.angle(0.0), 0.0, v.angle(0.0)]), seq))
+    v = Vary(rng)
+    yield Case(v.name("slides' object XYZ(0, 90°, 0)", "XYZ(a, 90°, c)"),
+               (np.array([v.angle(0.0), 90 * DEG, v.angle(0.0)]), "xyz"))
+    v = Vary(rng)
+    yield Case(v.name("XYZ(0, -90°, 0)", "XYZ(a, -90°, c)"), (np.array([v.angle(0.0), -90 * DEG, v.angle(0.0)]), "xyz"))
+    for gap, tol, name in ((1e-9, None, "1e-9 from lock (locked within tol 1e-6)"),
+                           (1e-3, None, "1e-3 from lock, tol 1e-6 (not locked)"),
+                           (1e-3, 1e-2, "1e-3 from lock, tol 1e-2 (locked)")):
+        v = Vary(rng)
+        seq = v.choice("yxz", TAIT_BRYAN)
+        middle = v.sign() * (90 * DEG + v.sign() * gap)
+        yield Case(v.name(name, f"{name}, {seq}"), (np.array([v.angle(0.2), middle, v.angle(0.1)]), seq),
+                   {} if tol is None else {"tol": tol})
+    v = Vary(rng)
+    turns = v.choice(1, [-2, -1, 1, 2, 3])
+    sign = v.sign()
+    yield Case(v.name("middle angle 90° + 360°", f"middle angle {sign * 90:+.0f}° {'+' if turns > 0 else '-'} "
+                                                 f"{abs(turns) * 360}°"),
+               (np.array([v.angle(0.0), 450 * DEG if v.public else sign * 90 * DEG + turns * 2 * np.pi, v.angle(0.0)]),
+                v.choice("zxy", TAIT_BRYAN)))
+    v = Vary(rng)
+    seq = v.choice("xzx", PROPER)
+    yield Case(v.name("middle angle -π (proper Euler, locked)", f"middle angle -π ({seq}, proper Euler, locked)"),
+               (np.array([v.angle(1.0), -np.pi, v.angle(2.0)]), seq))
+    v = Vary(rng)
+    seq = v.choice("zyx", TAIT_BRYAN)
+    yield Case(v.name("middle angle near π, Tait-Bryan (not locked)", f"middle angle near ±π, {seq} (not locked)"),
+               (np.array([v.angle(1.0), v.sign() * (np.pi - 1e-7), v.angle(2.0)]), seq))
     for seq in EULER_SEQUENCES:
         middle = _lock(seq) * rng.choice([-1.0, 1.0]) + rng.choice([0.0, 0.0, 0.3, -2e-7])
         yield Case(f"{seq}, middle {np.degrees(middle):.4f}°", (np.array([_angles(rng)[0], middle, 0.4]), seq))
@@ -375,7 +495,8 @@ IS_GIMBAL_LOCKED = Exercise(
     points=2,
     oracle=is_gimbal_locked,
     cases=_locked_cases,
-    compare=allclose(atol=0.0, rtol=0.0),
+    compare=allclose(atol=0.0, rtol=0.0, answer={"kind": "boolean", "true": "locked", "false": "not locked",
+                                                  "inputs": ["angles"]}),
     hint=(r"The distance from $a_1$ to the nearest lock angle, modulo $2\pi$, is $\arcsin|\cos a_1|$ "
           r"(Tait-Bryan) or $\arcsin|\sin a_1|$ (proper Euler): no wrapping by hand needed."),
     misconceptions=(

@@ -25,6 +25,7 @@ from artanim_ref.skeletons import LEG_OFFSETS, LEG_SENSOR, humanoid, leg, leg_se
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import DEGREES_HINT
 from autograder.student.compare import allclose, each
+from autograder.suites._vary import Vary
 
 ASSIGNMENT = "01_hierarchies"
 
@@ -95,14 +96,28 @@ def _random_parents(rng, J):
 # --------------------------------------------------------------------------- planar_fk
 
 
+def _degrees(angles) -> str:
+    return ", ".join(f"{np.degrees(a):.3g}°" for a in np.atleast_1d(angles))
+
+
 def _planar_cases(rng):
-    yield Case("bent 3-link arm (30°, 45°, -60°)", ([0.5, 0.4, 0.3], np.array([30, 45, -60]) * DEG))
-    yield Case("zero angles: straight along x", ([0.5, 0.4, 0.3], np.zeros(3)))
-    yield Case("one link at 90°", ([2.0], np.array([np.pi / 2])))
-    yield Case("2 links, 90° then -90°", ([1.0, 1.0], np.array([np.pi / 2, -np.pi / 2])))
-    yield Case("folded at 180°: tip back at the base", ([1.0, 1.0], np.array([0.0, np.pi])))
-    yield Case("tiny angles 1e-9", ([1.0, 1.0, 1.0], np.full(3, 1e-9)))
-    yield Case("deep chain: 40 links of 0.05", (np.full(40, 0.05), np.full(40, 9 * DEG)))
+    v = Vary(rng)
+    bent = v.uniform(np.array([30, 45, -60]) * DEG, -2.5, 2.5, 3)
+    yield Case(f"bent 3-link arm ({_degrees(bent)})", (v.uniform([0.5, 0.4, 0.3], 0.2, 1.0, 3), bent))
+    v = Vary(rng)
+    yield Case("zero angles: straight along x", (v.uniform([0.5, 0.4, 0.3], 0.2, 1.0, 3), np.zeros(3)))
+    v = Vary(rng)
+    yield Case("one link at 90°", ([2.0 * v.scale()], np.array([np.pi / 2])))
+    v = Vary(rng)
+    yield Case("2 links, 90° then -90°", (v.uniform([1.0, 1.0], 0.3, 1.5, 2), np.array([np.pi / 2, -np.pi / 2])))
+    v = Vary(rng)
+    length = v.scale()
+    yield Case("folded at 180°: tip back at the base", ([length, length], np.array([v.angle(0.0), np.pi])))
+    v = Vary(rng)
+    yield Case("tiny angles 1e-9", (v.uniform([1.0, 1.0, 1.0], 0.3, 1.5, 3), np.full(3, 1e-9) * v.sign()))
+    v = Vary(rng)
+    yield Case(v.name("deep chain: 40 links of 0.05", "deep chain: 40 short links"),
+               (np.full(40, 0.05) * v.scale(), v.uniform(np.full(40, 9 * DEG), 0.0, 0.3, 40)))
     yield Case("batch of 4 poses", ([0.5, 0.4, 0.3], rng.uniform(-np.pi, np.pi, size=(4, 3))))
     for k in range(5):
         n = int(rng.integers(1, 7))
@@ -131,6 +146,9 @@ PLANAR_FK = Exercise(
         Misconception("forgot the parent's rotation", "Joint angles are relative: link i points at "
                       "θ_0 + ... + θ_i, because every joint carries its parent's rotation.", _planar_absolute),
         Misconception("degrees for radians", DEGREES_HINT, lambda l, a: planar_fk(l, np.radians(a))),
+        Misconception("angles converted to degrees", "np.cos and np.sin take radians, and the angles already are "
+                      "radians: after np.degrees, 0.5 rad becomes 28.6, which cos reads as 28.6 rad. Sum the angles "
+                      "as they are.", lambda l, a: planar_fk(l, np.degrees(a))),
     ),
 )
 
@@ -138,15 +156,40 @@ PLANAR_FK = Exercise(
 # --------------------------------------------------------------------------- joint_rotation
 
 
+def _beside_random(v, angles, rng) -> np.ndarray:
+    """``angles`` as they are (public seed), or in a batch of 2 beside random angles: a joint with one axis
+    and a fixed angle has too few inputs to vary on its own."""
+    angles = np.asarray(angles, dtype=float)
+    if v.public:
+        return angles
+    return np.array([angles, rng.uniform(-np.pi, np.pi, size=angles.shape)])[:: int(v.sign())]
+
+
 def _rotation_cases(rng):
-    yield Case("shoulder xyz (30°, -50°, 70°)", ("xyz", np.array([30, -50, 70]) * DEG))
+    v = Vary(rng)
+    shoulder = v.uniform(np.array([30, -50, 70]) * DEG, -np.pi, np.pi, 3)
+    yield Case(f"shoulder xyz ({_degrees(shoulder)})", ("xyz", shoulder))
     yield Case("fixed joint: no DOFs", ("", np.zeros(0)))
-    yield Case("knee x, zero angle", ("x", np.zeros(1)))
-    yield Case("knee x, 90°", ("x", np.array([np.pi / 2])))
-    yield Case("wrist xz (90°, 90°)", ("xz", np.array([np.pi / 2, np.pi / 2])))
-    yield Case("gimbal lock xyz (0, 90°, 0)", ("xyz", np.array([0.3, np.pi / 2, -0.4])))
-    yield Case("repeated axis xyx", ("xyx", np.array([0.5, -1.0, 1.5])))
-    yield Case("near 180°", ("zy", np.array([np.pi - 1e-7, 0.2])))
+    v = Vary(rng)
+    axis = v.choice("x", "xyz")
+    yield Case(v.name("knee x, zero angle", f"knee {axis}, zero angle (beside a random angle)"),
+               (axis, _beside_random(v, np.zeros(1), rng)))
+    v = Vary(rng)
+    axis = v.choice("x", "xyz")
+    yield Case(v.name("knee x, 90°", f"knee {axis}, 90° (beside a random angle)"),
+               (axis, _beside_random(v, np.array([np.pi / 2]), rng)))
+    v = Vary(rng)
+    wrist = v.choice("xz", ["xy", "xz", "yx", "yz", "zx", "zy"])
+    yield Case(v.name("wrist xz (90°, 90°)", f"wrist {wrist} (90°, 90°, beside random angles)"),
+               (wrist, _beside_random(v, np.array([np.pi / 2, np.pi / 2]), rng)))
+    v = Vary(rng)
+    yield Case("gimbal lock xyz (0, 90°, 0)", ("xyz", np.array([v.angle(0.3), np.pi / 2, v.angle(-0.4)])))
+    v = Vary(rng)
+    proper = v.choice("xyx", ["xyx", "xzx", "yxy", "yzy", "zxz", "zyz"])
+    yield Case(f"repeated axis {proper}", (proper, v.uniform(np.array([0.5, -1.0, 1.5]), -np.pi, np.pi, 3)))
+    v = Vary(rng)
+    pair = v.choice("zy", ["xy", "xz", "yx", "yz", "zx", "zy"])
+    yield Case(v.name("near 180°", f"near 180° ({pair})"), (pair, np.array([np.pi - 1e-7, v.angle(0.2)])))
     yield Case("batch of 5 wrists yz", ("yz", rng.uniform(-np.pi, np.pi, size=(5, 2))))
     for k in range(5):
         n = int(rng.integers(1, 4))
@@ -187,9 +230,12 @@ JOINT_ROTATION = Exercise(
 def _world_cases(rng):
     yield Case("random 5-joint tree", ([-1, 0, 1, 1, 3], _random_rigid(rng, (5,))))
     yield Case("root only", ([-1], _random_rigid(rng, (1,))))
-    yield Case("identity locals", ([-1, 0, 1, 0], np.broadcast_to(np.eye(4), (4, 4, 4)).copy()))
-    yield Case("pure translations along a chain", ([-1, 0, 1], _rigid(np.broadcast_to(np.eye(3), (3, 3, 3)),
-                                                                     np.eye(3))))
+    v = Vary(rng)
+    tree = [-1, 0, 1, 0] if v.public else _random_parents(rng, int(rng.integers(5, 12)))
+    yield Case("identity locals", (tree, np.broadcast_to(np.eye(4), (len(tree), 4, 4)).copy()))
+    v = Vary(rng)
+    steps = v.uniform(np.eye(3), -1.0, 1.0, (3, 3))
+    yield Case("pure translations along a chain", ([-1, 0, 1], _rigid(np.broadcast_to(np.eye(3), (3, 3, 3)), steps)))
     h = humanoid()
     yield Case("humanoid tree, batch of 3 frames", (h.parents.tolist(), _random_rigid(rng, (3, h.n_joints))))
     yield Case("deep chain: 40 joints", (list(range(-1, 39)), _random_rigid(rng, (40,))))
@@ -220,20 +266,34 @@ WORLD_TRANSFORMS = Exercise(
 
 
 def _leg_cases(rng):
-    bent = np.array([10, -20, 15, -30, 25, 10, 60, -20, 15]) * DEG
-    yield Case("bent leg, hip at (0.1, 1, -0.2)", (np.array([0.1, 1.0, -0.2]), bent, LEG_OFFSETS, LEG_SENSOR))
-    yield Case("zero angles", (np.zeros(3), np.zeros(9), LEG_OFFSETS, LEG_SENSOR))
-    yield Case("hip translation only", (np.array([1.0, 2.0, 3.0]), np.zeros(9), LEG_OFFSETS, LEG_SENSOR))
+    v = Vary(rng)
+    bent = v.uniform(np.array([10, -20, 15, -30, 25, 10, 60, -20, 15]) * DEG, -1.2, 1.2, 9)
+    hip = v.uniform(np.array([0.1, 1.0, -0.2]), -1.5, 1.5, 3)
+    yield Case(f"bent leg, hip at ({', '.join(f'{c:.2g}' for c in hip)})", (hip, bent, LEG_OFFSETS, LEG_SENSOR))
+    v = Vary(rng)
+    yield Case(v.name("zero angles", "zero angles, hip moved"), (v.uniform(np.zeros(3), -1.5, 1.5, 3), np.zeros(9),
+                                                              LEG_OFFSETS, LEG_SENSOR))
+    v = Vary(rng)
+    yield Case("hip translation only", (v.uniform(np.array([1.0, 2.0, 3.0]), -3, 3, 3), np.zeros(9), LEG_OFFSETS,
+                                        LEG_SENSOR))
+    v = Vary(rng)
     knee = np.zeros(9)
     knee[6] = np.pi / 2
-    yield Case("knee 90°", (np.zeros(3), knee, LEG_OFFSETS, LEG_SENSOR))
+    yield Case(v.name("knee 90°", "knee 90°, hip moved"), (v.uniform(np.zeros(3), -1.5, 1.5, 3), knee, LEG_OFFSETS,
+                                                          LEG_SENSOR))
+    v = Vary(rng)
     knee180 = np.zeros(9)
     knee180[6] = np.pi
-    yield Case("knee folded 180°", (np.zeros(3), knee180, LEG_OFFSETS, LEG_SENSOR))
+    yield Case(v.name("knee folded 180°", "knee folded 180°, hip moved"), (v.uniform(np.zeros(3), -1.5, 1.5, 3),
+                                                                          knee180, LEG_OFFSETS, LEG_SENSOR))
+    v = Vary(rng)
     lock = np.zeros(9)
-    lock[:3] = [0.4, np.pi / 2, -0.3]
+    lock[:3] = [v.angle(0.4), np.pi / 2, v.angle(-0.3)]
     yield Case("hip at gimbal lock (φh = 90°)", (np.zeros(3), lock, LEG_OFFSETS, LEG_SENSOR))
-    yield Case("sensor at the ankle (v_s = 0)", (np.zeros(3), bent, LEG_OFFSETS, np.zeros(3)))
+    v = Vary(rng)
+    yield Case("sensor at the ankle (v_s = 0)", (v.uniform(np.zeros(3), -1.5, 1.5, 3),
+                                                 v.uniform(bent if v.public else np.zeros(9), -1.2, 1.2, 9),
+                                                 LEG_OFFSETS, np.zeros(3)))
     yield Case("batch of 4 poses", (rng.normal(size=(4, 3)), rng.uniform(-np.pi, np.pi, size=(4, 9)),
                                     LEG_OFFSETS, LEG_SENSOR))
     for k in range(5):
@@ -313,6 +373,13 @@ LEG_SENSOR_POSITION = Exercise(
                       "Rx(θf) @ Rz(φf)), in the order of the axis letters.", _leg_zyx),
         Misconception("degrees for radians", DEGREES_HINT,
                       lambda h, a, o, s: leg_sensor_position(h, np.radians(a), o, s)),
+        Misconception("sensor offset ignored", "That is where the foot joint is: the sensor sits at v_s in the "
+                      "foot's frame, so apply the whole product to v_s (the last factor acts on it first), not "
+                      "just read the translation column.",
+                      lambda h, a, o, s: leg_sensor_position(h, a, o, np.zeros(3))),
+        Misconception("hip translation missing", "The leg hangs from the hip at (x_h, y_h, z_h): the product starts "
+                      "with T(x_h, y_h, z_h), before the hip's rotation.",
+                      lambda h, a, o, s: leg_sensor_position(np.zeros(3), a, o, s)),
     ),
 )
 
@@ -324,15 +391,21 @@ def _bone_cases(rng):
     arm = [-1, 0, 1, 1]
     offsets = np.array([[0.0, 0, 0], [1.0, 0, 0], [0, 0.5, 0], [0, 0, 2.0]])
     stretched = np.array([[0.0, 0, 0], [0, 2.0, 0], [0, 2.0, 0.25], [3.0, 2.0, 0]])
-    yield Case("stretched, shrunk and moved bones", (stretched + [0.5, -1, 2], arm, offsets))
+    v = Vary(rng)   # lengths do not change when the whole pose turns and moves
+    yield Case("stretched, shrunk and moved bones", (v.turned(stretched) + v.uniform(np.array([0.5, -1, 2]), -3, 3, 3),
+                                                     arm, offsets))
     rest = np.array([[0.0, 0, 0], [1.0, 0, 0], [1.0, 0.5, 0], [1.0, 0, 2.0]])
-    R = rot_axis("y", 0.7) @ rot_axis("x", -0.4)
-    yield Case("rest pose, turned and moved: no violation", (rest @ R.T + [1, 2, 3], arm, offsets))
-    yield Case("root only", (np.array([[1.0, 2.0, 3.0]]), [-1], np.zeros((1, 3))))
+    v = Vary(rng)
+    R = rot_axis("y", 0.7) @ rot_axis("x", -0.4) if v.public else v.rotation()
+    yield Case("rest pose, turned and moved: no violation", (rest @ R.T + v.uniform(np.array([1, 2, 3]), -3, 3, 3),
+                                                             arm, offsets))
+    v = Vary(rng)
+    yield Case("root only", (v.uniform(np.array([[1.0, 2.0, 3.0]]), -3, 3, (1, 3)), [-1], np.zeros((1, 3))))
+    v = Vary(rng)
     knee = np.zeros(9)
-    knee[6] = np.pi / 2
+    knee[6] = v.angle(np.pi / 2, 0.8, 2.8)
     p01 = joint_positions(leg(), np.stack([np.zeros(9), knee]), [0, 1, 0])
-    yield Case("average of two leg poses (bones shrink)", (p01.mean(axis=0), leg().parents.tolist(),
+    yield Case("average of two leg poses (bones shrink)", (v.turned(p01.mean(axis=0)), leg().parents.tolist(),
                                                            leg().offsets))
     yield Case("batch of 3 noisy poses", (stretched + rng.normal(scale=0.1, size=(3, 4, 3)), arm, offsets))
     for k in range(5):
@@ -376,12 +449,25 @@ BONE_LENGTH_VIOLATION = Exercise(
 # --------------------------------------------------------------------------- count_dofs
 
 
+def _letters(rng, count: int) -> str:
+    """``count`` different axis letters in a random order."""
+    return "".join(rng.permutation(list("xyz"))[:count])
+
+
 def _count_cases(rng):
-    yield Case("the slides' leg", (list(leg().dofs),))
+    v = Vary(rng)
+    dofs = list(leg().dofs) if v.public else [_letters(rng, len(d)) for d in leg().dofs]
+    yield Case(v.name("the slides' leg", "a leg like the slides' (3, 3, 1 and 2 DOFs)"), (dofs,))
     yield Case("root only, 3 rotations", (["xyz"],))
     yield Case("root only, fixed and not translating", ([""], False))
-    yield Case("planar arm (no root translation)", (["z", "z", "z", ""], False))
-    yield Case("humanoid", (list(humanoid().dofs),))
+    v = Vary(rng)
+    hinges = int(rng.integers(3, 7)) if not v.public else 3
+    arm = ["z", "z", "z", ""] if v.public else [str(rng.choice(list("xyz"))) for _ in range(hinges)] + [""]
+    yield Case(v.name("planar arm (no root translation)", f"planar arm of {len(arm) - 1} hinges (no root translation)"),
+               (arm, False))
+    v = Vary(rng)
+    body = list(humanoid().dofs) if v.public else [_letters(rng, len(d)) for d in humanoid().dofs]
+    yield Case(v.name("humanoid", "a humanoid's joints, axes reordered"), (body,))
     for k in range(4):
         J = int(rng.integers(1, 15))
         dofs = [str(rng.choice(["", "x", "y", "z", "xz", "yz", "xy", "xyz", "zxy"])) for _ in range(J)]
@@ -410,7 +496,7 @@ COUNT_DOFS = Exercise(
     points=1,
     oracle=count_dofs,
     cases=_count_cases,
-    compare=each(_exact, _exact, _exact),
+    compare=each(_exact, _exact, _exact, names=("hierarchy", "explicit", "constraints")),
     hint=(r"With $J$ joints and $|d_j|$ letters in `dofs[j]`: `hierarchy` $= \sum_j |d_j|$ (+3 if the root "
           r"translates); `explicit` $= 6J$; `constraints` $= 3(J-1) + \sum_j (3 - |d_j|)$ (+3 if the root is "
           r"pinned). Check: `hierarchy == explicit - constraints`."),

@@ -22,6 +22,7 @@ from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import DEGREES_HINT, XYZW_HINT
 from autograder.student.compare import same_angle, same_axis_angle, same_quaternion_rotation
 from autograder.student.formatting import angle
+from autograder.suites._vary import Vary
 from autograder.suites._xyzw import read_xyzw
 
 ASSIGNMENT = "05_joint_constraints"
@@ -45,6 +46,22 @@ def _random_joint(rng, swing_max=np.pi - 0.1):
     perp = np.cross(axis, rng.normal(size=3))
     q = _swing_twist_quat(perp, rng.uniform(0, swing_max), axis, rng.uniform(-3.0, 3.0))
     return q * rng.choice([-1.0, 1.0]) * rng.uniform(0.5, 2.0), axis
+
+
+def _turned(v: Vary, q, axis):
+    """``(q, axis)`` seen from a frame turned by a random rotation (nothing for the public seed).
+
+    r ⊗ q ⊗ r* about G·axis has the same swing and twist as q about axis, so a named case (a pure twist, a
+    bone turned backwards) stays itself with another bone direction.
+    """
+    r = v.quaternion()
+    q = np.asarray(q, dtype=float)
+    if v.public:
+        return q, axis
+    G = ref.quat_to_matrix(r)
+    if not np.any(q[..., 1:]):   # a real quaternion (the identity) turns into itself: keep it exact
+        return q.copy(), G @ np.asarray(axis, dtype=float)
+    return ref.quat_mul(ref.quat_mul(r, q), ref.quat_conj(r)), G @ np.asarray(axis, dtype=float)
 
 
 # --------------------------------------------------------------------------- wrong variants shared by exercises
@@ -75,20 +92,27 @@ SIGN_HINT = ("q and -q are the same rotation: with w < 0, 2·atan2(v·a, w) land
 
 
 def _angle_cases(rng):
-    yield Case("swing 40° about z, then twist 60° about x", (_swing_twist_quat(Z, 0.7, X, np.pi / 3), X))
-    yield Case("identity", (E, X))
-    yield Case("pure twist -100° about x", (_aa(X, -100 * np.pi / 180), X))
-    yield Case("pure swing 90° about y", (_aa(Y, np.pi / 2), X))
-    yield Case("twist 180° about x (w = 0)", (np.array([0.0, 1.0, 0.0, 0.0]), X))
-    yield Case("twist 179° about x", (_aa(X, np.radians(179)), X))
-    yield Case("tiny twist 1e-7 with a swing", (_swing_twist_quat(Y, 0.5, X, 1e-7), X))
-    yield Case("tiny swing 1e-9 rad about z, twist 40°", (_swing_twist_quat(Z, 1e-9, X, np.radians(40)), X))
-    yield Case("-q (w < 0): twist 50°, swing 30°", (-_swing_twist_quat(Z, np.pi / 6, X, np.radians(50)), X))
-    yield Case("bone along y: swing 45° about x, twist -70° about y",
-               (_swing_twist_quat(X, np.pi / 4, Y, np.radians(-70)), Y))
-    yield Case("bone along z, non-unit q", (3.0 * _swing_twist_quat([1, 1, 0], 1.0, Z, 2.0), Z))
-    yield Case("oblique axis (1, 1, 1), not normalized",
-               (_swing_twist_quat([1, -1, 0], 0.8, [1, 1, 1], -1.2), np.array([2.0, 2.0, 2.0])))
+    named = [
+        ("swing 40° about z, then twist 60° about x", "swing 40°, then twist 60° about the bone",
+         _swing_twist_quat(Z, 0.7, X, np.pi / 3), X),
+        ("identity", "identity", E, X),
+        ("pure twist -100° about x", "pure twist -100° about the bone", _aa(X, -100 * np.pi / 180), X),
+        ("pure swing 90° about y", "pure swing 90° (about an axis ⟂ the bone)", _aa(Y, np.pi / 2), X),
+        ("twist 180° about x (w = 0)", "twist 180° about the bone (w = 0)", np.array([0.0, 1.0, 0.0, 0.0]), X),
+        ("twist 179° about x", "twist 179° about the bone", _aa(X, np.radians(179)), X),
+        ("tiny twist 1e-7 with a swing", None, _swing_twist_quat(Y, 0.5, X, 1e-7), X),
+        ("tiny swing 1e-9 rad about z, twist 40°", "tiny swing 1e-9 rad, twist 40°",
+         _swing_twist_quat(Z, 1e-9, X, np.radians(40)), X),
+        ("-q (w < 0): twist 50°, swing 30°", None, -_swing_twist_quat(Z, np.pi / 6, X, np.radians(50)), X),
+        ("bone along y: swing 45° about x, twist -70° about y", "another bone: swing 45°, twist -70°",
+         _swing_twist_quat(X, np.pi / 4, Y, np.radians(-70)), Y),
+        ("bone along z, non-unit q", "another bone, non-unit q", 3.0 * _swing_twist_quat([1, 1, 0], 1.0, Z, 2.0), Z),
+        ("oblique axis (1, 1, 1), not normalized", "oblique axis, not normalized",
+         _swing_twist_quat([1, -1, 0], 0.8, [1, 1, 1], -1.2), np.array([2.0, 2.0, 2.0])),
+    ]
+    for public, varied, q, axis in named:
+        v = Vary(rng)
+        yield Case(v.name(public, varied), _turned(v, q, axis))
     for k in range(6):
         q, axis = _random_joint(rng)
         yield Case(f"random {k + 1}", (q, axis))
@@ -136,14 +160,22 @@ def _unit(rng) -> np.ndarray:
 
 
 def _q2aa_cases(rng):
-    yield Case("identity (any axis, angle 0)", (E,))
-    yield Case("90° about z", (_aa([0, 0, 1], np.pi / 2),))
-    yield Case("180° about x (w = 0)", (_aa([1, 0, 0], np.pi),))
-    yield Case("w < 0 (the same rotation as -q)", (-_aa([0, 1, 0], 2.0),))
-    yield Case("non-unit q (|q| = 2)", (2.0 * _aa([1, 1, 1], 1.0),))
-    yield Case("tiny angle 1e-9", (_aa([0, 0, 1], 1e-9),))
-    yield Case("small angle 1e-7 (arccos keeps 2 digits)", (_aa([1, 2, 2], 1e-7),))
-    yield Case("near 180°", (_aa([1, -2, 0.5], np.pi - 1e-6),))
+    named = [
+        ("identity (any axis, angle 0)", None, E),
+        ("90° about z", "90° about some axis", _aa([0, 0, 1], np.pi / 2)),
+        ("180° about x (w = 0)", "180° about some axis (w = 0)", _aa([1, 0, 0], np.pi)),
+        ("w < 0 (the same rotation as -q)", None, -_aa([0, 1, 0], 2.0)),
+        ("non-unit q (|q| = 2)", None, 2.0 * _aa([1, 1, 1], 1.0)),
+        ("tiny angle 1e-9", None, _aa([0, 0, 1], 1e-9)),
+        ("small angle 1e-7 (arccos keeps 2 digits)", None, _aa([1, 2, 2], 1e-7)),
+        ("near 180°", None, _aa([1, -2, 0.5], np.pi - 1e-6)),
+    ]
+    for public, varied, q in named:
+        v = Vary(rng)
+        if not v.public and public.startswith("identity"):
+            q = E * v.scale(0.5, 2.0)   # any real quaternion is the identity
+            varied = "identity (any axis, angle 0), |q| ≠ 1"
+        yield Case(v.name(public, varied), (_turned(v, q, X)[0],))
     for k in range(5):
         yield Case(f"random {k + 1}", (_unit(rng),))
 
@@ -267,18 +299,24 @@ SWING_ANGLE = Exercise(
 
 
 def _cone_cases(rng):
-    yield Case("swing 80° about z, twist 30°, cone 45°", (_swing_twist_quat(Z, np.radians(80), X, np.pi / 6), X,
-                                                           np.pi / 4))
-    yield Case("identity", (E, X, np.pi / 4))
-    yield Case("inside the cone (unchanged)", (_swing_twist_quat(Y, 0.3, X, 1.0), X, 0.5))
-    yield Case("pure twist 120° (no swing)", (_aa(X, np.radians(120)), X, 0.2))
-    yield Case("bone turned backwards (swing 180° about y)", (np.array([0.0, 0.0, 1.0, 0.0]), X, np.pi / 3))
-    yield Case("cone of 0° (only twists allowed)", (_swing_twist_quat([0, 1, 1], 1.0, X, -0.7), X, 0.0))
-    yield Case("-q (w < 0), twist 150°", (-_swing_twist_quat(Z, 2.0, X, np.radians(150)), X, 1.0))
-    yield Case("bone along y", (_swing_twist_quat([1, 0, 1], 1.4, Y, 0.9), Y, 0.6))
-    yield Case("non-unit q, oblique axis", (2.5 * _swing_twist_quat([1, -1, 0], 2.2, [1, 1, 1], 0.4),
-                                            np.array([1.0, 1.0, 1.0]), 1.0))
-    yield Case("just outside: swing 0.5 + 1e-6, cone 0.5", (_swing_twist_quat(Z, 0.5 + 1e-6, X, 0.3), X, 0.5))
+    named = [
+        ("swing 80° about z, twist 30°, cone 45°", "swing 80°, twist 30°, cone 45°",
+         _swing_twist_quat(Z, np.radians(80), X, np.pi / 6), X, np.pi / 4),
+        ("identity", None, E, X, np.pi / 4),
+        ("inside the cone (unchanged)", None, _swing_twist_quat(Y, 0.3, X, 1.0), X, 0.5),
+        ("pure twist 120° (no swing)", None, _aa(X, np.radians(120)), X, 0.2),
+        ("bone turned backwards (swing 180° about y)", "bone turned backwards (swing 180°)",
+         np.array([0.0, 0.0, 1.0, 0.0]), X, np.pi / 3),
+        ("cone of 0° (only twists allowed)", None, _swing_twist_quat([0, 1, 1], 1.0, X, -0.7), X, 0.0),
+        ("-q (w < 0), twist 150°", None, -_swing_twist_quat(Z, 2.0, X, np.radians(150)), X, 1.0),
+        ("bone along y", "another bone", _swing_twist_quat([1, 0, 1], 1.4, Y, 0.9), Y, 0.6),
+        ("non-unit q, oblique axis", None, 2.5 * _swing_twist_quat([1, -1, 0], 2.2, [1, 1, 1], 0.4),
+         np.array([1.0, 1.0, 1.0]), 1.0),
+        ("just outside: swing 0.5 + 1e-6, cone 0.5", None, _swing_twist_quat(Z, 0.5 + 1e-6, X, 0.3), X, 0.5),
+    ]
+    for public, varied, q, axis, limit in named:
+        v = Vary(rng)
+        yield Case(v.name(public, varied), _turned(v, q, axis) + (limit,))
     for k in range(6):
         q, axis = _random_joint(rng)
         yield Case(f"random {k + 1}", (q, axis, float(rng.uniform(0.1, 2.0))))
@@ -345,22 +383,28 @@ CLAMP_CONE = Exercise(
 
 
 def _twist_cases(rng):
-    yield Case("swing 40° about z, twist 90°, range ±30°",
-               (_swing_twist_quat(Z, np.radians(40), X, np.pi / 2), X, -np.pi / 6, np.pi / 6))
-    yield Case("identity", (E, X, -0.5, 0.5))
-    yield Case("inside the range (unchanged)", (_swing_twist_quat(Y, 0.8, X, 0.2), X, -0.5, 0.5))
-    yield Case("below the range", (_swing_twist_quat(Y, 0.8, X, -1.4), X, -0.5, 0.5))
-    yield Case("twist 180° (w = 0), range [-90°, 45°]", (np.array([0.0, 1.0, 0.0, 0.0]), X, -np.pi / 2, np.pi / 4))
-    yield Case("-q (w < 0): twist 50°, range [0°, 60°]",
-               (-_swing_twist_quat(Z, 2.0, X, np.radians(50)), X, 0.0, np.pi / 3))
-    yield Case("-q (w < 0): twist 170°, range ±90°",
-               (-_swing_twist_quat(Y, 0.6, X, np.radians(170)), X, -np.pi / 2, np.pi / 2))
-    yield Case("twist -170°, range [-30°, 90°]: 90° is the nearer limit (100° away, -30° is 140°)",
-               (_swing_twist_quat(Z, 0.4, X, np.radians(-170)), X, np.radians(-30), np.radians(90)))
-    yield Case("no twist allowed (range [0, 0])", (_swing_twist_quat([0, 1, 1], 1.1, X, 0.9), X, 0.0, 0.0))
-    yield Case("bone along z, non-unit q", (2.0 * _swing_twist_quat([1, 1, 0], 1.0, Z, 2.0), Z, -1.0, 1.0))
-    yield Case("oblique axis, not normalized",
-               (_swing_twist_quat([1, -1, 0], 0.8, [1, 1, 1], -1.5), np.array([3.0, 3.0, 3.0]), -1.0, 0.0))
+    named = [
+        ("swing 40° about z, twist 90°, range ±30°", "swing 40°, twist 90°, range ±30°",
+         _swing_twist_quat(Z, np.radians(40), X, np.pi / 2), X, -np.pi / 6, np.pi / 6),
+        ("identity", None, E, X, -0.5, 0.5),
+        ("inside the range (unchanged)", None, _swing_twist_quat(Y, 0.8, X, 0.2), X, -0.5, 0.5),
+        ("below the range", None, _swing_twist_quat(Y, 0.8, X, -1.4), X, -0.5, 0.5),
+        ("twist 180° (w = 0), range [-90°, 45°]", None, np.array([0.0, 1.0, 0.0, 0.0]), X, -np.pi / 2, np.pi / 4),
+        ("-q (w < 0): twist 50°, range [0°, 60°]", None, -_swing_twist_quat(Z, 2.0, X, np.radians(50)), X, 0.0,
+         np.pi / 3),
+        ("-q (w < 0): twist 170°, range ±90°", None, -_swing_twist_quat(Y, 0.6, X, np.radians(170)), X, -np.pi / 2,
+         np.pi / 2),
+        ("twist -170°, range [-30°, 90°]: 90° is the nearer limit (100° away, -30° is 140°)", None,
+         _swing_twist_quat(Z, 0.4, X, np.radians(-170)), X, np.radians(-30), np.radians(90)),
+        ("no twist allowed (range [0, 0])", None, _swing_twist_quat([0, 1, 1], 1.1, X, 0.9), X, 0.0, 0.0),
+        ("bone along z, non-unit q", "another bone, non-unit q", 2.0 * _swing_twist_quat([1, 1, 0], 1.0, Z, 2.0), Z,
+         -1.0, 1.0),
+        ("oblique axis, not normalized", None, _swing_twist_quat([1, -1, 0], 0.8, [1, 1, 1], -1.5),
+         np.array([3.0, 3.0, 3.0]), -1.0, 0.0),
+    ]
+    for public, varied, q, axis, lo, hi in named:
+        v = Vary(rng)
+        yield Case(v.name(public, varied), _turned(v, q, axis) + (lo, hi))
     for k in range(6):
         q, axis = _random_joint(rng)
         lo = float(rng.uniform(-2.5, 0.0))
@@ -421,6 +465,16 @@ def _twist_scaled_components(q, axis, lo, hi):
     return ref.quat_mul(swing, ref.quat_normalize(t))
 
 
+def _twist_component_clipped(q, axis, lo, hi):
+    """The twist's component along the axis clipped to [sin(lo/2), sin(hi/2)], its w kept, renormalized."""
+    q = ref.quat_normalize(q)
+    swing, twist = ref.swing_twist(q, axis)
+    a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    twist = -twist if twist[0] < 0 else twist
+    clipped = np.concatenate([[twist[0]], np.clip(twist[1:] @ a, np.sin(lo / 2), np.sin(hi / 2)) * a])
+    return ref.quat_mul(swing, clipped / np.linalg.norm(clipped))
+
+
 def _twist_clamp_degrees(q, axis, lo, hi):
     return ref.clamp_twist(q, axis, np.radians(lo), np.radians(hi))
 
@@ -433,6 +487,10 @@ CLAMP_TWIST = Exercise(
     name="clamp_twist",
     allowed_reference=("twist_angle", "swing_twist", "axis_angle_to_quat", "quat_mul"),
     points=3,
+    hint=("Work with the angle, not with q's components: θt = ref.twist_angle(q, axis). Inside [lo, hi] return q. "
+          "Outside, take the limit that the smaller turn reaches (compare |angle(e^{i(θt − limit)})| for lo and hi: "
+          "on the circle, −170° is nearer to 90° than to −30°), then (s, t) = ref.swing_twist(q, axis) and return "
+          "s ⊗ ref.axis_angle_to_quat(axis, limit) = ref.quat_mul(s, ...)."),
     oracle=ref.clamp_twist,
     cases=_twist_cases,
     compare=same_quaternion_rotation(atol=1e-8),
@@ -450,6 +508,11 @@ CLAMP_TWIST = Exercise(
                       "from the lower one; np.clip picks the lower one.", _twist_clipped_on_the_line),
         Misconception("limit converted to radians twice", TWICE_HINT, _twist_clamp_degrees),
         Misconception("twist about x instead of the given axis", AXIS_HINT, _twist_clamp_about_x),
+        Misconception("twist component clipped", "Clipping the twist quaternion's component v·a to "
+                      "[sin(lo/2), sin(hi/2)] and renormalizing does not give the limit angle (w is kept, so the "
+                      "angle lands short of it), and it picks the limit on the number line. Clip the twist angle "
+                      "itself (to the nearer limit on the circle) and rebuild the twist from it.",
+                      _twist_component_clipped),
     ),
 )
 

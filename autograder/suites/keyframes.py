@@ -16,6 +16,7 @@ import artanim_ref as ref
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import XYZW_HINT
 from autograder.student.compare import allclose, same_quaternion_rotation
+from autograder.suites._vary import Vary, axis_text
 from autograder.suites._xyzw import write_xyzw
 
 ASSIGNMENT = "04_keyframes"
@@ -34,20 +35,44 @@ def _uneven_times(rng, n) -> np.ndarray:
     return np.round(np.cumsum(rng.uniform(0.3, 2.0, size=n)), 3)
 
 
+def _turned(r, q) -> np.ndarray:
+    """Key quaternions ``(..., 4)`` seen from a frame turned by ``r``: r ⊗ q ⊗ r*. Angles between keys, their
+    signs and hemispheres keep, so a named case turned so is the same case about other axes."""
+    q = np.asarray(q, dtype=float)
+    if np.array_equal(r, ref.IDENTITY):
+        return q.copy()     # the public seed's teaching input, bit for bit
+    r = np.broadcast_to(r, q.shape)
+    return ref.quat_mul(ref.quat_mul(r, q), ref.quat_conj(r))
+
+
+def _retimed(v, times, t):
+    """Key times and sample times shifted and stretched together (the same keys, another clock)."""
+    shift, stretch = v.uniform(0.0, -5.0, 5.0), v.scale(0.5, 3.0)
+    return shift + stretch * np.asarray(times, dtype=float), shift + stretch * np.asarray(t, dtype=float)
+
+
 
 # --------------------------------------------------------------------------- hermite
 
 
 def _hermite_cases(rng):
     s = np.linspace(0.0, 1.0, 9)
-    yield Case("rising segment, 9 samples", (0.0, 1.0, 2.0, -3.0, s))
-    yield Case("s = 0 gives p0", (1.5, 4.0, -2.0, 0.5, 0.0))
-    yield Case("s = 1 gives p1", (1.5, 4.0, -2.0, 0.5, 1.0))
-    yield Case("zero tangents (ease in, ease out)", (0.0, 0.0, 1.0, 0.0, s))
-    yield Case("equal ends, tangents only", (0.5, 2.0, 0.5, 2.0, s))
-    yield Case("3D points, s of shape (5, 1)", (np.array([0.0, 1.0, 2.0]), np.array([1.0, 0.0, -1.0]),
-                                               np.array([2.0, -1.0, 0.5]), np.array([0.0, 3.0, 1.0]),
-                                               np.linspace(0, 1, 5)[:, None]))
+    v = Vary(rng)
+    p0 = v.uniform(0.0, -1.0, 1.0)
+    yield Case("rising segment, 9 samples", (p0, v.uniform(1.0, 0.5, 3.0), p0 + v.uniform(2.0, 0.5, 3.0),
+                                              v.uniform(-3.0, -4.0, -1.0), s))
+    v = Vary(rng)
+    yield Case("s = 0 gives p0", tuple(float(x) for x in v.uniform(np.array([1.5, 4.0, -2.0, 0.5]), -4, 4, 4)) + (0.0,))
+    v = Vary(rng)
+    yield Case("s = 1 gives p1", tuple(float(x) for x in v.uniform(np.array([1.5, 4.0, -2.0, 0.5]), -4, 4, 4)) + (1.0,))
+    v = Vary(rng)
+    yield Case("zero tangents (ease in, ease out)", (v.uniform(0.0, -2, 2), 0.0, v.uniform(1.0, -2, 2), 0.0, s))
+    v = Vary(rng)
+    p = v.uniform(0.5, -2, 2)
+    yield Case("equal ends, tangents only", (p, v.uniform(2.0, -3, 3), p, v.uniform(2.0, -3, 3), s))
+    v = Vary(rng)
+    points = v.uniform(np.array([[0.0, 1.0, 2.0], [1.0, 0.0, -1.0], [2.0, -1.0, 0.5], [0.0, 3.0, 1.0]]), -3, 3, (4, 3))
+    yield Case("3D points, s of shape (5, 1)", tuple(points) + (np.linspace(0, 1, 5)[:, None],))
     for k in range(4):
         p0, m0, p1, m1 = rng.normal(size=4) * [1.0, 3.0, 1.0, 3.0]
         yield Case(f"random {k + 1}", (p0, m0, p1, m1, rng.uniform(0, 1, size=7)))
@@ -91,12 +116,18 @@ def _bezier_cases(rng):
     s = np.linspace(0.0, 1.0, 7)
     # the 2-D case with two values of s comes before the other point cases: a missing trailing axis on s
     # broadcasts there without an error, so the feedback can name the mistake
-    yield Case("cubic, one angle channel", (np.array([0.0, 1.0, 3.0, 2.0]), s))
-    yield Case("s = 0 and s = 1 only, 2D points", (np.array([[1.0, 2.0], [0.0, 5.0], [-1.0, 3.0]]),
-                                                   np.array([0.0, 1.0])))
-    yield Case("cubic, 2D control points", (np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]]), s))
-    yield Case("degree 1 (a line)", (np.array([[0.0, 1.0, 2.0], [2.0, -1.0, 0.0]]), s))
-    yield Case("quadratic, one scalar s", (np.array([0.0, 2.0, 0.0]), 0.5))
+    v = Vary(rng)
+    yield Case("cubic, one angle channel", (v.uniform(np.array([0.0, 1.0, 3.0, 2.0]), -3, 3, 4), s))
+    v = Vary(rng)
+    yield Case("s = 0 and s = 1 only, 2D points", (v.uniform(np.array([[1.0, 2.0], [0.0, 5.0], [-1.0, 3.0]]), -5, 5,
+                                                             (3, 2)), np.array([0.0, 1.0])))
+    v = Vary(rng)
+    yield Case("cubic, 2D control points", (v.uniform(np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]]), -4, 4,
+                                                      (4, 2)), s))
+    v = Vary(rng)
+    yield Case("degree 1 (a line)", (v.uniform(np.array([[0.0, 1.0, 2.0], [2.0, -1.0, 0.0]]), -3, 3, (2, 3)), s))
+    v = Vary(rng)
+    yield Case("quadratic, one scalar s", (v.uniform(np.array([0.0, 2.0, 0.0]), -3, 3, 3), v.uniform(0.5, 0.1, 0.9)))
     yield Case("degree 5, 3D", (rng.normal(size=(6, 3)), s))
     for k in range(3):
         yield Case(f"random cubic {k + 1}", (rng.normal(size=(4, 2)), rng.uniform(0, 1, size=5)))
@@ -154,24 +185,34 @@ BEZIER = Exercise(
 
 
 def _keys_cases(rng):
-    times = np.array([0.0, 1.0, 3.0, 3.5, 6.0])
-    angles = np.array([0.0, 1.2, -0.4, 0.3, 1.0])
-    t = np.linspace(-1.0, 7.0, 33)
+    v = Vary(rng)
+    times = np.array([0.0, 1.0, 3.0, 3.5, 6.0]) if v.public else np.round(np.cumsum(rng.uniform(0.3, 3.0, size=5)), 3)
+    angles = v.uniform(np.array([0.0, 1.2, -0.4, 0.3, 1.0]), -1.5, 1.5, 5)
+    t = np.linspace(times[0] - 1.0, times[-1] + 1.0, 33)
     yield Case("Catmull-Rom, uneven keys, t beyond both ends", (times, angles, t, "catmull_rom"))
     yield Case("linear, uneven keys, t beyond both ends", (times, angles, t, "linear"))
     yield Case("step, uneven keys", (times, angles, t, "step"))
     yield Case("Catmull-Rom at the keys themselves", (times, angles, times, "catmull_rom"))
-    yield Case("Catmull-Rom, keys 10 frames apart", (np.array([0.0, 10.0, 20.0, 30.0]),
-                                                     np.array([0.0, 0.8, 0.2, 1.0]), np.arange(0.0, 31.0, 2.5),
-                                                     "catmull_rom"))
-    yield Case("two keys (one segment)", (np.array([2.0, 4.0]), np.array([1.0, -1.0]),
-                                          np.linspace(1.0, 5.0, 9), "catmull_rom"))
-    yield Case("one key (constant)", (np.array([1.0]), np.array([0.7]), np.array([0.0, 1.0, 2.0]), "linear"))
-    yield Case("3 channels keyed together, Catmull-Rom", (np.array([0.0, 0.5, 2.0, 2.5]),
-                                                         np.array([[0.0, 1.0, 0.0], [0.5, 0.0, 1.0],
-                                                                   [1.0, -1.0, 0.0], [0.0, 0.0, 0.5]]),
-                                                         np.linspace(0.0, 2.5, 11), "catmull_rom"))
-    yield Case("default method (linear), scalar t", (np.array([0.0, 2.0]), np.array([0.0, 1.0]), 0.5))
+    v = Vary(rng)
+    gap = v.choice(10.0, [5.0, 8.0, 12.0, 15.0, 24.0])
+    start = v.uniform(0.0, -20.0, 20.0)
+    yield Case(v.name("Catmull-Rom, keys 10 frames apart", f"Catmull-Rom, keys {gap:g} frames apart"),
+               (start + gap * np.arange(4.0), v.uniform(np.array([0.0, 0.8, 0.2, 1.0]), -1, 1, 4),
+                start + np.arange(0.0, 3 * gap + 1.0, gap / 4), "catmull_rom"))
+    v = Vary(rng)
+    keys, samples = _retimed(v, np.array([2.0, 4.0]), np.linspace(1.0, 5.0, 9))
+    yield Case("two keys (one segment)", (keys, v.uniform(np.array([1.0, -1.0]), -2, 2, 2), samples, "catmull_rom"))
+    v = Vary(rng)
+    keys, samples = _retimed(v, np.array([1.0]), np.array([0.0, 1.0, 2.0]))
+    yield Case("one key (constant)", (keys, np.array([v.uniform(0.7, -2, 2)]), samples, "linear"))
+    v = Vary(rng)
+    keys, samples = _retimed(v, np.array([0.0, 0.5, 2.0, 2.5]), np.linspace(0.0, 2.5, 11))
+    channels = v.uniform(np.array([[0.0, 1.0, 0.0], [0.5, 0.0, 1.0], [1.0, -1.0, 0.0], [0.0, 0.0, 0.5]]), -1, 1, (4, 3))
+    yield Case("3 channels keyed together, Catmull-Rom", (keys, channels, samples, "catmull_rom"))
+    v = Vary(rng)
+    keys, samples = _retimed(v, np.array([0.0, 2.0]), np.array(0.5))
+    yield Case("default method (linear), scalar t", (keys, v.uniform(np.array([0.0, 1.0]), -2, 2, 2),
+                                                     0.5 if v.public else float(samples)))
     for k in range(4):
         n = int(rng.integers(3, 7))
         times = _uneven_times(rng, n)
@@ -267,17 +308,30 @@ def _tumble_keys():
 
 
 def _slerp_keys_cases(rng):
-    times = np.array([0.0, 0.5, 2.0, 2.5, 4.0])
-    t = np.linspace(-0.5, 4.5, 21)
-    yield Case("tumbling body, sign-flipped keys, uneven times", (times, _tumble_keys(), t))
-    yield Case("quarter turns about z, keys 1 s apart", (np.arange(4.0),
-                                                         np.array([_aa([0, 0, 1], a) for a in (0, 1.57, 3.14, 4.71)]),
-                                                         np.linspace(0, 3, 13)))
-    yield Case("identity keys", (np.array([0.0, 1.0]), np.array([ref.IDENTITY, ref.IDENTITY]), np.linspace(0, 1, 5)))
-    near_half_turn = np.array([ref.IDENTITY, _aa([0, 1, 0], np.pi - 1e-3)])
-    yield Case("near-180° step between keys", (np.array([0.0, 2.0]), near_half_turn, np.linspace(0, 2, 9)))
-    yield Case("one key", (np.array([3.0]), _aa([1, 2, 3], 0.7)[None], np.array([0.0, 3.0, 5.0])))
-    yield Case("scalar t at a key", (times, _tumble_keys(), 2.0))
+    v = Vary(rng)
+    times, t = _retimed(v, np.array([0.0, 0.5, 2.0, 2.5, 4.0]), np.linspace(-0.5, 4.5, 21))
+    yield Case("tumbling body, sign-flipped keys, uneven times", (times, _turned(v.quaternion(), _tumble_keys()), t))
+    v = Vary(rng)
+    axis = v.direction([0.0, 0.0, 1.0])
+    keys, samples = _retimed(v, np.arange(4.0), np.linspace(0, 3, 13))
+    yield Case(v.name("quarter turns about z, keys 1 s apart",
+                      f"quarter turns about {axis_text(axis)}, evenly spaced keys"),
+               (keys, np.array([_aa(axis, a) for a in (0, 1.57, 3.14, 4.71)]), samples))
+    v = Vary(rng)
+    keys, samples = _retimed(v, np.array([0.0, 1.0]), np.linspace(0, 1, 5))
+    yield Case("identity keys", (keys, np.array([ref.IDENTITY, ref.IDENTITY]), samples))
+    v = Vary(rng)
+    near_half_turn = np.array([ref.IDENTITY, _aa(v.direction([0.0, 1.0, 0.0]), np.pi - 1e-3)])
+    keys, samples = _retimed(v, np.array([0.0, 2.0]), np.linspace(0, 2, 9))
+    yield Case("near-180° step between keys", (keys, _turned(v.quaternion(), near_half_turn), samples))
+    v = Vary(rng)
+    keys, samples = _retimed(v, np.array([3.0]), np.array([0.0, 3.0, 5.0]))
+    yield Case("one key", (keys, _aa(v.direction([1.0, 2.0, 3.0]), v.angle(0.7))[None], samples))
+    v = Vary(rng)
+    times, _ = _retimed(v, np.array([0.0, 0.5, 2.0, 2.5, 4.0]), 0.0)
+    at = v.choice(2, [1, 2, 3])
+    yield Case("scalar t at a key", (times, _turned(v.quaternion(), _tumble_keys()),
+                                     2.0 if v.public else float(times[at])))
     for k in range(3):
         n = int(rng.integers(3, 6))
         times = _uneven_times(rng, n)
@@ -312,6 +366,15 @@ def _slerp_keys_no_clamp(times, quats, t):
     return ref.quat_mul(q[k], ref.quat_exp(s[..., None] * rel))
 
 
+def _slerp_keys_global_t(times, quats, t):
+    times, q = np.asarray(times, dtype=float), ref.align_hemispheres(quats)
+    if times.size < 2:
+        return ref.slerp_keys(times, quats, t)
+    t = np.clip(np.asarray(t, dtype=float), times[0], times[-1])
+    k, _ = ref.key_segments(times, t)
+    return ref.slerp(q[k], q[k + 1], (t - times[0]) / (times[-1] - times[0]))
+
+
 def _slerp_keys_even_spacing(times, quats, t):
     times = np.asarray(times, dtype=float)
     return ref.slerp_keys(np.linspace(times[0], times[-1], times.size), quats, t)
@@ -341,6 +404,9 @@ SLERP_KEYS = Exercise(
                       "s = (t - t_k)/(t_(k+1) - t_k).", _slerp_keys_even_spacing),
         Misconception("nlerp instead of slerp", "Normalized lerp follows the same arc but not at constant speed; "
                       "use slerp within each segment.", _slerp_keys_nlerp),
+        Misconception("global t instead of the segment's own s", "Each segment's slerp runs from 0 at its first key "
+                      "to 1 at its second: s = (t - t_k)/(t_(k+1) - t_k). A parameter measured over all the keys "
+                      "makes every segment jump at its start and stop short of its end.", _slerp_keys_global_t),
     ),
 )
 
@@ -352,17 +418,29 @@ def _slerp_bezier_cases(rng):
     s = np.linspace(0.0, 1.0, 9)
     cubic = ref.align_hemispheres(np.array([ref.IDENTITY, _aa([1, 0, 0], 0.8), _aa([1, 1, 0], 1.4),
                                             _aa([0, 1, 1], 1.0)]))
-    yield Case("cubic, 9 samples", (cubic, s))
-    yield Case("s = 0 and s = 1", (cubic, np.array([0.0, 1.0])))
-    yield Case("degree 1 (= slerp)", (cubic[:2], s))
-    yield Case("quadratic about one axis", (np.array([_aa([0, 0, 1], a) for a in (0.0, 1.0, 0.5)]), s))
+    v = Vary(rng)
+    yield Case("cubic, 9 samples", (_turned(v.quaternion(), cubic), s))
+    v = Vary(rng)
+    yield Case("s = 0 and s = 1", (_turned(v.quaternion(), cubic), np.array([0.0, 1.0])))
+    v = Vary(rng)
+    yield Case("degree 1 (= slerp)", (_turned(v.quaternion(), cubic[:2]), s))
+    v = Vary(rng)
+    axis = v.direction([0.0, 0.0, 1.0])
+    yield Case(v.name("quadratic about one axis", f"quadratic about one axis, {axis_text(axis)}"),
+               (np.array([_aa(axis, a) for a in (0.0, 1.0, 0.5)]), s))
     flipped = cubic * np.array([1.0, -1.0, 1.0, -1.0])[:, None]
-    yield Case("control points stored with w < 0 (same rotations)", (flipped, s))
-    yield Case("control points 150° apart", (_stepped_keys(150, 0)[:4], s))
+    v = Vary(rng)
+    yield Case("control points stored with w < 0 (same rotations)", (_turned(v.quaternion(), flipped), s))
+    v = Vary(rng)
+    yield Case("control points 150° apart", (_turned(v.quaternion(), _stepped_keys(150, 0)[:4]), s))
+    v = Vary(rng)
     yield Case("control points 150° apart, two stored with w < 0",
-               (_stepped_keys(150, 0)[:4] * np.array([1.0, 1.0, -1.0, -1.0])[:, None], s))
-    yield Case("scalar s", (cubic, 0.3))
-    yield Case("s of shape (2, 3)", (cubic, np.array([[0.1, 0.2, 0.3], [0.6, 0.8, 0.9]])))
+               (_turned(v.quaternion(), _stepped_keys(150, 0)[:4] * np.array([1.0, 1.0, -1.0, -1.0])[:, None]), s))
+    v = Vary(rng)
+    yield Case("scalar s", (_turned(v.quaternion(), cubic), v.uniform(0.3, 0.05, 0.95)))
+    v = Vary(rng)
+    yield Case("s of shape (2, 3)", (_turned(v.quaternion(), cubic),
+                                     v.uniform(np.array([[0.1, 0.2, 0.3], [0.6, 0.8, 0.9]]), 0, 1, (2, 3))))
     for k in range(3):
         q = ref.align_hemispheres(np.array([ref.slerp(ref.IDENTITY, p, 0.6) for p in _unit(rng, 4)]))
         yield Case(f"random cubic {k + 1}", (q, rng.uniform(0, 1, size=6)))
@@ -417,10 +495,13 @@ SLERP_BEZIER = Exercise(
 
 
 def _exp_cases(rng):
-    yield Case("zero vector (identity)", (np.zeros(3),))
-    yield Case("tiny vector", (np.array([1e-9, 0.0, 2e-9]),))
-    yield Case("|v| = π/2 (w = 0)", (np.array([0.0, 0.0, np.pi / 2]),))
-    yield Case("|v| = π (q = -1)", (np.array([np.pi, 0.0, 0.0]),))
+    yield Case("zero vector (identity)", (np.zeros(3),))   # the one input that cannot vary (no batches here)
+    v = Vary(rng)
+    yield Case("tiny vector", (v.direction(np.array([1e-9, 0.0, 2e-9])),))
+    v = Vary(rng)
+    yield Case("|v| = π/2 (w = 0)", (v.direction(np.array([0.0, 0.0, np.pi / 2])),))
+    v = Vary(rng)
+    yield Case("|v| = π (q = -1)", (v.direction(np.array([np.pi, 0.0, 0.0])),))
     for k in range(5):
         yield Case(f"random {k + 1}", (rng.normal(size=3),))
 
@@ -485,20 +566,33 @@ def _squad_cases(rng):
                                            _aa([0, 1, 1], 1.5)]))
     a, b = ref.squad_intermediates(times, keys)
     h = np.linspace(0, 1, 9)
-    yield Case("middle segment of a tumble", (keys[1], keys[2], a[1], b[2], h))
-    yield Case("h = 0 and h = 1", (keys[0], keys[1], a[0], b[1], np.array([0.0, 1.0])))
-    yield Case("control points on the arc (= slerp)", (keys[1], keys[2], ref.slerp(keys[1], keys[2], 1 / 3),
-                                                        ref.slerp(keys[1], keys[2], 2 / 3), h))
-    yield Case("identity everywhere", (ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, 0.3))
+    v = Vary(rng)
+    r = v.quaternion()
+    yield Case("middle segment of a tumble", tuple(_turned(r, x) for x in (keys[1], keys[2], a[1], b[2])) + (h,))
+    v = Vary(rng)
+    r = v.quaternion()
+    yield Case("h = 0 and h = 1",
+               tuple(_turned(r, x) for x in (keys[0], keys[1], a[0], b[1])) + (np.array([0.0, 1.0]),))
+    v = Vary(rng)
+    r = v.quaternion()
+    arc = (keys[1], keys[2], ref.slerp(keys[1], keys[2], 1 / 3), ref.slerp(keys[1], keys[2], 2 / 3))
+    yield Case("control points on the arc (= slerp)", tuple(_turned(r, x) for x in arc) + (h,))
+    v = Vary(rng)
+    yield Case("identity everywhere", (ref.IDENTITY, ref.IDENTITY, ref.IDENTITY, ref.IDENTITY,
+                                       v.uniform(0.3, 0.05, 0.95)))
     for step, seed in _FAR_KEYS:
-        keys = _stepped_keys(step, seed)
-        a, b = ref.squad_intermediates(np.arange(5.0), keys)
+        far = _stepped_keys(step, seed)
+        a, b = ref.squad_intermediates(np.arange(5.0), far)
+        v = Vary(rng)
+        r = v.quaternion()
         yield Case(f"keys {step}° apart, segment 1 (inner slerps on opposite hemispheres)",
-                   (keys[1], keys[2], a[1], b[2], np.linspace(0, 1, 21)))
-    keys = _stepped_keys(150, 0)
-    a, b = ref.squad_intermediates(np.arange(5.0), keys)
+                   tuple(_turned(r, x) for x in (far[1], far[2], a[1], b[2])) + (np.linspace(0, 1, 21),))
+    far = _stepped_keys(150, 0)
+    a, b = ref.squad_intermediates(np.arange(5.0), far)
+    v = Vary(rng)
+    r = v.quaternion()
     yield Case("batched: all four segments at once, keys 150° apart",
-               (keys[:-1], keys[1:], a[:-1], b[1:], np.array([0.2, 0.4, 0.6, 0.8])))
+               tuple(_turned(r, x) for x in (far[:-1], far[1:], a[:-1], b[1:])) + (np.array([0.2, 0.4, 0.6, 0.8]),))
     for k in range(3):
         q = ref.align_hemispheres(np.array([ref.slerp(ref.IDENTITY, p, 0.5) for p in _unit(rng, 4)]))
         a, b = ref.squad_intermediates(np.arange(4.0), q)

@@ -18,6 +18,7 @@ from artanim_ref import ik3d
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.student.compare import allclose, each, same_quaternion_rotation
 from autograder.student.formatting import angle
+from autograder.suites._vary import Vary
 
 ASSIGNMENT = "08_motion_capture_ik"
 
@@ -39,15 +40,41 @@ def _rot(axis, deg):
 # --------------------------------------------------------------------------- channel_rotation
 
 
+def _deg3(values) -> str:
+    return ", ".join(f"{x:.3g}°" for x in np.atleast_1d(values))
+
+
 def _channel_cases(rng):
-    yield Case("the clip's ZXY order, (30°, -50°, 70°)", (ZXY, np.array([30.0, -50.0, 70.0])))
-    yield Case("one channel: Zrotation 90°", (["Zrotation"], np.array([90.0])))
-    yield Case("XYZ order, (10°, 20°, 30°)", (["Xrotation", "Yrotation", "Zrotation"], np.array([10.0, 20.0, 30.0])))
-    yield Case("root with position channels first", (ROOT6, np.array([12.0, 93.5, -4.0, 15.0, -25.0, 40.0])))
+    v = Vary(rng)
+    clip = v.uniform(np.array([30.0, -50.0, 70.0]), -180, 180, 3)
+    yield Case(f"the clip's ZXY order, ({_deg3(clip)})", (ZXY, clip))
+    v = Vary(rng)
+    letter = v.choice("Z", "XYZ")
+    turn = v.uniform(90.0, -180, 180)
+    yield Case(f"one channel: {letter}rotation {turn:.3g}°", ([f"{letter}rotation"], np.array([turn])))
+    v = Vary(rng)
+    xyz = v.uniform(np.array([10.0, 20.0, 30.0]), -180, 180, 3)
+    yield Case(f"XYZ order, ({_deg3(xyz)})", (["Xrotation", "Yrotation", "Zrotation"], xyz))
+    v = Vary(rng)
+    yield Case("root with position channels first",
+               (ROOT6, np.concatenate([v.uniform(np.array([12.0, 93.5, -4.0]), -100, 100, 3),
+                                       v.uniform(np.array([15.0, -25.0, 40.0]), -180, 180, 3)])))
+    v = Vary(rng)
     yield Case("position channels between rotations", (["Yrotation", "Xposition", "Xrotation"],
-                                                        np.array([60.0, 5.0, 30.0])))
-    yield Case("gimbal lock of ZXY: X = 90°", (ZXY, np.array([40.0, 90.0, -25.0])))
-    yield Case("all zero", (ZXY, np.zeros(3)))
+                                                        np.array([v.uniform(60.0, -180, 180), v.uniform(5.0, -50, 50),
+                                                                  v.uniform(30.0, -180, 180)])))
+    v = Vary(rng)
+    yield Case(v.name("gimbal lock of ZXY: X = 90°", f"gimbal lock of ZXY: X = {v.sign() * 90:+.0f}°"),
+               (ZXY, np.array([v.uniform(40.0, -180, 180), 90.0 if v.public else float(rng.choice([-90.0, 90.0])),
+                               v.uniform(-25.0, -180, 180)])))
+    v = Vary(rng)
+    if v.public:
+        yield Case("all zero", (ZXY, np.zeros(3)))
+    else:   # zeros are zeros: beside random angles in a batch of 2, so the input is new
+        order = ORDERS[int(rng.integers(len(ORDERS)))]
+        frames = np.array([np.zeros(3), rng.uniform(-180, 180, size=3)])[:: int(v.sign())]
+        yield Case(f"all zero ({order}), beside a random frame (a batch of 2)", ([f"{a}rotation" for a in order],
+                                                                                  frames))
     yield Case("a batch of 4 frames", (["Yrotation", "Zrotation", "Xrotation"], rng.uniform(-180, 180, size=(4, 3))))
     for k in range(4):
         order = ORDERS[int(rng.integers(len(ORDERS)))]
@@ -95,33 +122,57 @@ $R_c$ = `ref.rot_axis(c, np.radians(a))`, skipping the position channels.""",
 # --------------------------------------------------------------------------- positional_jacobian
 
 
+def _moved(v, axes, pivots, end):
+    """A Jacobian case as it is (public seed), or turned and moved as a whole: every column turns with it."""
+    axes, pivots, end = (np.asarray(x, dtype=float) for x in (axes, pivots, end))
+    if v.public:
+        return axes, pivots, end
+    G, shift = v.rotation(), v.uniform(np.zeros(3), -2, 2, 3)
+    return axes @ G.T, pivots @ G.T + shift, end @ G.T + shift
+
+
 def _jacobian_cases(rng):
-    yield Case("turn about z at the origin, point on +x", (np.array([[0.0, 0.0, 1.0]]), np.zeros((1, 3)),
-                                                          np.array([1.0, 0.0, 0.0])))
-    yield Case("three world axes at one pivot", (np.eye(3), np.tile([0.5, 0.0, 0.0], (3, 1)),
-                                                 np.array([0.5, 1.0, 0.0])))
-    yield Case("pivot away from the origin", (np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
-                                              np.array([[0.0, 2.0, 0.0], [1.0, 1.0, 1.0]]), np.array([1.0, 2.0, 3.0])))
-    yield Case("point on the axis: zero column", (np.array([[0.0, 1.0, 0.0]]), np.array([[0.0, 0.0, 0.0]]),
-                                                 np.array([0.0, 2.0, 0.0])))
-    yield Case("planar chain (axes all z)", (np.tile([0.0, 0.0, 1.0], (3, 1)),
-                                             np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.8, 0.4, 0.0]]),
-                                             np.array([1.0, 0.6, 0.0])))
+    v = Vary(rng)
+    yield Case(v.name("turn about z at the origin, point on +x", "turn about an axis through the pivot, point ⟂ to it"),
+               _moved(v, np.array([[0.0, 0.0, 1.0]]), np.zeros((1, 3)), np.array([1.0, 0.0, 0.0])))
+    v = Vary(rng)
+    yield Case(v.name("three world axes at one pivot", "three perpendicular axes at one pivot"),
+               _moved(v, np.eye(3), np.tile([0.5, 0.0, 0.0], (3, 1)), np.array([0.5, 1.0, 0.0])))
+    v = Vary(rng)
+    yield Case("pivot away from the origin", _moved(v, np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+                                                    np.array([[0.0, 2.0, 0.0], [1.0, 1.0, 1.0]]),
+                                                    np.array([1.0, 2.0, 3.0])))
+    v = Vary(rng)
+    yield Case("point on the axis: zero column", _moved(v, np.array([[0.0, 1.0, 0.0]]), np.array([[0.0, 0.0, 0.0]]),
+                                                        np.array([0.0, 2.0, 0.0]) * v.scale(0.5, 2.0)))
+    v = Vary(rng)
+    yield Case(v.name("planar chain (axes all z)", "planar chain (all axes parallel)"),
+               _moved(v, np.tile([0.0, 0.0, 1.0], (3, 1)),
+                      np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.8, 0.4, 0.0]]), np.array([1.0, 0.6, 0.0])))
     for k in range(4):
         m = int(rng.integers(2, 7))
         axes = rng.normal(size=(m, 3))
         axes /= np.linalg.norm(axes, axis=-1, keepdims=True)
         yield Case(f"random {k + 1} ({m} DOFs)", (axes, rng.normal(size=(m, 3)), rng.normal(size=3)))
+    # batches of poses, (..., m, 3) with (..., 3): one of 2 poses, and one with as many poses as DOFs, where
+    # end - pivots without a new axis on end broadcasts without an error and pairs poses with DOFs
+    for poses, m in ((2, 3), (4, 4)):
+        axes = rng.normal(size=(poses, m, 3))
+        axes /= np.linalg.norm(axes, axis=-1, keepdims=True)
+        yield Case(f"a batch of {poses} poses, {m} DOFs each", (axes, rng.normal(size=(poses, m, 3)),
+                                                                rng.normal(size=(poses, 3))))
 
 
 def _jacobian_variant(axes, pivots, end, mistake):
     w, p, e = (np.asarray(x, dtype=float) for x in (axes, pivots, end))
     if mistake == "cross product reversed":
-        cols = np.cross(e - p, w)
+        cols = np.cross(e[..., None, :] - p, w)
     elif mistake == "lever from the base":
-        cols = np.cross(w, e - p[..., :1, :])
+        cols = np.cross(w, e[..., None, :] - p[..., :1, :])
+    elif mistake == "no new axis":
+        cols = np.cross(w, e - p)
     else:   # "lever from the origin"
-        cols = np.cross(w, e)
+        cols = np.cross(w, np.broadcast_to(e[..., None, :], p.shape))
     return np.swapaxes(cols, -1, -2)
 
 
@@ -145,6 +196,10 @@ with velocity $\boldsymbol\omega \times (\mathbf p - \mathbf p_k)$: column $k$ i
                       "p − p_k, not p − p_0.", _jac("lever from the base")),
         Misconception("lever from the origin", "The axis passes through the joint, not through the world "
                       "origin: use p − p_k, not p.", _jac("lever from the origin")),
+        Misconception("end − pivots without a new axis", "end has one point per pose, (..., 3), and pivots one per "
+                      "DOF, (..., m, 3): end[..., None, :] − pivots gives every DOF its lever. Without the new axis "
+                      "numpy pairs the poses with the DOFs (or raises when their numbers differ).",
+                      _jac("no new axis")),
     ),
 )
 
@@ -154,14 +209,29 @@ with velocity $\boldsymbol\omega \times (\mathbf p - \mathbf p_k)$: column $k$ i
 
 def _dls_cases(rng):
     rest = np.tile([1.0, 0.0, 0.0, 0.0], (3, 1))
-    bent = ref.axis_angle_to_quat([[1, 0, 0], [0, 0, 1], [1, 0, 1]], [0.4, -0.6, 0.5])
-    yield Case("bent chain, nearby target, no limits", (bent, BONES, np.array([0.1, 0.6, 0.2])))
-    yield Case("straight chain (singular J), damping 0.1", (rest, BONES, np.array([0.2, 0.6, 0.1])))
-    yield Case("target far away: the error is clamped", (bent, BONES, np.array([3.0, -1.0, 2.0])))
-    yield Case("cone limit 20° bites", (bent, BONES, np.array([0.5, 0.2, 0.3])), {"max_swing": np.radians(20.0)})
-    yield Case("cone 30° and twist ±10°", (bent, BONES, np.array([-0.3, 0.4, 0.3])),
+
+    def bent(v):
+        """The notebook's bent chain (public seed), or another bend."""
+        if v.public:
+            return ref.axis_angle_to_quat([[1, 0, 0], [0, 0, 1], [1, 0, 1]], [0.4, -0.6, 0.5])
+        return ref.axis_angle_to_quat(rng.normal(size=(3, 3)), rng.uniform(0.2, 0.8, size=3))
+
+    def near(v, target):
+        return np.asarray(target, dtype=float) + (0.0 if v.public else rng.normal(scale=0.05, size=3))
+
+    v = Vary(rng)
+    yield Case("bent chain, nearby target, no limits", (bent(v), BONES, near(v, [0.1, 0.6, 0.2])))
+    v = Vary(rng)
+    yield Case("straight chain (singular J), damping 0.1", (rest, BONES, near(v, [0.2, 0.6, 0.1])))
+    v = Vary(rng)
+    yield Case("target far away: the error is clamped", (bent(v), BONES, near(v, [3.0, -1.0, 2.0]) * v.sign()))
+    v = Vary(rng)
+    yield Case("cone limit 20° bites", (bent(v), BONES, near(v, [0.5, 0.2, 0.3])), {"max_swing": np.radians(20.0)})
+    v = Vary(rng)
+    yield Case("cone 30° and twist ±10°", (bent(v), BONES, near(v, [-0.3, 0.4, 0.3])),
                {"max_swing": np.radians(30.0), "twist_range": np.radians([-10.0, 10.0])})
-    yield Case("strong damping 0.5", (bent, BONES, np.array([0.1, 0.6, 0.2])), {"damping": 0.5})
+    v = Vary(rng)
+    yield Case("strong damping 0.5", (bent(v), BONES, near(v, [0.1, 0.6, 0.2])), {"damping": 0.5})
     for k in range(4):
         q = _random_quats(rng, 3)
         target = rng.normal(size=3) * 0.5
@@ -177,7 +247,8 @@ def _dls_variant(quats, bones, target, damping=0.1, max_swing=None, twist_range=
     if mistake != "error not clamped":
         e = e * min(1.0, ik3d.MAX_STEP_3D * np.linalg.norm(bones, axis=-1).sum() / max(np.linalg.norm(e), 1e-300))
     J = ref.ball_chain_jacobian(q, bones)
-    dw = (J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(3), e)).reshape(-1, 3)
+    mu = damping if mistake == "lambda" else damping**2
+    dw = (J.T @ np.linalg.solve(J @ J.T + mu * np.eye(3), e)).reshape(-1, 3)
     out = []
     for i in range(len(bones)):
         half = dw[i] if mistake == "full angle in the exponential" else 0.5 * dw[i]
@@ -212,7 +283,7 @@ $q_i' = Q_{i-1}^* \otimes r \otimes Q_i$ ($Q_{-1} = 1$). Then
     points=3,
     oracle=ref.dls_step,
     cases=_dls_cases,
-    compare=same_quaternion_rotation(atol=1e-8),
+    compare=same_quaternion_rotation(atol=1e-8, answer={"kind": "step", "start": 0}),
     misconceptions=(
         Misconception("limits ignored", "Apply the joint limits inside the step: after turning every joint, "
                       "clamp it with ref.clamp_joint(q, bones, max_swing, twist_range) (cone about the bone).",
@@ -225,6 +296,9 @@ $q_i' = Q_{i-1}^* \otimes r \otimes Q_i$ ($Q_{-1} = 1$). Then
         Misconception("error not clamped", "Shorten the error to at most MAX_STEP_3D (20 %) of the chain's "
                       "length before solving: far targets otherwise give huge, wrong steps.",
                       _dls("error not clamped")),
+        Misconception("λ instead of λ²", "The penalty is λ²|Δω|², so the matrix is J Jᵀ + λ² I: with λ I the "
+                      "damping is 1/λ times too strong (10 times for λ = 0.1) and every step too short.",
+                      _dls("lambda")),
     ),
 )
 
@@ -250,21 +324,36 @@ PREDICT_EULER_LOCK_STEP = prediction(
 
 
 def _two_bone_cases(rng):
-    yield Case("arm along x, target at √2, pole above: right angle", (np.zeros(3), np.array([1.0, 0, 0]),
-                                                                    np.array([2.0, 0, 0]), np.array([np.sqrt(2), 0, 0]),
-                                                                    np.array([0.0, 5.0, 0.0])))
-    yield Case("leg: hip, knee, ankle; pole in front", (np.array([0.0, 90.0, 0.0]), np.array([0.0, 48.0, 3.0]),
-                                                       np.array([0.0, 8.0, 0.0]), np.array([5.0, 15.0, 10.0]),
-                                                       np.array([0.0, 50.0, 40.0])))
-    yield Case("target out of reach: stretched", (np.zeros(3), np.array([1.0, 0, 0]), np.array([1.0, 0.5, 0]),
-                                                  np.array([0.0, 10.0, 0.0]), np.array([1.0, 0.0, 0.0])))
-    yield Case("target too close: folded", (np.zeros(3), np.array([1.0, 0, 0]), np.array([1.0, 0.5, 0]),
-                                            np.array([0.0, 0.1, 0.0]), np.array([1.0, 0.0, 0.0])))
-    yield Case("unequal bones, pole behind", (np.zeros(3), np.array([0.0, -0.6, 0.0]), np.array([0.0, -0.6, 0.3]),
-                                              np.array([0.2, -0.5, 0.2]), np.array([0.0, 0.0, -1.0])))
-    yield Case("batch of 3 targets", (np.zeros(3), np.array([1.0, 0, 0]), np.array([2.0, 0, 0]),
-                                      np.array([[1.0, 1.0, 0.0], [0.0, 1.5, 0.5], [-1.2, 0.0, 0.3]]),
-                                      np.array([0.0, 0.0, 3.0])))
+    def moved(v, *points):
+        """A limb as it is (public seed), or turned, moved and scaled as a whole: the answer moves with it."""
+        points = [np.asarray(p, dtype=float) for p in points]
+        if v.public:
+            return tuple(points)
+        G, shift, k = v.rotation(), v.uniform(np.zeros(3), -2, 2, 3), v.scale(0.5, 2.0)
+        return tuple(k * p @ G.T + shift for p in points)
+
+    v = Vary(rng)
+    yield Case(v.name("arm along x, target at √2, pole above: right angle", "straight arm, target at √2 of the bones, "
+                                                                           "pole to one side: right angle"),
+               moved(v, np.zeros(3), [1.0, 0, 0], [2.0, 0, 0], [np.sqrt(2), 0, 0], [0.0, 5.0, 0.0]))
+    v = Vary(rng)
+    yield Case(v.name("leg: hip, knee, ankle; pole in front", "leg: hip, knee, ankle; pole in front, turned"),
+               moved(v, [0.0, 90.0, 0.0], [0.0, 48.0, 3.0], [0.0, 8.0, 0.0], [5.0, 15.0, 10.0], [0.0, 50.0, 40.0]))
+    v = Vary(rng)
+    yield Case("target out of reach: stretched", moved(v, np.zeros(3), [1.0, 0, 0], [1.0, 0.5, 0], [0.0, 10.0, 0.0],
+                                                       [1.0, 0.0, 0.0]))
+    v = Vary(rng)
+    yield Case("target too close: folded", moved(v, np.zeros(3), [1.0, 0, 0], [1.0, 0.5, 0], [0.0, 0.1, 0.0],
+                                                 [1.0, 0.0, 0.0]))
+    v = Vary(rng)
+    yield Case("unequal bones, pole behind", moved(v, np.zeros(3), [0.0, -0.6, 0.0], [0.0, -0.6, 0.3], [0.2, -0.5, 0.2],
+                                                   [0.0, 0.0, -1.0]))
+    v = Vary(rng)
+    yield Case("batch of 3 targets", moved(v, np.zeros(3), [1.0, 0, 0], [2.0, 0, 0],
+                                           [[1.0, 1.0, 0.0], [0.0, 1.5, 0.5], [-1.2, 0.0, 0.3]], [0.0, 0.0, 3.0]))
+    v = Vary(rng)
+    yield Case("pole away from the limb's plane", moved(v, np.zeros(3), [0.6, 0.3, 0.0], [1.2, 0.0, 0.0],
+                                                        [1.0, 0.2, 0.1], [0.2, 0.0, 2.0]))
     for k in range(4):
         r, m, t = rng.normal(size=(3, 3))
         l1, l2 = np.linalg.norm(m - r), np.linalg.norm(t - m)
@@ -280,7 +369,7 @@ def _two_bone_variant(root, mid, tip, target, pole, mistake):
     dist = np.linalg.norm(v, axis=-1, keepdims=True)
     u = v / dist
     d = dist if mistake == "no clipping" else np.clip(dist, abs(l1 - l2), l1 + l2)
-    s = p - r
+    s = (m - r if mistake == "pole ignored" else p - r) + 0.0 * u
     w = s if mistake == "pole not projected" else s - np.sum(s * u, axis=-1, keepdims=True) * u
     w = w / np.linalg.norm(w, axis=-1, keepdims=True)
     if mistake == "angle at the wrong joint":
@@ -295,7 +384,11 @@ def _two_bone_variant(root, mid, tip, target, pole, mistake):
 
 
 def _tb(mistake):
-    return lambda *args: _two_bone_variant(*args, mistake=mistake)
+    def wrong(*args):
+        with np.errstate(invalid="ignore", divide="ignore"):   # "pole ignored" breaks down on a straight limb
+            return _two_bone_variant(*args, mistake=mistake)
+
+    return wrong
 
 
 TWO_BONE_IK = Exercise(
@@ -308,7 +401,7 @@ mid $= \mathbf r + l_1(\cos\alpha\,\hat{\mathbf u} + \sin\alpha\,\hat{\mathbf w}
     points=3,
     oracle=ref.two_bone_ik,
     cases=_two_bone_cases,
-    compare=each(allclose(atol=1e-9), allclose(atol=1e-9)),
+    compare=each(allclose(atol=1e-9), allclose(atol=1e-9), names=("the new middle joint", "the new tip")),
     misconceptions=(
         Misconception("angle at the wrong joint", "α is the angle at the root between the target direction and "
                       "the upper bone: cos α = (l1² + d² − l2²) / (2 l1 d), the side opposite α being l2.",
@@ -318,6 +411,10 @@ mid $= \mathbf r + l_1(\cos\alpha\,\hat{\mathbf u} + \sin\alpha\,\hat{\mathbf w}
                       _tb("pole not projected")),
         Misconception("away from the pole", "The middle joint goes to the pole's side: + sin α ŵ with ŵ pointing "
                       "towards the pole.", _tb("away from the pole")),
+        Misconception("pole ignored (the elbow stays in the limb's plane)", "The new elbow goes towards the pole: "
+                      "ŵ is the part of (pole − root) perpendicular to the target direction û. Bending in the plane "
+                      "of the current limb (mid − root) ignores the pole, and breaks down when the limb is straight "
+                      "along the target.", _tb("pole ignored")),
         Misconception("no clipping", "Clip d to [|l1 − l2|, l1 + l2] first: out of reach, the limb stretches "
                       "towards the target and the tip stops at r + d û; putting it on the target anyway "
                       "stretches the lower bone.", _tb("no clipping")),
@@ -340,13 +437,37 @@ PREDICT_POLE_VECTOR = prediction(
 
 
 def _floor_cases(rng):
-    yield Case("one point below, one above (floor y = 0)", (np.array([[0.0, -0.5, 2.0], [1.0, 3.0, 0.0]]),))
-    yield Case("points exactly on the floor stay", (np.array([[1.0, 0.0, 1.0], [-2.0, 0.0, 5.0]]),))
-    yield Case("floor at height 2 with a normal of length 3", (np.array([[0.0, 1.0, 0.0], [0.0, 2.5, 1.0]]),
-                                                               np.array([0.0, 3.0, 0.0]), 2.0))
-    yield Case("tilted floor", (np.array([[0.0, 0.0, 0.0], [1.0, -1.0, 0.5], [0.0, 2.0, 0.0]]),
-                                np.array([1.0, 1.0, 0.0]), 0.5))
-    yield Case("z-up floor", (np.array([[0.3, 0.2, -0.1], [0.0, 0.0, 0.4]]), np.array([0.0, 0.0, 1.0]), 0.0))
+    def points(v, public, below):
+        """``public``, or as many random points, the first ``below`` of them under the floor y = 0."""
+        public = np.asarray(public, dtype=float)
+        if v.public:
+            return public
+        out = rng.normal(size=public.shape)
+        out[:, 1] = np.abs(out[:, 1]) + 0.1
+        out[:below, 1] *= -1
+        return out
+
+    v = Vary(rng)
+    yield Case("one point below, one above (floor y = 0)", (points(v, [[0.0, -0.5, 2.0], [1.0, 3.0, 0.0]], 1),))
+    v = Vary(rng)
+    on = points(v, [[1.0, 0.0, 1.0], [-2.0, 0.0, 5.0]], 0)
+    on[:, 1] = 0.0
+    yield Case("points exactly on the floor stay", (on,))
+    v = Vary(rng)
+    up = v.direction([0.0, 3.0, 0.0])
+    height = v.uniform(2.0, 0.5, 3.0)
+    unit = up / 3.0
+    x = (np.array([[0.0, 1.0, 0.0], [0.0, 2.5, 1.0]]) if v.public
+         else np.array([rng.normal(size=3), rng.normal(size=3)]) * 0.3 + np.outer([height - 1.0, height + 0.5], unit))
+    yield Case(v.name("floor at height 2 with a normal of length 3", f"floor at height {height:.3g} with a normal of "
+                                                                     "length 3"), (x, up, height))
+    v = Vary(rng)
+    tilt = v.direction([1.0, 1.0, 0.0])
+    tilted = v.uniform(np.array([[0.0, 0.0, 0.0], [1.0, -1.0, 0.5], [0.0, 2.0, 0.0]]), -2, 2, (3, 3))
+    yield Case("tilted floor", (tilted, tilt, v.uniform(0.5, -1, 1)))
+    v = Vary(rng)
+    yield Case("z-up floor", (v.uniform(np.array([[0.3, 0.2, -0.1], [0.0, 0.0, 0.4]]), -1, 1, (2, 3)),
+                              np.array([0.0, 0.0, 1.0]), v.uniform(0.0, -0.5, 0.5)))
     for k in range(4):
         n = rng.normal(size=3)
         yield Case(f"random {k + 1}", (rng.normal(size=(6, 3)), n, float(rng.normal())))
@@ -360,6 +481,8 @@ def _floor_variant(points, normal=(0.0, 1.0, 0.0), height=0.0, mistake=""):
         return x + (height - x @ nh)[..., None] * nh
     if mistake == "normal not normalized":
         return x + np.maximum(0.0, height - x @ n)[..., None] * n
+    if mistake == "height ignored":
+        return x + np.maximum(0.0, -(x @ nh))[..., None] * nh
     if mistake == "only the y coordinate":
         out = x.copy()
         out[..., 1] = np.maximum(out[..., 1], height)
@@ -389,6 +512,8 @@ $\max(0, h - \hat{\mathbf n}\cdot\mathbf x)$, and $\mathbf x' = \mathbf x + \tex
                       "clipping the y coordinate.", _fl("only the y coordinate")),
         Misconception("pushed the wrong way", "A point below the floor moves up, along +n̂, by the depth "
                       "max(0, h − n̂·x).", _fl("pushed the wrong way")),
+        Misconception("floor height ignored", "The floor is n̂·x = h, not n̂·x = 0: a point is below it when "
+                      "n̂·x < h, and its depth is h − n̂·x.", _fl("height ignored")),
     ),
 )
 

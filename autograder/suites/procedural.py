@@ -29,6 +29,7 @@ from artanim_ref.skeleton import MatrixStack
 from artanim_ref.transforms import make_transform, transform_points, translation
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.student.compare import allclose, each, same_rotation_via
+from autograder.suites._vary import Vary
 
 ASSIGNMENT = "06_procedural"
 
@@ -48,18 +49,61 @@ def _time(h=0.0, m=0.0, s=0.0):
     return float(h * HOUR + m * MINUTE + s)
 
 
+def _clock_text(seconds: float) -> str:
+    """``h:mm:ss`` of a clock reading (12-hour dial, 12 for 0)."""
+    s = float(seconds) % (12 * HOUR)
+    h, rest = divmod(s, HOUR)
+    m, sec = divmod(rest, MINUTE)
+    whole = abs(sec - round(sec)) < 1e-9
+    return f"{int(h) or 12}:{int(m):02d}:" + (f"{int(round(sec)):02d}" if whole else f"{sec:05.2f}")
+
+
 def _clock_times(rng):
-    yield Case("3:25:40", (_time(3, 25, 40),))
-    yield Case("12:00:00 (s = 0): every hand up", (0.0,))
-    yield Case("3:00: minute hand up, hour hand right", (_time(3),))
-    yield Case("6:00", (_time(6),))
-    yield Case("9:45:20", (_time(9, 45, 20),))
-    yield Case("2:30: hour hand half-way between 2 and 3", (_time(2, 30),))
-    yield Case("1:05:27.27: minute and hour hands coincide", (12 * HOUR / 11,))
-    yield Case("fractional seconds 0:00:12.5", (12.5,))
-    yield Case("12 hours later (s = 43200)", (12 * HOUR,))
-    yield Case("before noon: s = -30 (11:59:30)", (-30.0,))
-    yield Case("a week of seconds", (7 * 24 * HOUR + 17.0,))
+    def later(v):
+        """0 (public seed), or a random whole number of half-days: the same clock reading, another input."""
+        return 0 if v.public else int(rng.integers(1, 61))
+
+    def days(k: int) -> str:
+        return "" if not k else f", {k} half-days later"
+
+    v = Vary(rng)
+    t = _time(3, 25, 40) if v.public else _time(rng.integers(1, 12), rng.integers(1, 60), rng.integers(1, 60))
+    yield Case(v.name("3:25:40", f"{_clock_text(t)}: every hand off the hour marks"), (t,))
+    v = Vary(rng)
+    k = later(v)
+    yield Case(v.name("12:00:00 (s = 0): every hand up", f"12:00:00 after {k} half-days (s = {k * 12 * HOUR:g}): "
+                                                        "every hand up"), (k * 12 * HOUR,))
+    v = Vary(rng)
+    hour, k = v.choice(3, [1, 2, 4, 5, 7, 8, 10, 11]), later(v)
+    yield Case(v.name("3:00: minute hand up, hour hand right", f"{hour}:00: minute hand up, hour hand on the {hour}"
+                                                              f"{days(k)}"), (_time(hour) + k * 12 * HOUR,))
+    v = Vary(rng)
+    k = later(v)
+    yield Case(f"6:00{days(k)}", (_time(6) + k * 12 * HOUR,))
+    v = Vary(rng)
+    t = _time(9, 45, 20) if v.public else float(rng.uniform(0, 12 * HOUR))
+    yield Case(_clock_text(t), (t,))
+    v = Vary(rng)
+    hour, k = v.choice(2, [1, 3, 4, 5, 7, 8, 9, 10, 11]), later(v)
+    yield Case(f"{hour}:30: hour hand half-way between {hour} and {hour % 12 + 1}{days(k)}",
+               (_time(hour, 30) + k * 12 * HOUR,))
+    v = Vary(rng)
+    meeting, k = v.choice(1, list(range(1, 11))), later(v)
+    yield Case(f"{_clock_text(meeting * 12 * HOUR / 11)}: minute and hour hands coincide{days(k)}",
+               (meeting * 12 * HOUR / 11 + k * 12 * HOUR,))
+    v = Vary(rng)
+    t = 12.5 if v.public else float(np.round(rng.uniform(0, HOUR), 2))
+    yield Case(v.name("fractional seconds 0:00:12.5", f"fractional seconds {_clock_text(t)}"), (t,))
+    v = Vary(rng)
+    start = 0.0 if v.public else float(rng.uniform(0, 12 * HOUR))
+    yield Case(v.name("12 hours later (s = 43200)", f"12 hours after {_clock_text(start)}"), (start + 12 * HOUR,))
+    v = Vary(rng)
+    before = 30.0 if v.public else float(np.round(rng.uniform(1, HOUR), 1))
+    yield Case(v.name("before noon: s = -30 (11:59:30)", f"before noon: s = {-before:g} ({_clock_text(-before)})"),
+               (-before,))
+    v = Vary(rng)
+    week = 7 * 24 * HOUR + 17.0 if v.public else float(rng.integers(8, 31) * 24 * HOUR + rng.uniform(0, 24 * HOUR))
+    yield Case(v.name("a week of seconds", f"{int(week // (24 * HOUR))} days of seconds"), (week,))
     yield Case("batch of times, shape (2, 3)", (rng.uniform(0, 12 * HOUR, size=(2, 3)),))
     for k in range(4):
         yield Case(f"random time {k + 1}", (float(rng.uniform(0, 12 * HOUR)),))
@@ -102,12 +146,15 @@ CLOCK_ANGLES = Exercise(
 
 
 def _tips_cases(rng):
-    lengths = [0.9, 0.75, 0.5]
     for case in _clock_times(rng):
+        v = Vary(rng)
+        lengths = v.uniform([0.9, 0.75, 0.5], 0.2, 1.2, 3)
         yield Case(case.name, (case.args[0], lengths))
-        if case.name.startswith("3:00"):
-            yield Case("3:00 with unit hands", (_time(3), [1.0, 1.0, 1.0]))
-            yield Case("3:00, lengths (1, 2, 3)", (_time(3), [1.0, 2.0, 3.0]))
+        if case.name.startswith("3:00") or (not v.public and ":00: minute hand up" in case.name):
+            yield Case("3:00 with unit hands" if v.public else f"{case.name.split(':')[0]}:00 with unit hands",
+                       (case.args[0], [1.0, 1.0, 1.0]))
+            yield Case(v.name("3:00, lengths (1, 2, 3)", f"{case.name.split(':')[0]}:00, lengths (1, 2, 3)"),
+                       (case.args[0], [1.0, 2.0, 3.0]))
 
 
 def _tips_from(theta, lengths, start):
@@ -127,7 +174,9 @@ CLOCK_HAND_TIPS = Exercise(
         Misconception("hands start at 3 o'clock", "12 o'clock is +y: turn the hand (0, ℓ, 0) by R_z(θ); "
                       "(ℓ cos θ, ℓ sin θ) starts the hands at 3 o'clock (+x).",
                       lambda s, lengths: _tips_from(clock_angles(s), lengths, "x")),
-        Misconception("counterclockwise", CLOCKWISE_HINT,
+        Misconception("counterclockwise", "Your hands turn counterclockwise: the tip is R_z(θ) @ (0, ℓ, 0) with "
+                      "the clockwise (negative) θ of clock_angles. A positive angle turns them the other way, and so "
+                      "does the hand multiplied from the left, (0, ℓ, 0) @ R_z(θ), which is R_z(θ)ᵀ v, the turn by -θ.",
                       lambda s, lengths: _tips_from(-clock_angles(s), lengths, "y")),
         Misconception("hour hand from whole hours", HOURS_ONLY_HINT,
                       lambda s, lengths: _tips_from(_angles_wrong(s, whole_hours=True), lengths, "y")),
@@ -144,15 +193,27 @@ DEG = np.pi / 180
 
 
 def _leg_cases(rng):
-    yield Case("bent leg θ1 = 60°, θ2 = -45°", (60 * DEG, -45 * DEG, [0.4, 0.45]))
-    yield Case("straight along x", (0.0, 0.0, [0.4, 0.45]))
-    yield Case("θ1 = 90°, θ2 = 90°", (np.pi / 2, np.pi / 2, [1.0, 2.0]))
-    yield Case("knee only: θ2 = 90°", (0.0, np.pi / 2, [1.0, 1.0]))
-    yield Case("folded back: θ2 = 180°", (30 * DEG, np.pi, [1.0, 1.0]))
-    yield Case("tiny angles 1e-9", (1e-9, -1e-9, [0.4, 0.45]))
+    def lengths(v):
+        return v.uniform([0.4, 0.45], 0.2, 1.0, 2)
+
+    v = Vary(rng)
+    t1, t2 = v.angle(60 * DEG, 0.3, 2.8), v.angle(-45 * DEG, -2.8, -0.3)
+    yield Case(f"bent leg θ1 = {np.degrees(t1):.3g}°, θ2 = {np.degrees(t2):.3g}°", (t1, t2, lengths(v)))
+    v = Vary(rng)
+    yield Case("straight along x", (0.0, 0.0, lengths(v)))
+    v = Vary(rng)
+    yield Case("θ1 = 90°, θ2 = 90°", (np.pi / 2, np.pi / 2, v.uniform([1.0, 2.0], 0.2, 2.0, 2)))
+    v = Vary(rng)
+    yield Case("knee only: θ2 = 90°", (0.0, np.pi / 2, v.uniform([1.0, 1.0], 0.2, 2.0, 2)))
+    v = Vary(rng)
+    yield Case("folded back: θ2 = 180°", (v.angle(30 * DEG), np.pi, v.uniform([1.0, 1.0], 0.2, 2.0, 2)))
+    v = Vary(rng)
+    yield Case("tiny angles 1e-9", (1e-9 * v.sign(), -1e-9 * v.sign(), lengths(v)))
     yield Case("batch of 5 poses", (rng.uniform(-np.pi, np.pi, size=5), rng.uniform(-np.pi, np.pi, size=5),
                                     [0.3, 0.6]))
-    yield Case("one θ1, several θ2 (broadcast)", (0.5, np.linspace(-1, 1, 4), [0.4, 0.45]))
+    v = Vary(rng)
+    yield Case("one θ1, several θ2 (broadcast)", (v.angle(0.5), v.uniform(np.linspace(-1, 1, 4), -np.pi, np.pi, 4),
+                                                  lengths(v)))
     for k in range(4):
         yield Case(f"random {k + 1}", (float(rng.uniform(-np.pi, np.pi)), float(rng.uniform(-np.pi, np.pi)),
                                        rng.uniform(0.1, 1.0, size=2)))
@@ -187,12 +248,31 @@ def _leg_premultiplied(theta1, theta2, lengths):
                      transform_points(R2 @ knee, [L2, 0.0, 0.0])], axis=-2)
 
 
+def _leg_without_pops(theta1, theta2, lengths):
+    """draw_bug_leg for each pose of the batch on one stack, never popped: each starts at the last one's foot."""
+    t1, t2 = np.broadcast_arrays(np.asarray(theta1, dtype=float), np.asarray(theta2, dtype=float))
+    L1, L2 = np.asarray(lengths, dtype=float)
+    M = np.eye(4)
+    points = np.zeros(t1.shape + (3, 3))
+    for index in np.ndindex(t1.shape):
+        M = M @ make_transform(rot_z(t1[index]))
+        points[index + (0,)] = M[:3, 3]
+        M = M @ translation([L1, 0.0, 0.0])
+        points[index + (1,)] = M[:3, 3]
+        M = M @ make_transform(rot_z(t2[index]))
+        points[index + (2,)] = transform_points(M, [L2, 0.0, 0.0])
+    return points
+
+
+LEG_POINTS = {"kind": "points", "names": ["hip", "knee", "foot"], "batch": "pose", "inputs": ["theta1", "theta2"]}
+"""bug_leg_points's answer, ``(..., 3, 3)``: the hip, knee and foot of each pose of the batch."""
+
 BUG_LEG_POINTS = Exercise(
     name="bug_leg_points",
     points=3,
     oracle=bug_leg_points,
     cases=_leg_cases,
-    compare=allclose(atol=1e-9),
+    compare=allclose(atol=1e-9, answer=LEG_POINTS),
     misconceptions=(
         Misconception("forgot the first segment's rotation", "The stack keeps rotate(θ1) when it draws the "
                       "second segment: the foot's direction is θ1 + θ2, not θ2.", _leg_absolute),
@@ -205,6 +285,9 @@ BUG_LEG_POINTS = Exercise(
                       "and the knee stays at (L1, 0, 0) whatever θ1.", _leg_premultiplied),
         Misconception("degrees for radians", DEGREES_HINT,
                       lambda t1, t2, lengths: bug_leg_points(np.degrees(t1), np.degrees(t2), lengths)),
+        Misconception("no pop between legs", "Each pose of the batch is a leg of its own, drawn from the hip: "
+                      "push before it and pop after it (draw_bug_leg's glPushMatrix and glPopMatrix), or every leg "
+                      "starts where the last one's foot ended.", _leg_without_pops),
     ),
 )
 
@@ -213,16 +296,28 @@ BUG_LEG_POINTS = Exercise(
 
 
 def _gait_cases(rng):
-    yield Case("φ = 100° (first tripod in stance)", (100 * DEG,))
-    yield Case("φ = 0: first tripod starts its stance", (0.0,))
-    yield Case("φ = 90°: mid-stance, legs at rest direction", (np.pi / 2,))
-    yield Case("φ = 180°: the tripods switch", (np.pi,))
-    yield Case("φ = 270°: mid-swing of the first tripod", (3 * np.pi / 2,))
-    yield Case("just before a full cycle", (TAU - 1e-9,))
-    yield Case("negative phase -100°", (-100 * DEG,))
-    yield Case("ten cycles later", (20 * np.pi + 1.0,))
-    yield Case("other gait parameters", (2.0,), {"amplitude": 0.5, "knee": 0.3, "lift": 0.8})
-    yield Case("no knee and no lift", (4.0,), {"amplitude": 0.2, "knee": 0.0, "lift": 0.0})
+    def gait(v):
+        """The default gait (public seed), or random gait parameters: the same phase, another walk."""
+        if v.public:
+            return {}
+        return {"amplitude": float(rng.uniform(0.1, 0.6)), "knee": float(rng.uniform(0, 1)),
+                "lift": float(rng.uniform(0.1, 1))}
+
+    phases = [("φ = 100° (first tripod in stance)", 100 * DEG), ("φ = 0: first tripod starts its stance", 0.0),
+              ("φ = 90°: mid-stance, legs at rest direction", np.pi / 2), ("φ = 180°: the tripods switch", np.pi),
+              ("φ = 270°: mid-swing of the first tripod", 3 * np.pi / 2), ("just before a full cycle", TAU - 1e-9),
+              ("negative phase -100°", -100 * DEG), ("ten cycles later", 20 * np.pi + 1.0)]
+    for name, phase in phases:
+        v = Vary(rng)
+        kwargs = gait(v)
+        yield Case(v.name(name, f"{name}, another gait"), (phase,), kwargs)
+    v = Vary(rng)
+    yield Case("other gait parameters", (v.angle(2.0, 0.0, TAU),),
+               {"amplitude": v.uniform(0.5, 0.1, 0.6), "knee": v.uniform(0.3, 0.0, 1.0),
+                "lift": v.uniform(0.8, 0.1, 1)})
+    v = Vary(rng)
+    yield Case("no knee and no lift", (v.angle(4.0, 0.0, TAU),), {"amplitude": v.uniform(0.2, 0.1, 0.6), "knee": 0.0,
+                                                                  "lift": 0.0})
     yield Case("batch of phases, shape (2, 4)", (rng.uniform(0, TAU, size=(2, 4)),))
     for k in range(4):
         yield Case(f"random {k + 1}", (float(rng.uniform(-TAU, 2 * TAU)),),
@@ -271,11 +366,21 @@ BUG_LEG_ANGLES = Exercise(
 
 
 def _bug_cases(rng):
-    yield Case("walk phase 100°, body at (0.3, -0.1, 0)", (bug_leg_angles(100 * DEG), np.array([0.3, -0.1, 0.0])))
-    yield Case("all legs straight, body at the origin", (np.zeros((6, 2)), np.zeros(3)))
-    yield Case("rest pose, body lifted to z = 0.2", (bug_leg_angles(np.pi / 2, amplitude=0.0, lift=0.0),
-                                                     np.array([0.0, 0.0, 0.2])))
-    yield Case("knees only: θ1 = 0, θ2 = 90°", (np.tile([0.0, np.pi / 2], (6, 1)), np.array([-1.0, 2.0, 0.0])))
+    v = Vary(rng)
+    phase = v.angle(100 * DEG, 0.0, TAU)
+    body = v.uniform(np.array([0.3, -0.1, 0.0]), -2, 2, 3)
+    yield Case(f"walk phase {np.degrees(phase):.3g}°, body at ({', '.join(f'{c:.2g}' for c in body)})",
+               (bug_leg_angles(phase), body))
+    v = Vary(rng)
+    yield Case(v.name("all legs straight, body at the origin", "all legs straight, body moved"),
+               (np.zeros((6, 2)), v.uniform(np.zeros(3), -2, 2, 3)))
+    v = Vary(rng)
+    lifted = v.uniform(0.2, 0.05, 1.0)
+    yield Case(f"rest pose, body lifted to z = {lifted:.3g}", (bug_leg_angles(np.pi / 2, amplitude=0.0, lift=0.0),
+                                                               np.array([0.0, 0.0, lifted])))
+    v = Vary(rng)
+    yield Case("knees only: θ1 = 0, θ2 = 90°", (np.tile([0.0, np.pi / 2], (6, 1)),
+                                                v.uniform(np.array([-1.0, 2.0, 0.0]), -2, 2, 3)))
     for k in range(3):
         yield Case(f"random {k + 1}", (rng.uniform(-np.pi, np.pi, size=(6, 2)), rng.uniform(-2, 2, size=3)))
 
@@ -320,7 +425,9 @@ DRAW_BUG = Exercise(
     points=3,
     oracle=draw_bug,
     cases=_bug_cases,
-    compare=each(allclose(atol=1e-9), allclose(atol=1e-9)),
+    compare=each(allclose(atol=1e-9), allclose(atol=1e-9, answer={"kind": "points", "names": ["hip", "knee", "foot"],
+                                                                 "batch": "leg"}),
+                 names=("the body", "the legs")),
     hint=("Follow the pseudo-code call by call: stack.push(); stack.translate(position); body = stack.point(0); "
           "for each leg: stack.push(); stack.translate(BUG_HIPS[i]); then draw_bug_leg as push, rotate('z', θ1), "
           "record the hip, translate([L1, 0, 0]), record the knee, rotate('z', θ2), record the point (L2, 0, 0), "

@@ -17,6 +17,7 @@ import artanim_ref as ref
 from autograder.exercise import Case, Exercise, Misconception, prediction
 from autograder.hints import XYZW_HINT
 from autograder.student.compare import allclose, same_quaternion_rotation
+from autograder.suites._vary import Vary, axis_text
 from autograder.suites._xyzw import read_xyzw, write_xyzw
 
 ASSIGNMENT = "03_quaternions"
@@ -41,9 +42,21 @@ def _aa(axis, angle) -> np.ndarray:
     return ref.axis_angle_to_quat(np.asarray(axis, dtype=float), angle)
 
 
-# --------------------------------------------------------------------------- misreadings shared by several exercises
+def _turned(r, q) -> np.ndarray:
+    """``q`` (``(..., 4)``) seen from a frame turned by the unit quaternion ``r``: r ⊗ q ⊗ r*.
+
+    Norms, angles, w and products keep (r p r* ⊗ r q r* = r (p q) r*), so a named
+    case turned so is the same case about other axes.
+    """
+    q = np.asarray(q, dtype=float)
+    if np.array_equal(r, ref.IDENTITY):
+        return q.copy()     # the public seed's teaching input, bit for bit
+    r = np.broadcast_to(r, q.shape)
+    return ref.quat_mul(ref.quat_mul(r, q), ref.quat_conj(r))
 
 
+def _pure(v) -> np.ndarray:
+    return np.concatenate([[0.0], np.asarray(v, dtype=float)])
 
 
 # --------------------------------------------------------------------------- quat_mul
@@ -52,12 +65,26 @@ def _aa(axis, angle) -> np.ndarray:
 def _mul_cases(rng):
     yield Case("identity ⊗ q", (E, _nonunit(rng)))
     yield Case("q ⊗ identity", (_nonunit(rng), E))
-    yield Case("i ⊗ j = k", (I, J))
-    yield Case("j ⊗ i = -k", (J, I))
-    yield Case("pure quaternions (w = 0)", (np.array([0.0, 1.0, 2.0, -1.0]), np.array([0.0, -0.5, 0.3, 2.0])))
-    yield Case("same axis (these commute)", (_aa([1, 2, 3], 0.4), _aa([1, 2, 3], -1.3)))
-    yield Case("non-unit inputs", (np.array([2.0, 0.0, 1.0, 0.0]), np.array([0.5, 1.0, 0.0, -1.0])))
-    yield Case("batched: (3, 4) times (3, 4)", (np.array([E, I, J]), np.array([J, J, I])))
+    v = Vary(rng)
+    r = v.quaternion()
+    yield Case(v.name("i ⊗ j = k", "u ⊗ v = u × v (perpendicular pure unit quaternions)"),
+               (_turned(r, I), _turned(r, J)))
+    v = Vary(rng)
+    r = v.quaternion()
+    yield Case(v.name("j ⊗ i = -k", "v ⊗ u = -(u × v) (perpendicular pure unit quaternions)"),
+               (_turned(r, J), _turned(r, I)))
+    v = Vary(rng)
+    yield Case("pure quaternions (w = 0)", (_pure(v.uniform([1.0, 2.0, -1.0], -2, 2, 3)),
+                                            _pure(v.uniform([-0.5, 0.3, 2.0], -2, 2, 3))))
+    v = Vary(rng)
+    axis = v.direction([1.0, 2.0, 3.0])
+    yield Case("same axis (these commute)", (_aa(axis, v.angle(0.4)), _aa(axis, v.angle(-1.3))))
+    v = Vary(rng)
+    yield Case("non-unit inputs", (v.uniform(np.array([2.0, 0.0, 1.0, 0.0]), -2, 2, 4),
+                                   v.uniform(np.array([0.5, 1.0, 0.0, -1.0]), -2, 2, 4)))
+    v = Vary(rng)
+    r = v.quaternion()
+    yield Case("batched: (3, 4) times (3, 4)", (_turned(r, np.array([E, I, J])), _turned(r, np.array([J, J, I]))))
     for k in range(6):
         yield Case(f"random {k + 1}", (_nonunit(rng), _nonunit(rng)))
 
@@ -88,10 +115,15 @@ QUAT_MUL = Exercise(
 
 
 def _conj_cases(rng):
-    yield Case("identity", (E,))
-    yield Case("pure quaternion (w = 0)", (np.array([0.0, 1.0, -2.0, 3.0]),))
-    yield Case("non-unit", (np.array([2.0, 1.0, 0.0, -1.0]),))
-    yield Case("batched: shape (2, 4)", (np.array([[1.0, 2.0, 3.0, 4.0], [0.0, -1.0, 0.5, 2.0]]),))
+    v = Vary(rng)
+    yield Case(v.name("identity", "a real quaternion (w, 0, 0, 0)"), (v.scale(0.3, 3.0) * v.sign() * E,))
+    v = Vary(rng)
+    yield Case("pure quaternion (w = 0)", (_pure(v.uniform([1.0, -2.0, 3.0], -3, 3, 3)),))
+    v = Vary(rng)
+    yield Case("non-unit", (v.uniform(np.array([2.0, 1.0, 0.0, -1.0]), -3, 3, 4),))
+    v = Vary(rng)
+    yield Case("batched: shape (2, 4)", (v.uniform(np.array([[1.0, 2.0, 3.0, 4.0], [0.0, -1.0, 0.5, 2.0]]), -3, 3,
+                                                   (2, 4)),))
     for k in range(4):
         yield Case(f"random {k + 1}", (_nonunit(rng),))
 
@@ -129,13 +161,21 @@ QUAT_CONJ = Exercise(
 
 
 def _inv_cases(rng):
-    yield Case("identity", (E,))
-    yield Case("unit quaternion (inverse = conjugate)", (_aa([0, 1, 1], 1.2),))
-    yield Case("pure unit quaternion (w = 0)", (np.array([0.0, 0.6, 0.0, 0.8]),))
-    yield Case("|q| = 2", (np.array([2.0, 0.0, 0.0, 0.0]),))
-    yield Case("|q| = 0.5, w = 0", (np.array([0.0, 0.3, 0.4, 0.0]),))
-    yield Case("non-unit rotation", (3.0 * _aa([1, -1, 2], 2.5),))
-    yield Case("batched: shape (2, 4), |q| = 2 and 0.5", (np.array([[2.0, 0.0, 0.0, 0.0], [0.0, 0.3, 0.4, 0.0]]),))
+    v = Vary(rng)
+    yield Case(v.name("identity", "a real quaternion (w, 0, 0, 0)"), (v.scale(0.3, 3.0) * v.sign() * E,))
+    v = Vary(rng)
+    yield Case("unit quaternion (inverse = conjugate)", (_aa(v.direction([0.0, 1.0, 1.0]), v.angle(1.2)),))
+    v = Vary(rng)
+    yield Case("pure unit quaternion (w = 0)", (_pure(v.direction([0.6, 0.0, 0.8])),))
+    v = Vary(rng)
+    two = 2.0 * _turned(v.quaternion(), E) if v.public else 2.0 * _unit(rng)
+    yield Case("|q| = 2", (two,))
+    v = Vary(rng)
+    half = _pure(0.5 * v.direction([0.6, 0.8, 0.0]))
+    yield Case("|q| = 0.5, w = 0", (half,))
+    v = Vary(rng)
+    yield Case("non-unit rotation", (3.0 * _aa(v.direction([1.0, -1.0, 2.0]), v.angle(2.5)),))
+    yield Case("batched: shape (2, 4), |q| = 2 and 0.5", (np.array([two, half]),))
     for k in range(5):
         yield Case(f"random non-unit {k + 1}", (_nonunit(rng),))
 
@@ -175,13 +215,24 @@ QUAT_INV = Exercise(
 
 def _aa_cases(rng):
     # First case: the one student_or_reference tries, so it must catch most mistakes.
-    yield Case("90° about z", (np.array([0.0, 0.0, 1.0]), np.pi / 2))
-    yield Case("zero angle (identity)", (np.array([0.0, 0.0, 1.0]), 0.0))
-    yield Case("180° about x (w = 0)", (np.array([1.0, 0.0, 0.0]), np.pi))
-    yield Case("tiny angle 1e-8", (np.array([0.0, 1.0, 0.0]), 1e-8))
-    yield Case("near 180°", (np.array([1.0, 1.0, 0.0]) / np.sqrt(2), np.pi - 1e-6))
-    yield Case("negative angle", (np.array([0.0, 0.0, 1.0]), -np.pi / 3))
-    yield Case("non-unit axis (0, 0, 3)", (np.array([0.0, 0.0, 3.0]), 1.0))
+    v = Vary(rng)
+    axis = v.direction([0.0, 0.0, 1.0])
+    yield Case(f"90° about {axis_text(axis)}", (axis, np.pi / 2))
+    v = Vary(rng)
+    yield Case("zero angle (identity)", (v.direction([0.0, 0.0, 1.0]), 0.0))
+    v = Vary(rng)
+    axis = v.direction([1.0, 0.0, 0.0])
+    yield Case(f"180° about {axis_text(axis)} (w = 0)", (axis, np.pi))
+    v = Vary(rng)
+    yield Case("tiny angle 1e-8", (v.direction([0.0, 1.0, 0.0]), 1e-8 * v.sign()))
+    v = Vary(rng)
+    yield Case("near 180°", (v.direction(np.array([1.0, 1.0, 0.0]) / np.sqrt(2)), np.pi - 1e-6))
+    v = Vary(rng)
+    yield Case("negative angle", (v.direction([0.0, 0.0, 1.0]), v.angle(-np.pi / 3, -np.pi, -0.1)))
+    v = Vary(rng)
+    axis = v.direction([0.0, 0.0, 3.0]) * v.scale(0.6, 1.5)
+    yield Case(v.name("non-unit axis (0, 0, 3)", f"non-unit axis (|axis| = {np.linalg.norm(axis):.3g})"),
+               (axis, v.angle(1.0)))
     for k in range(6):
         yield Case(f"random {k + 1}", (rng.normal(size=3) * rng.uniform(0.5, 2.0), float(rng.uniform(-np.pi, np.pi))))
 
@@ -224,14 +275,28 @@ AXIS_ANGLE_TO_QUAT = Exercise(
 
 
 def _rotate_cases(rng):
-    yield Case("identity", (E, np.array([1.0, 2.0, 3.0])))
-    yield Case("90° about z turns x into y", (_aa([0, 0, 1], np.pi / 2), np.array([1.0, 0.0, 0.0])))
-    yield Case("180° about x (w = 0)", (_aa([1, 0, 0], np.pi), np.array([0.3, 1.0, -2.0])))
-    yield Case("vector along the axis stays", (_aa([1, 1, 0], 1.0), np.array([2.0, 2.0, 0.0])))
+    v = Vary(rng)
+    yield Case("identity", (E, v.uniform(np.array([1.0, 2.0, 3.0]), -3, 3, 3)))
+    v = Vary(rng)
+    axis = v.direction([0.0, 0.0, 1.0])
+    u = v.perpendicular([1.0, 0.0, 0.0], axis)
+    yield Case(v.name("90° about z turns x into y", "90° about a turns u ⟂ a into a × u"), (_aa(axis, np.pi / 2), u))
+    v = Vary(rng)
+    axis = v.direction([1.0, 0.0, 0.0])
+    yield Case(f"180° about {axis_text(axis)} (w = 0)",
+               (_aa(axis, np.pi), v.uniform(np.array([0.3, 1.0, -2.0]), -2, 2, 3)))
+    v = Vary(rng)
+    axis = v.direction([1.0, 1.0, 0.0])
+    yield Case("vector along the axis stays", (_aa(axis, v.angle(1.0)), 2.0 * v.scale() * axis))
     yield Case("zero vector", (_unit(rng), np.zeros(3)))
-    yield Case("tiny angle", (_aa([0, 0, 1], 1e-8), np.array([1.0, 0.0, 0.0])))
-    yield Case("non-unit q (|q| = 3)", (3.0 * _aa([0, 1, 0], np.pi / 2), np.array([1.0, 0.0, 0.0])))
-    yield Case("-q rotates like q", (-_aa([1, 2, 3], 2.0), np.array([1.0, -1.0, 0.5])))
+    v = Vary(rng)
+    yield Case("tiny angle", (_aa(v.direction([0.0, 0.0, 1.0]), 1e-8), v.direction([1.0, 0.0, 0.0])))
+    v = Vary(rng)
+    axis = v.direction([0.0, 1.0, 0.0])
+    yield Case("non-unit q (|q| = 3)", (3.0 * _aa(axis, v.angle(np.pi / 2)), v.perpendicular([1.0, 0.0, 0.0], axis)))
+    v = Vary(rng)
+    yield Case("-q rotates like q", (-_aa(v.direction([1.0, 2.0, 3.0]), v.angle(2.0, 0.5, 3.0)),
+                                     v.uniform(np.array([1.0, -1.0, 0.5]), -2, 2, 3)))
     for k in range(4):
         yield Case(f"random {k + 1}", (_unit(rng), rng.normal(size=3)))
     for k in range(2):
@@ -270,11 +335,18 @@ QUAT_ROTATE = Exercise(
 
 
 def _to_matrix_cases(rng):
-    yield Case("identity", (E,))
-    yield Case("90° about z", (_aa([0, 0, 1], np.pi / 2),))
-    yield Case("180° about x (w = 0)", (_aa([1, 0, 0], np.pi),))
-    yield Case("tiny angle", (_aa([1, 2, 3], 1e-8),))
-    yield Case("non-unit q (|q| = 2)", (2.0 * _aa([1, 0, 1], 1.0),))
+    v = Vary(rng)
+    yield Case(v.name("identity", "a real quaternion (w, 0, 0, 0): the identity"), (v.scale(0.3, 3.0) * v.sign() * E,))
+    v = Vary(rng)
+    axis = v.direction([0.0, 0.0, 1.0])
+    yield Case(f"90° about {axis_text(axis)}", (_aa(axis, np.pi / 2),))
+    v = Vary(rng)
+    axis = v.direction([1.0, 0.0, 0.0])
+    yield Case(f"180° about {axis_text(axis)} (w = 0)", (_aa(axis, np.pi),))
+    v = Vary(rng)
+    yield Case("tiny angle", (_aa(v.direction([1.0, 2.0, 3.0]), 1e-8),))
+    v = Vary(rng)
+    yield Case("non-unit q (|q| = 2)", (2.0 * _aa(v.direction([1.0, 0.0, 1.0]), v.angle(1.0)),))
     for k in range(4):
         yield Case(f"random {k + 1}", (_unit(rng),))
     for k in range(2):
@@ -322,12 +394,22 @@ $$R = \begin{pmatrix}
 
 
 def _from_matrix_cases(rng):
-    yield Case("identity", (np.eye(3),))
-    yield Case("90° about z", (ref.rot_z(np.pi / 2),))
-    yield Case("180° about x (trace = -1)", (ref.rot_x(np.pi),))
-    yield Case("180° about (1, 1, 0)/√2", (ref.quat_to_matrix(_aa([1, 1, 0], np.pi)),))
-    yield Case("near 180°", (ref.quat_to_matrix(_aa([0.2, -1, 0.4], np.pi - 1e-7)),))
-    yield Case("tiny angle", (ref.quat_to_matrix(_aa([1, 2, 3], 1e-8)),))
+    yield Case("identity", (np.eye(3),))     # the one input that cannot vary (and batches are not asked for)
+    v = Vary(rng)
+    axis = v.direction([0.0, 0.0, 1.0])
+    quarter = ref.rot_z(np.pi / 2) if v.public else ref.quat_to_matrix(_aa(axis, np.pi / 2))
+    yield Case(f"90° about {axis_text(axis)}", (quarter,))
+    v = Vary(rng)
+    axis = v.direction([1.0, 0.0, 0.0])
+    yield Case(f"180° about {axis_text(axis)} (trace = -1)", (ref.quat_to_matrix(_aa(axis, np.pi)),))
+    v = Vary(rng)
+    axis = v.direction([1.0, 1.0, 0.0])
+    yield Case(v.name("180° about (1, 1, 0)/√2", f"180° about {axis_text(axis)}"),
+               (ref.quat_to_matrix(_aa(axis, np.pi)),))
+    v = Vary(rng)
+    yield Case("near 180°", (ref.quat_to_matrix(_aa(v.direction([0.2, -1, 0.4]), np.pi - 1e-7)),))
+    v = Vary(rng)
+    yield Case("tiny angle", (ref.quat_to_matrix(_aa(v.direction([1.0, 2.0, 3.0]), 1e-8)),))
     for k in range(6):
         yield Case(f"random {k + 1}", (ref.quat_to_matrix(_unit(rng)),))
 
@@ -363,26 +445,54 @@ it: no small number is ever divided by.""",
 
 
 def _slerp_cases(rng):
-    a, b = _aa([0, 0, 1], 0.2), _aa([1, 1, 0], 1.7)
     # First case: the one student_or_reference tries, so it must catch most mistakes.
-    yield Case("identity to 90° about z, t = 0.3", (E, _aa([0, 0, 1], np.pi / 2), 0.3))
+    v = Vary(rng)
+    q0 = v.quaternion()
+    axis = v.direction([0.0, 0.0, 1.0])
+    t = v.uniform(0.3, 0.15, 0.45)
+    yield Case(v.name("identity to 90° about z, t = 0.3",
+                      f"q0 to a 90° turn of it about {axis_text(axis)}, t = {t:.3g}"),
+               (q0, ref.quat_mul(_aa(axis, np.pi / 2), q0), t))
+    v = Vary(rng)
+    r = v.quaternion()
+    a, b = _turned(r, _aa([0, 0, 1], 0.2)), _turned(r, _aa([1, 1, 0], 1.7))
     yield Case("t = 0 gives q0", (a, b, 0.0))
     yield Case("t = 1 gives q1", (a, b, 1.0))
-    yield Case("equal inputs", (b, b.copy(), 0.3))
-    yield Case("nearly equal inputs", (b, ref.quat_normalize(b + 1e-10 * np.array([1.0, -1.0, 2.0, 0.5])), 0.5))
-    yield Case("antipodal: q1 = -q0 (the same rotation)", (a, -a, 0.4))
-    yield Case("q0 · q1 < 0: go the short way", (a, -b, 0.3))
-    yield Case("q0 · q1 < 0, t = 0.8", (_aa([1, 0, 0], 0.5), -_aa([0, 1, 0], 2.5), 0.8))
-    yield Case("rotations almost 180° apart", (E, _aa([0, 1, 1], np.pi - 1e-3), 0.25))
+    v = Vary(rng)
+    r = v.quaternion()
+    b2 = _turned(r, _aa([1, 1, 0], 1.7))
+    yield Case("equal inputs", (b2, b2.copy(), v.uniform(0.3, 0.1, 0.9)))
+    v = Vary(rng)
+    nudge = v.uniform(np.array([1.0, -1.0, 2.0, 0.5]), -2, 2, 4)
+    b3 = _turned(v.quaternion(), _aa([1, 1, 0], 1.7))
+    yield Case("nearly equal inputs", (b3, ref.quat_normalize(b3 + 1e-10 * nudge), 0.5))
+    v = Vary(rng)
+    a4 = _turned(v.quaternion(), _aa([0, 0, 1], 0.2))
+    yield Case("antipodal: q1 = -q0 (the same rotation)", (a4, -a4, v.uniform(0.4, 0.1, 0.9)))
+    v = Vary(rng)
+    r = v.quaternion()
+    yield Case("q0 · q1 < 0: go the short way", (_turned(r, _aa([0, 0, 1], 0.2)), -_turned(r, _aa([1, 1, 0], 1.7)),
+                                                 v.uniform(0.3, 0.15, 0.45)))
+    v = Vary(rng)
+    r = v.quaternion()
+    yield Case("q0 · q1 < 0, t = 0.8", (_turned(r, _aa([1, 0, 0], 0.5)), -_turned(r, _aa([0, 1, 0], 2.5)), 0.8))
+    v = Vary(rng)
+    q0 = v.quaternion()
+    yield Case("rotations almost 180° apart", (q0, ref.quat_mul(_aa(v.direction([0.0, 1.0, 1.0]), np.pi - 1e-3), q0),
+                                               0.25))
     for k in range(8):
         q0, q1 = _unit(rng), _unit(rng)
         yield Case(f"random {k + 1}", (q0, q1, float(rng.uniform(0.05, 0.95))))
 
 
 def _slerp_long_way(q0, q1, t):
+    """The textbook slerp without the hemisphere check (nearly equal inputs fall back to normalized lerp)."""
     q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
-    omega = np.arccos(np.clip(np.dot(q0, q1), -1.0, 1.0))
-    with np.errstate(invalid="ignore", divide="ignore"):  # undefined for equal or antipodal inputs
+    dot = np.dot(q0, q1)
+    if dot > 0.9995:
+        return ref.quat_normalize((1 - t) * q0 + t * q1)
+    omega = np.arccos(np.clip(dot, -1.0, 1.0))
+    with np.errstate(invalid="ignore", divide="ignore"):  # undefined for antipodal inputs
         return (np.sin((1 - t) * omega) * q0 + np.sin(t * omega) * q1) / np.sin(omega)
 
 

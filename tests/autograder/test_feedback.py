@@ -84,11 +84,11 @@ def test_follow_on_failures_say_what_to_fix_first():
 
 def test_a_misconception_is_not_named_where_it_gives_the_right_answer():
     # quat_exp without dividing v by |v|: on a tiny vector the "half angle" variant is right within
-    # tolerance, so only the mistake really made ("direction not normalized") may be named
+    # tolerance, so only the mistake really made ("direction not normalized") may be named, on every case
     import numpy as np
 
-    from autograder.store import judge_one
-    from autograder.student.judge import call_with
+    from autograder.exercise import PUBLIC_SEED
+    from autograder.store import judge_function
     from autograder.suites import get_suite
 
     exercise = get_suite("04_keyframes").exercise("quat_exp")
@@ -97,10 +97,7 @@ def test_a_misconception_is_not_named_where_it_gives_the_right_answer():
         v = np.asarray(v, dtype=float)
         return np.concatenate([[np.cos(np.linalg.norm(v))], np.sin(np.linalg.norm(v)) * v])
 
-    named = {}
-    for case in exercise.cases(np.random.default_rng(0)):
-        result = judge_one(exercise, case, call_with(quat_exp, case))
-        if not result.passed:
-            named[case.name] = result.misconception.name if result.misconception else None
-    assert named["tiny vector"] != "half angle"
-    assert set(named.values()) <= {"direction not normalized", None} and "direction not normalized" in named.values()
+    for seed in (PUBLIC_SEED, 0):
+        named = {r.case.name: r.misconception.name if r.misconception else None
+                 for r in judge_function(exercise, quat_exp, seed) if not r.passed}
+        assert named and set(named.values()) == {"direction not normalized"}, (seed, named)
