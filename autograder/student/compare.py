@@ -131,10 +131,10 @@ ANSWER_KINDS = ("points", "boolean", "step")
 chain, ``(..., P, d)``, named (``["hip", "knee", "foot"]``); the leading axes are a
 batch of ``batch`` (``"pose"``), each labelled by the ``inputs`` parameters it came from.
 ``{"kind": "boolean", "true": "locked", "false": "not locked", "inputs": [...]}``: a
-yes/no answer, said in words. ``{"kind": "step", "start": 1, "count": "iterations"}``:
+yes/no answer, said in words. ``{"kind": "step", "start": 1, "count": "iterations", "unit": "sweep"}``:
 the answer is where an iterative solver gets from the start in argument ``start``; a
-case whose keyword ``count`` is 1 asks for one step, and a wrong one is told as the
-step it takes (:func:`autograder.student.formatting.angle_step_differences`,
+case whose keyword ``count`` is 1 asks for one step (called ``unit``, default "step"),
+and a wrong one is told as the step it takes (:func:`autograder.student.formatting.angle_step_differences`,
 :func:`autograder.student.formatting.quaternion_step_differences`).
 """
 
@@ -387,6 +387,14 @@ def same_quaternion_rotation(atol: float = 1e-9, answer: dict | None = None) -> 
         start = _step_start(kind, case)
         if start is not None:
             return quaternion_step_differences(start, exp, arr, bad)
+        if exp.shape == (4,):   # one quaternion: which of w, x, y, z differ, with the sign that fits best
+            same_sign = arr if np.abs(arr - exp).max() <= np.abs(arr + exp).max() else -arr
+            wrong = np.abs(same_sign - exp) > atol
+            flipped = "" if same_sign is arr else " (your answer negated, -q being the same rotation)"
+            shown = "; ".join(f"{c}: expected {short(exp[i])}, received {short(same_sign[i])}"
+                              for i, c in enumerate("wxyz") if wrong[i])
+            return f"{int(wrong.sum())} of 4 components " + ("differs" if wrong.sum() == 1 else "differ") + \
+                f"{flipped}: {shown}"
         return exp, arr, bad
 
     def severity(expected, received, case):
@@ -660,8 +668,9 @@ def reaches_target(atol: float = 1e-4, answer: dict | None = None) -> Comparator
         if ok:
             return Comparison(True)
         if one_step(kind, case):
-            return Comparison(False, f"after one step your tip is at {short(tip_r, 80)}, the reference's at "
-                                     f"{short(tip_e, 80)}: the step itself differs")
+            unit = kind.get("unit", "step")
+            return Comparison(False, f"after one {unit} your tip is at {short(tip_r, 80)}, the reference's at "
+                                     f"{short(tip_e, 80)}: the {unit} itself differs")
         return Comparison(False, f"your tip {np.round(tip_r, 4).tolist()} is {miss_r.max():.3g} from the target; "
                                  f"the reference gets within {miss_e.max():.3g}")
 
@@ -671,7 +680,7 @@ def reaches_target(atol: float = 1e-4, answer: dict | None = None) -> Comparator
         start = _step_start(kind, case)
         if arr is None or start is None:
             return None
-        return angle_step_differences(start, exp, arr)
+        return angle_step_differences(start, exp, arr, kind.get("unit", "step"))
 
     def severity(expected, received, case):
         if one_step(kind, case) and not compare(expected, received, case).ok:

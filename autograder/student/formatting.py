@@ -516,7 +516,7 @@ def quaternion_step_differences(start, expected, received, bad, unit: str = "joi
     return head + "; ".join(parts) + more
 
 
-def angle_step_differences(start, expected, received) -> str:
+def angle_step_differences(start, expected, received, unit: str = "step") -> str:
     """One step of a solver on joint angles: the student's step and the reference's, joint by joint.
 
     Examples
@@ -530,5 +530,5 @@ def angle_step_differences(start, expected, received) -> str:
         return ""
     mine, theirs = received - start, expected - start
     gap = np.abs(np.angle(np.exp(1j * (mine - theirs))))
-    return (f"from the start angles {short(start, 80)} your step is Δθ = {short(mine, 80)}, the reference's "
+    return (f"from the start angles {short(start, 80)} your {unit} is Δθ = {short(mine, 80)}, the reference's "
             f"Δθ = {short(theirs, 80)}: joint {int(np.argmax(gap))} differs most")

@@ -447,7 +447,7 @@ CCD_IK = Exercise(
     points=3,
     oracle=ref.ccd_ik,
     cases=_ccd_cases,
-    compare=reaches_target(atol=1e-4, answer=STEP),
+    compare=reaches_target(atol=1e-4, answer={**STEP, "unit": "sweep"}),
     misconceptions=(
         Misconception("atan instead of atan2", "Turn each joint by atan2(a × b, a · b): atan of the ratio "
                       "cannot turn more than 90°, and it is happy with the tip pointing away from the target.",

@@ -187,7 +187,8 @@ def _m2e_cases(rng):
     yield Case(v.name("180° about x, zyz", "180° about an axis ⟂ z, zyz (lock: middle π)"),
                (2.0 * np.outer(axis, axis) - np.eye(3), "zyz"))
     search = np.random.default_rng(2) if v.public else rng   # the public cases stay put
-    for seq in (v.choice("xyz", TAIT_BRYAN), v.choice("zyx", TAIT_BRYAN)):
+    first = v.choice("xyz", TAIT_BRYAN)
+    for seq in (first, v.choice("zyx", [s for s in TAIT_BRYAN if s != first])):
         yield Case(f"lock pose from a quaternion, {seq}: sin(middle) rounds to ±(1 + 2e-16)",
                    (_rounded_past_one(search, seq), seq))
     for k in range(4):

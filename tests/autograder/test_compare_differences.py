@@ -212,3 +212,78 @@ def test_an_argument_that_only_happens_to_have_the_answers_shape_labels_nothing(
     received = np.tile([0.0, 1.0, 0, 0], (3, 1))
     detail = _detail(exercise, case, received)
     assert "target =" not in detail and "[0]" in detail
+
+
+# -- answers of a declared kind: booleans, points of a chain, steps of a solver ----------------------------
+
+
+def test_a_boolean_answer_is_told_in_words_with_the_input_it_came_from():
+    # xyz locks at a middle angle of ±90°: the second pose is locked, the student said it is not
+    exercise = find_exercise("is_gimbal_locked", "02_euler_angles")
+    angles = np.array([[0.3, 0.2, 0.1], [0.0, np.pi / 2, 0.0]])
+    detail = _detail(exercise, Case("two poses", (angles, "xyz")), np.array([False, False]))
+    assert detail.startswith("1 of 2 answers is wrong")
+    assert "[1] (angles = [0, 1.571, 0]): False (not locked) where True (locked) is expected" in detail
+    assert "largest difference" not in detail
+    one = _detail(exercise, Case("one pose", (np.array([0.0, np.pi / 2, 0.0]), "xyz")), np.array(False))
+    assert one == "returned False (not locked) where True (locked) is expected"
+
+
+def test_points_of_a_chain_are_named_by_the_pose_and_the_point():
+    # a leg of unit segments: θ1 = 0, θ2 = 90° has its knee at (1, 0) and its foot at (1, 1)
+    exercise = find_exercise("bug_leg_points", "06_procedural")
+    theta1, theta2 = np.array([0.0, 0.0]), np.array([0.0, np.pi / 2])
+    right = np.array([[[0, 0, 0], [1, 0, 0], [2, 0, 0]], [[0, 0, 0], [1, 0, 0], [1, 1, 0]]], dtype=float)
+    received = right.copy()
+    received[1, 2] = [2, 1, 0]                      # the second pose's foot turned about the hip, not the knee
+    detail = _detail(exercise, Case("two poses", (theta1, theta2, [1.0, 1.0])), received)
+    assert ("1 of 2 poses differs; in pose [1] (theta1 = 0, theta2 = 1.571), the foot (point 2) is the first "
+            "point that differs (1 of 3 points): expected [1, 1, 0], received [2, 1, 0]") in detail
+    assert "matrices" not in detail and "column" not in detail
+
+
+def test_one_quaternion_says_which_components_differ_up_to_its_sign():
+    exercise = find_exercise("axis_angle_to_quat", "03_quaternions")
+    half = np.sqrt(0.5)
+    case = Case("90° about z", (np.array([0.0, 0.0, 1.0]), np.pi / 2))      # (cos 45°, 0, 0, sin 45°)
+    detail = _detail(exercise, case, np.array([-half, 0.0, 0.0, half]))    # -q of (w, 0, 0, -z)
+    assert "1 of 4 components differs (your answer negated, -q being the same rotation): z: expected 0.7071, " \
+           "received -0.7071" in detail
+
+
+def test_a_wrong_step_of_a_solver_on_rotations_is_told_as_the_turn_it_makes():
+    # one joint at rest; the right step turns it by 20° about z, the student's does not turn it at all
+    step = same_quaternion_rotation(1e-9, answer={"kind": "step", "start": 0})
+    exercise = _exercise("step", step, lambda quats, target: quats)
+    rest = np.array([[1.0, 0.0, 0.0, 0.0]])
+    turned = np.array([[np.cos(np.radians(10)), 0.0, 0.0, np.sin(np.radians(10))]])
+    result = judge_one(exercise, Case("c", (rest, np.zeros(3))), rest)
+    exercise_right = _exercise("step", step, lambda quats, target: turned)
+    detail = judge_one(exercise_right, Case("c", (rest, np.zeros(3))), rest).detail
+    assert result.passed
+    assert "joint 0: your step does not turn it; the reference's step turns it by 20° (0.349 rad) about [0, 0, 1]" \
+        in detail
+
+
+def test_a_solver_whose_first_step_is_right_is_told_that_the_later_steps_differ():
+    # damped least squares with the right step, stopped after 2 iterations whatever the tolerance says
+    from autograder.store import judge_function
+
+    def dls_ik(lengths, angles, target, damping=0.05, iterations=100, tol=1e-6):
+        lengths, angles, target = (np.array(x, dtype=float) for x in (lengths, angles, target))
+        for _ in range(min(iterations, 2)):
+            e = target - ref.planar_fk(lengths, angles)[-1]
+            if np.linalg.norm(e) <= tol:
+                break
+            e = e * min(1.0, 0.2 * lengths.sum() / np.linalg.norm(e))
+            J = ref.planar_jacobian(lengths, angles)
+            angles = angles + J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(2), e)
+        return angles
+
+    results = judge_function(find_exercise("dls_ik", "07_closed_chains_ik"), dls_ik)
+    firsts = [r for r in results if "its first step" in r.case.name]
+    assert firsts and all(r.passed for r in firsts)
+    first_case = next(r for r in results if r.case.name == firsts[0].case.name.split(": its first step")[0])
+    assert not first_case.passed
+    assert f"its first step from the same start is right (case {firsts[0].case.name!r})" in first_case.detail
+    assert "the steps after it or when they stop (iterations, tol) differ" in first_case.detail

@@ -53,8 +53,8 @@ MISTAKES = [
     Mistake("08_motion_capture_ik", "floor_constraint", sm.floor_constraint_ignoring_height,
             hint="floor height ignored"),
     # -- item 2: the most telling case first, not a rounding-sized difference at a tiny angle
-    Mistake("03_quaternions", "matrix_to_quat", sm.matrix_to_quat_sign_slip, says=("largest difference (up to sign)",),
-            first_not="tiny"),
+    Mistake("03_quaternions", "matrix_to_quat", sm.matrix_to_quat_sign_slip,
+            says=("1 of 4 components differs: y: expected",), first_not="tiny"),
     Mistake("04_keyframes", "quat_exp", sm.quat_exp_sin_times_v, hint="direction not normalized", first_not="tiny"),
     # -- item 3: in the exercise's own terms
     Mistake("06_procedural", "bug_leg_points", sm.bug_leg_points_no_pop_between_legs, hint="no pop between legs",
@@ -76,7 +76,7 @@ MISTAKES = [
     Mistake("06_procedural", "draw_bug", sm.draw_bug_without_pops, hint="popmatrix forgotten",
             says=("legs differ; in leg [1], the hip (point 0) is the first point that differs",)),
     Mistake("07_closed_chains_ik", "ccd_ik", sm.ccd_ik_arccos_turn, hint="turn angle from arccos (sign lost)",
-            says=("your step is Δθ =",)),
+            says=("its first sweep (iterations=1)", "the sweep itself differs", "your sweep is Δθ =")),
     Mistake("07_closed_chains_ik", "dls_ik", sm.dls_ik_jacobian_transpose, hint="Jacobian-transpose step (Jᵀe)",
             says=("your step is Δθ =",)),
     Mistake("08_motion_capture_ik", "dls_step", sm.dls_step_lambda_not_squared, hint="λ instead of λ²",
