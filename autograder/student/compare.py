@@ -393,8 +393,10 @@ def same_quaternion_rotation(atol: float = 1e-9, answer: dict | None = None) -> 
             flipped = "" if same_sign is arr else " (your answer negated, -q being the same rotation)"
             shown = "; ".join(f"{c}: expected {short(exp[i])}, received {short(same_sign[i])}"
                               for i, c in enumerate("wxyz") if wrong[i])
-            return f"{int(wrong.sum())} of 4 components " + ("differs" if wrong.sum() == 1 else "differ") + \
-                f"{flipped}: {shown}"
+            count = int(wrong.sum())
+            head = "all 4 components differ" if count == 4 else (
+                f"{count} of 4 components " + ("differs" if count == 1 else "differ"))
+            return f"{head}{flipped}: {shown}"
         return exp, arr, bad
 
     def severity(expected, received, case):
