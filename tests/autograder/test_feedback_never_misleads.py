@@ -131,3 +131,22 @@ def test_the_grader_says_the_same_with_its_own_cases(mistake):
     assert named == ({mistake.hint} if mistake.hint else set()), f"{mistake.id}: named {named}"
     if mistake.first_not:
         assert mistake.first_not not in failing[0].case.name
+
+
+def test_the_sandboxed_grader_sees_an_argument_changed_in_place(tmp_path):
+    """End to end, in a sandboxed kernel: quat_conj negates the caller's array itself (its answers are right);
+    the kernel reports the changed argument and the grader fails the cases, saying so."""
+    import nbformat
+    from build_fixtures import SOLUTIONS, plain, student
+
+    from autograder.grade import grade_submission
+
+    cells = [plain(n) for n in SOLUTIONS if n != "quat_conj"]
+    cells.append("def quat_conj(q):\n    q[..., 1:] *= -1\n    return q")
+    path = tmp_path / "dana.ipynb"
+    nbformat.write(student(cells), path)
+    result = grade_submission(path, "dana", get_suite("fixture_quaternions"), seed=7)
+    conj = next(e for e in result["exercises"] if e["id"] == "quat_conj")
+    assert conj["status"] == "failed" and conj["score"] == 0.0, conj
+    assert "changed its argument `q` in place" in conj["feedback"]
+    assert all("hint" not in case for case in conj["cases"]) and conj["flags"] == []
