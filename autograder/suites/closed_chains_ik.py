@@ -86,6 +86,8 @@ def _two_link_cases(rng):
         phi = rng.uniform(-np.pi, np.pi)
         yield Case(f"random {k + 1}", (l1, l2, r * np.array([np.cos(phi), np.sin(phi)]),
                                        "up" if k % 2 else "down"))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 2 targets", (0.7, 0.5, rng.uniform(-0.8, 0.8, size=(2, 2)), "down"))
 
 
 def _two_link_variant(l1, l2, target, elbow, mistake):
@@ -177,6 +179,10 @@ def _close_cases(rng):
         phi = rng.uniform(-np.pi, np.pi)
         yield Case(f"random {k + 1} ({n} links)", (L, a, P[n - 2] + r * np.array([np.cos(phi), np.sin(phi)]),
                                                    "up" if k % 2 else "down"))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    L = rng.uniform(0.3, 0.6, size=3)
+    a = rng.uniform(-np.pi, np.pi, size=(3, 3))
+    yield Case("batch of 3 frames of 3 links", (L, a, ref.planar_fk(L, a[0])[1] + np.array([L[1], 0.0]), "up"))
 
 
 def _close_variant(lengths, angles, anchor, elbow="up", mistake=""):
@@ -242,6 +248,8 @@ def _jacobian_cases(rng):
     for k in range(4):
         n = int(rng.integers(2, 7))
         yield Case(f"random {k + 1} ({n} links)", (rng.uniform(0.1, 1.0, size=n), rng.uniform(-np.pi, np.pi, size=n)))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 2 poses of 2 links", (rng.uniform(0.1, 1.0, size=2), rng.uniform(-np.pi, np.pi, size=(2, 2))))
 
 
 def _jacobian_variant(lengths, angles, mistake):

@@ -103,6 +103,8 @@ def _e2m_cases(rng):
         seq = EULER_SEQUENCES[rng.integers(12)]
         yield Case(f"random {k + 1} ({seq})", (_angles(rng), seq), {"extrinsic": bool(rng.integers(2))})
     yield Case("a batch of 4 poses, shape (4, 3)", (rng.uniform(-np.pi, np.pi, size=(4, 3)), "zyx"))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("a batch of 3 poses, shape (3, 3)", (rng.uniform(-np.pi, np.pi, size=(3, 3)), "xzy"))
 
 
 def _e2m_swapped(angles, seq, extrinsic=False):
@@ -291,6 +293,8 @@ def _jac_cases(rng):
         seq = EULER_SEQUENCES[rng.integers(12)]
         yield Case(f"random {k + 1} ({seq})", (_angles(rng), seq), {"extrinsic": bool(rng.integers(2))})
     yield Case("a batch of 4 poses, shape (4, 3)", (rng.uniform(-np.pi, np.pi, size=(4, 3)), "yzy"))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("a batch of 3 poses, shape (3, 3)", (rng.uniform(-np.pi, np.pi, size=(3, 3)), "zxy"))
 
 
 def _jac_body(angles, seq, extrinsic=False):
@@ -469,6 +473,10 @@ def _locked_cases(rng):
     batch = rng.uniform(-np.pi, np.pi, size=(6, 3))
     batch[::2, 1] = 90 * DEG
     yield Case("a batch of 6 poses, shape (6, 3)", (batch, "xzy"))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    triple = rng.uniform(-np.pi, np.pi, size=(3, 3))
+    triple[1, 1] = -90 * DEG
+    yield Case("a batch of 3 poses, shape (3, 3)", (triple, "yzx"))
 
 
 def _locked_no_wrap(angles, seq, tol=1e-6):

@@ -122,6 +122,8 @@ def _planar_cases(rng):
     for k in range(5):
         n = int(rng.integers(1, 7))
         yield Case(f"random {k + 1} ({n} links)", (rng.uniform(0.1, 1.0, size=n), rng.uniform(-np.pi, np.pi, size=n)))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 3 poses of 3 links", (rng.uniform(0.1, 1.0, size=3), rng.uniform(-np.pi, np.pi, size=(3, 3))))
 
 
 def _planar_absolute(lengths, angles):
@@ -197,6 +199,8 @@ def _rotation_cases(rng):
         while len(axes) < n:
             axes += rng.choice([c for c in "xyz" if c != axes[-1]])
         yield Case(f"random {k + 1} ({axes})", (axes, rng.uniform(-np.pi, np.pi, size=n)))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 3 shoulders xyz", ("xyz", rng.uniform(-np.pi, np.pi, size=(3, 3))))
 
 
 def _rotation_reversed(dofs, angles):
@@ -242,6 +246,8 @@ def _world_cases(rng):
     for k in range(5):
         J = int(rng.integers(2, 12))
         yield Case(f"random tree {k + 1} ({J} joints)", (_random_parents(rng, J), _random_rigid(rng, (J,))))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("4-joint tree, batch of 4 frames", ([-1, 0, 0, 2], _random_rigid(rng, (4, 4))))
 
 
 WORLD_TRANSFORMS = Exercise(
@@ -299,6 +305,9 @@ def _leg_cases(rng):
     for k in range(5):
         yield Case(f"random {k + 1}", (rng.normal(size=3), rng.uniform(-np.pi, np.pi, size=9),
                                        rng.normal(scale=0.4, size=(3, 3)), rng.normal(scale=0.2, size=3)))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 3 poses", (rng.normal(size=(3, 3)), rng.uniform(-np.pi, np.pi, size=(3, 9)), LEG_OFFSETS,
+                                    LEG_SENSOR))
 
 
 _LEG_DOFS = ("xyz", "xyz", "x", "xz")
@@ -412,6 +421,8 @@ def _bone_cases(rng):
         J = int(rng.integers(2, 9))
         yield Case(f"random {k + 1} ({J} joints)", (rng.normal(size=(J, 3)), _random_parents(rng, J),
                                                     rng.normal(size=(J, 3))))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 3 poses of 3 joints", (rng.normal(size=(3, 3, 3)), [-1, 0, 1], rng.normal(size=(3, 3))))
 
 
 def _bones_squared(positions, parents, offsets):

@@ -79,6 +79,8 @@ def _channel_cases(rng):
     for k in range(4):
         order = ORDERS[int(rng.integers(len(ORDERS)))]
         yield Case(f"random {k + 1} ({order})", ([f"{a}rotation" for a in order], rng.uniform(-180, 180, size=3)))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("a batch of 3 frames (ZXY)", (ZXY, rng.uniform(-180, 180, size=(3, 3))))
 
 
 def _channel_variant(channels, degrees, mistake):

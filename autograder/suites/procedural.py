@@ -155,6 +155,8 @@ def _tips_cases(rng):
                        (case.args[0], [1.0, 1.0, 1.0]))
             yield Case(v.name("3:00, lengths (1, 2, 3)", f"{case.name.split(':')[0]}:00, lengths (1, 2, 3)"),
                        (case.args[0], [1.0, 2.0, 3.0]))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 3 times", (rng.uniform(0, 12 * HOUR, size=3), rng.uniform(0.2, 1.2, size=3)))
 
 
 def _tips_from(theta, lengths, start):
@@ -217,6 +219,9 @@ def _leg_cases(rng):
     for k in range(4):
         yield Case(f"random {k + 1}", (float(rng.uniform(-np.pi, np.pi)), float(rng.uniform(-np.pi, np.pi)),
                                        rng.uniform(0.1, 1.0, size=2)))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 3 poses", (rng.uniform(-np.pi, np.pi, size=3), rng.uniform(-np.pi, np.pi, size=3),
+                                    rng.uniform(0.1, 1.0, size=2)))
 
 
 def _leg_absolute(theta1, theta2, lengths):
@@ -323,6 +328,8 @@ def _gait_cases(rng):
         yield Case(f"random {k + 1}", (float(rng.uniform(-TAU, 2 * TAU)),),
                    {"amplitude": float(rng.uniform(0.1, 0.6)), "knee": float(rng.uniform(0, 1)),
                     "lift": float(rng.uniform(0, 1))})
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batch of 6 phases", (rng.uniform(0, TAU, size=6),))
 
 
 def _gait(phase, offsets, side, amplitude=0.35, knee=0.6, lift=0.5):

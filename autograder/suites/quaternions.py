@@ -87,6 +87,9 @@ def _mul_cases(rng):
     yield Case("batched: (3, 4) times (3, 4)", (_turned(r, np.array([E, I, J])), _turned(r, np.array([J, J, I]))))
     for k in range(6):
         yield Case(f"random {k + 1}", (_nonunit(rng), _nonunit(rng)))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batched: (4, 4) times (4, 4)", (np.stack([_nonunit(rng) for _ in range(4)]),
+                                                 np.stack([_nonunit(rng) for _ in range(4)])))
 
 
 def _mul_reversed(p, q):
@@ -126,6 +129,8 @@ def _conj_cases(rng):
                                                    (2, 4)),))
     for k in range(4):
         yield Case(f"random {k + 1}", (_nonunit(rng),))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batched: shape (4, 4)", (np.stack([_nonunit(rng) for _ in range(4)]),))
 
 
 def _conj_negated_scalar(q):
@@ -178,6 +183,8 @@ def _inv_cases(rng):
     yield Case("batched: shape (2, 4), |q| = 2 and 0.5", (np.array([two, half]),))
     for k in range(5):
         yield Case(f"random non-unit {k + 1}", (_nonunit(rng),))
+    # a batch as long as another axis of the answer: a misplaced axis broadcasts there without an error
+    yield Case("batched: shape (4, 4)", (np.stack([_nonunit(rng) for _ in range(4)]),))
 
 
 def _inv_slide(q):
