@@ -21,16 +21,31 @@ def test_independent_solution_passes():
 
 
 def test_wrong_function_shows_first_failure_and_hint(capsys):
-    def quat_mul(p, q):  # q ⊗ p, written out
-        (w1, x1, y1, z1), (w2, x2, y2, z2) = np.asarray(q, float), np.asarray(p, float)
-        return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+    def quat_mul(p, q):  # q ⊗ p, written out (batched, as the exercise asks)
+        (w1, x1, y1, z1) = np.moveaxis(np.asarray(q, float), -1, 0)
+        (w2, x2, y2, z2) = np.moveaxis(np.asarray(p, float), -1, 0)
+        return np.stack([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2], axis=-1)
 
     result = check(quat_mul)
     out = capsys.readouterr().out
     assert result.status == "failed"
     assert result.failure.misconception.name == "reversed product order"
     assert "expected" in out and "received" in out and "not commutative" in out
+
+
+def test_a_second_mistake_the_hint_does_not_explain_silences_it(capsys):
+    # the same reversed product, not batched: on the (4, 4) case it unpacks rows as components, an answer the
+    # reversed product does not give, so naming that mistake would not explain everything the student sees
+    def quat_mul(p, q):
+        (w1, x1, y1, z1), (w2, x2, y2, z2) = np.asarray(q, float), np.asarray(p, float)
+        return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+    result = check(quat_mul)
+    capsys.readouterr()
+    assert result.status == "failed" and result.failure.misconception is None
+    assert "differ" in result.failure.detail
 
 
 def test_not_implemented_says_so_and_does_not_raise(capsys):
