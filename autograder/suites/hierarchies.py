@@ -114,7 +114,9 @@ def _planar_cases(rng):
     length = v.scale()
     yield Case("folded at 180°: tip back at the base", ([length, length], np.array([v.angle(0.0), np.pi])))
     v = Vary(rng)
-    yield Case("tiny angles 1e-9", (v.uniform([1.0, 1.0, 1.0], 0.3, 1.5, 3), np.full(3, 1e-9) * v.sign()))
+    sign = v.sign()
+    yield Case(f"tiny angles {'-' if sign < 0 else ''}1e-9",
+               (v.uniform([1.0, 1.0, 1.0], 0.3, 1.5, 3), np.full(3, 1e-9) * sign))
     v = Vary(rng)
     yield Case(v.name("deep chain: 40 links of 0.05", "deep chain: 40 short links"),
                (np.full(40, 0.05) * v.scale(), v.uniform(np.full(40, 9 * DEG), 0.0, 0.3, 40)))
@@ -185,7 +187,8 @@ def _rotation_cases(rng):
     yield Case(v.name("wrist xz (90°, 90°)", f"wrist {wrist} (90°, 90°, beside random angles)"),
                (wrist, _beside_random(v, np.array([np.pi / 2, np.pi / 2]), rng)))
     v = Vary(rng)
-    yield Case("gimbal lock xyz (0, 90°, 0)", ("xyz", np.array([v.angle(0.3), np.pi / 2, v.angle(-0.4)])))
+    yield Case(v.name("gimbal lock xyz (0, 90°, 0)", "gimbal lock xyz (a, 90°, c)"),
+               ("xyz", np.array([v.angle(0.3), np.pi / 2, v.angle(-0.4)])))
     v = Vary(rng)
     proper = v.choice("xyx", ["xyx", "xzx", "yxy", "yzy", "zxz", "zyz"])
     yield Case(f"repeated axis {proper}", (proper, v.uniform(np.array([0.5, -1.0, 1.5]), -np.pi, np.pi, 3)))

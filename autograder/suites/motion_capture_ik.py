@@ -64,9 +64,9 @@ def _channel_cases(rng):
                                                         np.array([v.uniform(60.0, -180, 180), v.uniform(5.0, -50, 50),
                                                                   v.uniform(30.0, -180, 180)])))
     v = Vary(rng)
-    yield Case(v.name("gimbal lock of ZXY: X = 90°", f"gimbal lock of ZXY: X = {v.sign() * 90:+.0f}°"),
-               (ZXY, np.array([v.uniform(40.0, -180, 180), 90.0 if v.public else float(rng.choice([-90.0, 90.0])),
-                               v.uniform(-25.0, -180, 180)])))
+    lock = 90.0 * v.sign()
+    yield Case(v.name("gimbal lock of ZXY: X = 90°", f"gimbal lock of ZXY: X = {lock:+.0f}°"),
+               (ZXY, np.array([v.uniform(40.0, -180, 180), lock, v.uniform(-25.0, -180, 180)])))
     v = Vary(rng)
     if v.public:
         yield Case("all zero", (ZXY, np.zeros(3)))
@@ -335,8 +335,8 @@ def _two_bone_cases(rng):
         return tuple(k * p @ G.T + shift for p in points)
 
     v = Vary(rng)
-    yield Case(v.name("arm along x, target at √2, pole above: right angle", "straight arm, target at √2 of the bones, "
-                                                                           "pole to one side: right angle"),
+    yield Case(v.name("arm along x, target at √2, pole above: right angle",
+                      "straight arm of two equal bones, target √2 bones away, pole to one side: right angle"),
                moved(v, np.zeros(3), [1.0, 0, 0], [2.0, 0, 0], [np.sqrt(2), 0, 0], [0.0, 5.0, 0.0]))
     v = Vary(rng)
     yield Case(v.name("leg: hip, knee, ankle; pole in front", "leg: hip, knee, ankle; pole in front, turned"),

@@ -210,7 +210,8 @@ def _leg_cases(rng):
     v = Vary(rng)
     yield Case("folded back: θ2 = 180°", (v.angle(30 * DEG), np.pi, v.uniform([1.0, 1.0], 0.2, 2.0, 2)))
     v = Vary(rng)
-    yield Case("tiny angles 1e-9", (1e-9 * v.sign(), -1e-9 * v.sign(), lengths(v)))
+    sign = v.sign()
+    yield Case("tiny angles 1e-9" if sign > 0 else "tiny angles -1e-9", (1e-9 * sign, -1e-9 * sign, lengths(v)))
     yield Case("batch of 5 poses", (rng.uniform(-np.pi, np.pi, size=5), rng.uniform(-np.pi, np.pi, size=5),
                                     [0.3, 0.6]))
     v = Vary(rng)
