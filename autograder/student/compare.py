@@ -18,7 +18,12 @@ The comparators also say *where* a wrong answer differs: each carries a
 that :func:`explain` turns into words (the first differing joint, row,
 column or entries, see :func:`autograder.student.formatting.differences`).
 :func:`autograder.student.judge.judge` adds that to the detail of every
-failure, so ``check()`` and the grader's feedback show the same.
+failure, so ``check()`` and the grader's feedback show the same. A comparator
+can be told what the answer is (``answer=``, see :data:`ANSWER_KINDS`: points
+of a chain, a boolean, the step of an iterative solver), so that a difference
+is said in those terms, and says how far a wrong answer is from right
+(:meth:`Comparator.severity`), so that the case shown first is the most
+telling one.
 """
 
 from __future__ import annotations
