@@ -8,13 +8,14 @@ STAMP  := $(VENV)/.installed
 PORT   ?= 8888
 ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root)
 
-.PHONY: lab test test-fast lint release bench clean help
+.PHONY: lab test test-fast lint release handout bench clean help
 
 help:
 	@echo "make lab     start JupyterLab on the course (creates .venv with the runtime only on first use)"
 	@echo "make test    run the whole test suite (adds the test and lint tools to .venv on first use)"
 	@echo "make lint    run ruff"
-	@echo "make release rebuild notebooks/ from solutions/"
+	@echo "make release rebuild notebooks/ from solutions/ (and the stored cases from the suites)"
+	@echo "make handout A=03_quaternions [OUT=handout-03_quaternions]  the class handout of an assignment"
 	@echo "make bench   run the speed benchmarks"
 
 # Two levels of install, each with its own stamp:
@@ -57,6 +58,10 @@ lint: $(STAMP)
 
 release: $(LAB_STAMP)
 	$(BIN)/python -m autograder release
+
+handout: $(LAB_STAMP)
+	@test -n "$(A)" || { echo "usage: make handout A=03_quaternions [OUT=folder] [FORCE=1]"; exit 2; }
+	$(BIN)/python -m autograder handout $(A) --out $(or $(OUT),handout-$(A)) $(if $(FORCE),--force)
 
 bench: $(STAMP)
 	for script in benchmarks/bench_*.py; do $(BIN)/python $$script || exit 1; done

@@ -48,7 +48,14 @@ class Analysis:
     """Local names bound to an ``artanim_ref`` function: alias -> function name."""
 
 
+NEEDS_MAGIC = "%%needs"
+"""The first line of a demo cell that needs the student's own functions (:mod:`autograder.student.needs`);
+its body is ordinary code, read like any other cell."""
+
+
 def _python_source(source: str) -> str:
+    if source.lstrip().startswith(NEEDS_MAGIC):
+        source = source.lstrip().split("\n", 1)[1] if "\n" in source.lstrip() else ""
     try:
         from IPython.core.inputtransformer2 import TransformerManager
     except ImportError:

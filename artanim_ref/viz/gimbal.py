@@ -186,7 +186,7 @@ class GimbalView:
             self.lost_axis.set_data_3d([-lost[0], lost[0]], [-lost[1], lost[1]], [-lost[2], lost[2]])
         else:
             self.lost_axis.set_data_3d([], [], [])
-        self.body.set_quat(ref.matrix_to_quat(frames[2]))
+        self.body.set_matrix(frames[2])
         self.status.set_text(self.describe(angles))
 
     def describe(self, angles) -> str:

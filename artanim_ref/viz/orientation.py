@@ -126,8 +126,8 @@ class OrientedBody:
     Parameters
     ----------
     ax : mpl_toolkits.mplot3d.Axes3D
-    q : array_like, shape (4,)
-        Initial orientation (any non-zero quaternion).
+    q : array_like, shape (4,), optional
+        Initial orientation (any non-zero quaternion); the identity by default.
     alpha : float
         Opacity of the faces; a faint body makes a good "ghost" of a key pose.
     show_axes : bool
@@ -136,7 +136,7 @@ class OrientedBody:
         A faint body without edges or axes, to mark a reference or key orientation.
     """
 
-    def __init__(self, ax, q=ref.IDENTITY, alpha: float = 0.9, show_axes: bool = True,
+    def __init__(self, ax, q=None, alpha: float = 0.9, show_axes: bool = True,
                  axis_length: float = 1.0, ghost: bool = False):
         self.ax = ax
         self._faces, colors = body_faces()
@@ -153,11 +153,18 @@ class OrientedBody:
                 (line,) = ax.plot([0, 0], [0, 0], [0, 0], color=AXIS_COLORS[k], linewidth=2.2, alpha=alpha)
                 self.axis_lines.append(line)
                 self.axis_labels.append(ax.text(0, 0, 0, name, color=AXIS_COLORS[k], fontsize=10))
-        self.set_quat(q)
+        if q is None:
+            self.set_matrix(np.eye(3))
+        else:
+            self.set_quat(q)
 
     def set_quat(self, q) -> None:
         """Turn the drawn body to orientation ``q`` (updates artists, draws nothing)."""
-        R = ref.quat_to_matrix(q)
+        self.set_matrix(ref.quat_to_matrix(q))
+
+    def set_matrix(self, R) -> None:
+        """Turn the drawn body to the rotation matrix ``R`` (3, 3) (updates artists, draws nothing)."""
+        R = np.asarray(R, dtype=float)
         self.world_faces = [f @ R.T for f in self._faces]
         self.poly.set_verts(self.world_faces)
         for k, (line, label) in enumerate(zip(self.axis_lines, self.axis_labels, strict=True)):

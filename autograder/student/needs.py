@@ -9,7 +9,13 @@ runs as written, on the reference. In a class handout, where
 function (inside the package too, so a reference function built on it works)
 and the figure is drawn with it. Until then the cell prints one line that
 says which function to write first, and nothing else: no traceback, and
-"Run All" goes on.
+"Run All" goes on. A demo may ask more of a function than its exercise does
+(a batch of times, a keyword only the reference has); when the cell then
+raises while it runs on the student's functions, it says so in one line.
+
+A dotted name (``%%needs autograder.suites``) is a module the cell imports
+that a class handout leaves out (the suites hold the wrong variants the
+"common mistakes" figures draw): there the cell says so and does not run.
 
 ``check(fn)`` does the same when it passes: from then on the withheld
 ``artanim_ref.<name>`` runs the student's ``fn`` (:func:`provide`).
@@ -50,15 +56,27 @@ def provide(name: str, fn) -> bool:
 def missing(names, namespace: dict) -> list[str]:
     """One sentence per name the cell cannot run without yet (empty: the cell can run).
 
-    A name is missing only in a class handout, where its reference function
-    is withheld, and only while the student's function of that name does not
-    pass its stored cases (a function that passes is provided on the spot).
+    A function name is missing only in a class handout, where its reference
+    function is withheld, and only while the student's function of that name
+    does not pass its stored cases (a function that passes is provided on the
+    spot). A dotted name is missing when that module cannot be imported.
     """
+    import importlib.util
+
     from autograder.student import stored
     from autograder.student.check import passes_silently
 
     sentences = []
     for name in names:
+        if "." in name:
+            try:
+                found = importlib.util.find_spec(name) is not None
+            except (ImportError, ValueError):
+                found = False
+            if not found:
+                sentences.append(f"This cell uses `{name}`, which a class handout leaves out (the full course "
+                                 "has it).")
+            continue
         sealed = _placeholder(name)
         if sealed is None or sealed.provided(name) is not None:
             continue
@@ -77,6 +95,11 @@ def missing(names, namespace: dict) -> list[str]:
             continue
         sentences.append(f"This cell uses your `{name}`: it runs once `check({name})` passes.")
     return sentences
+
+
+def _names(names: list[str]) -> str:
+    quoted = [f"`{n}`" for n in names]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
 def run_body(shell, body: str):
@@ -103,7 +126,19 @@ def needs(line: str, cell: str):
     if sentences:
         print(" ".join(sentences))
         return None
-    return run_body(shell, cell)
+    yours = [n for n in names if "." not in n and _placeholder(n) is not None]
+    if not yours:
+        return run_body(shell, cell)
+    try:
+        return run_body(shell, cell)
+    except NameError as exc:  # an earlier cell that waited for the student's functions did not run
+        print(f"This cell stopped: {exc}. An earlier cell that waits for your functions defines it: run that "
+              "cell again now that they pass, then this one.")
+        return None
+    except Exception as exc:  # the cell ran on the student's functions, which need not do all the reference does
+        print(f"This cell ran on your {_names(yours)} and stopped ({type(exc).__name__}: {str(exc)[:200]}): "
+              "it asks more of them than their exercises do; the full course runs it on the reference.")
+        return None
 
 
 def register(shell=None) -> bool:
