@@ -32,6 +32,8 @@ dependencies:
       - numpy-quaternion>=2024.0
       # test; a BVH reader used as an oracle (not on conda-forge)
       - bvhtoolbox>=0.1.3
+      # test; a second BVH reader used as an oracle, for position channels (installed from PyPI)
+      - bvhio>=1.5
       # grade; copy detection (not on conda-forge)
       - copydetect>=0.5
       - -e .

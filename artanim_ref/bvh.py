@@ -7,25 +7,40 @@ blocks that only carry an offset (the tip of a head, a hand, a toe).
 ``MOTION`` holds ``Frames:``, ``Frame Time:`` (seconds) and one line of
 channel values per frame, in the order the channels were declared.
 
-How a frame becomes a pose (the conventions the readers in use agree on)
------------------------------------------------------------------------
+How a frame becomes a pose
+--------------------------
 * A joint's local transform is :math:`L_j = T(\\mathbf{t}_j)\\, R_j`.
 * :math:`R_j` is the product of its rotation channels **in the order they
   are listed**, each about its own axis in degrees:
   ``Zrotation Xrotation Yrotation`` is :math:`R_z(a_0) R_x(a_1) R_y(a_2)`,
   the intrinsic Euler sequence ``"zxy"`` (:func:`artanim_ref.euler_to_matrix`).
   Files differ in that order from joint to joint, so it is read per joint.
-* :math:`\\mathbf{t}_j` is the ``OFFSET``, except on a joint that has
-  position channels (the root, and in some files other joints too): there
-  ``(Xposition, Yposition, Zposition)`` replace the offset (a missing
-  component is 0).
+  The readers in use agree on this.
+* :math:`\\mathbf{t}_j` is the ``OFFSET`` of a joint without position
+  channels. On the root, its position channels give its translation, each
+  channel replacing that component of the ``OFFSET`` (the readers agree; the
+  root's ``OFFSET`` is usually zero).
+* Position channels on **other joints** are where the readers disagree, so
+  :func:`read_bvh` makes it a choice, ``position_channels``:
+
+  ``"replace"`` (the default)
+      each channel replaces that component of the ``OFFSET``, a component
+      without a channel keeping the ``OFFSET``'s: bvhio reads files so (the
+      tests compare with it), and Blender's importer replaces the offset too;
+  ``"add"``
+      the channels are added to the ``OFFSET`` (PyMO);
+  ``"ignore"``
+      the ``OFFSET`` alone, the channels read but unused (bvhtoolbox).
+
+  Most files (the shipped clip too) have position channels on the root
+  only, where the three agree.
 * World transforms compose from the root down, :math:`W_j = W_{p(j)} L_j`.
 
 :func:`read_bvh` returns a :class:`Motion`, whose ``skeleton`` is an
 :class:`artanim_ref.Skeleton` with one joint per ``ROOT``/``JOINT`` and one
 per ``End Site`` (named ``<parent>_end``, no DOFs), its DOF strings the
-rotation channels' axes (``"zxy"``). Units are the file's (often
-centimetres); angles in the API are radians.
+rotation channels' axes (``"zxy"``). Lengths are the file's (BVH names no
+unit; :meth:`Motion.scaled` converts them); angles in the API are radians.
 """
 
 from __future__ import annotations
@@ -38,11 +53,18 @@ import numpy as np
 
 from artanim_ref.skeleton import Skeleton, _levels, forward_kinematics, local_rotations
 
-__all__ = ["Motion", "read_bvh", "write_bvh", "channel_rotation", "SAMPLE_CAPTURE"]
+__all__ = ["Motion", "read_bvh", "write_bvh", "channel_rotation", "SAMPLE_CAPTURE", "CMU_UNIT_CM"]
 
-SAMPLE_CAPTURE = Path(__file__).resolve().parent / "data" / "mocapbank_kneel.bvh"
-"""A real capture shipped with the package (a person kneeling down and getting up; 24 joints, 455 frames
-at 30 fps, centimetres, y up). Its source and licence are in ``artanim_ref/data/README.md``."""
+SAMPLE_CAPTURE = Path(__file__).resolve().parent / "data" / "cmu_02_01_walk.bvh"
+"""A real capture shipped with the package: CMU subject 02 walking (38 joints with End Sites, 344 frames at
+120 fps, frame 0 a T-pose added by the conversion, y up). Lengths are in CMU's units, ``CMU_UNIT_CM``
+centimetres each. Its source, terms and sha256 are in ``artanim_ref/data/README.md``."""
+
+CMU_UNIT_CM = 2.54 / 0.45
+"""Centimetres per length unit of CMU's ASF/AMC files and of their BVH conversion (5.6444): the data are in
+inches scaled by the ASF's ``length 0.45`` (CMU's FAQ: metres = units * (1.0/0.45) * 2.54/100)."""
+
+POSITION_MODES = ("replace", "add", "ignore")
 
 ROTATION_CHANNELS = ("Xrotation", "Yrotation", "Zrotation")
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
@@ -110,6 +132,9 @@ class Motion:
         Seconds per frame.
     end_sites : tuple of bool, length J
         Which joints are ``End Site`` blocks.
+    position_channels : {"replace", "add", "ignore"}
+        How position channels on joints other than the root combine with
+        their ``OFFSET`` (the module's docstring; the root's always replace).
 
     Examples
     --------
@@ -145,6 +170,7 @@ class Motion:
     values: np.ndarray
     frame_time: float
     end_sites: tuple
+    position_channels: str = "replace"
 
     def __post_init__(self):
         J = self.skeleton.n_joints
@@ -158,6 +184,9 @@ class Motion:
             raise ValueError("values must be finite numbers")
         if not (np.isfinite(self.frame_time) and self.frame_time > 0):
             raise ValueError(f"frame_time must be a positive number of seconds, got {self.frame_time}")
+        if self.position_channels not in POSITION_MODES:
+            raise ValueError(f"position_channels must be one of {', '.join(map(repr, POSITION_MODES))}, "
+                             f"got {self.position_channels!r}")
         for j, (chans, dofs) in enumerate(zip(self.channels, self.skeleton.dofs, strict=True)):
             axes = "".join(c[0].lower() for c in chans if c in ROTATION_CHANNELS)
             if axes != dofs:
@@ -195,14 +224,17 @@ class Motion:
     def translations(self) -> np.ndarray:
         """Every joint's translation from its parent, shape ``(frames, J, 3)``.
 
-        The ``OFFSET`` for joints without position channels; the position
-        channels (missing components 0) for joints that have them.
+        The ``OFFSET``, with the position channels of the root replacing
+        their components of it, and those of other joints combined as
+        :attr:`position_channels` says (``"replace"``, ``"add"`` or ``"ignore"``).
         """
         t = np.broadcast_to(self.skeleton.offsets, (self.n_frames,) + self.skeleton.offsets.shape).copy()
-        positioned = sorted({j for j, _, _ in self._columns(POSITION_CHANNELS)})
-        t[:, positioned] = 0.0
         for j, col, k in self._columns(POSITION_CHANNELS):
-            t[:, j, k] = self.values[:, col]
+            mode = "replace" if self.skeleton.parents[j] < 0 else self.position_channels
+            if mode == "replace":
+                t[:, j, k] = self.values[:, col]
+            elif mode == "add":
+                t[:, j, k] += self.values[:, col]
         return t
 
     def local_transforms(self) -> np.ndarray:
@@ -225,6 +257,8 @@ class Motion:
         """
         if compose is None:
             positioned = {j for j, _, _ in self._columns(POSITION_CHANNELS)}
+            if self.position_channels == "ignore":
+                positioned &= {0}
             if positioned <= {0} and self.n_frames:    # the usual file: positions on the root only
                 root = self.translations()[:, 0] - self.skeleton.offsets[0] if positioned else None
                 return forward_kinematics(self.skeleton, self.angles(), root)
@@ -236,8 +270,55 @@ class Motion:
         return self.world_transforms()[..., :3, 3]
 
     def with_values(self, values) -> Motion:
-        """The same skeleton and channels with other channel values (e.g. an edited clip)."""
-        return Motion(self.skeleton, self.channels, values, self.frame_time, self.end_sites)
+        """The same skeleton and channels with other channel values (e.g. an edited clip, or some of its frames).
+
+        Examples
+        --------
+        >>> import artanim_ref as ref
+        >>> clip = ref.read_bvh(ref.SAMPLE_CAPTURE)
+        >>> walk = clip.with_values(clip.values[1:])      # without the conversion's T-pose on frame 0
+        >>> walk.n_frames
+        343
+        """
+        return Motion(self.skeleton, self.channels, values, self.frame_time, self.end_sites, self.position_channels)
+
+    def scaled(self, factor: float) -> Motion:
+        """The same motion with every length multiplied by ``factor`` (a change of unit); angles are unchanged.
+
+        The offsets and the position channels are multiplied, so every
+        joint position is ``factor`` times what it was: forward kinematics is
+        linear in the lengths when the rotations are fixed.
+
+        Parameters
+        ----------
+        factor : float
+            New units per old unit, ``> 0`` (e.g. :data:`CMU_UNIT_CM` turns
+            CMU's units into centimetres).
+
+        Returns
+        -------
+        Motion
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import artanim_ref as ref
+        >>> clip = ref.read_bvh(ref.SAMPLE_CAPTURE)
+        >>> cm = clip.scaled(ref.CMU_UNIT_CM)
+        >>> round(float(np.linalg.norm(cm.skeleton.offsets[cm.skeleton.index("LeftLeg")])), 1)   # the thigh, cm
+        42.9
+        >>> bool(np.allclose(cm.joint_positions(), ref.CMU_UNIT_CM * clip.joint_positions()))
+        True
+        """
+        factor = float(factor)
+        if not (np.isfinite(factor) and factor > 0):
+            raise ValueError(f"factor must be a positive number (new units per old unit), got {factor}")
+        values = self.values.copy()
+        for _, col, _ in self._columns(POSITION_CHANNELS):
+            values[:, col] *= factor
+        sk = self.skeleton
+        skeleton = Skeleton(sk.names, sk.parents, factor * np.asarray(sk.offsets), sk.dofs)
+        return Motion(skeleton, self.channels, values, self.frame_time, self.end_sites, self.position_channels)
 
 
 def _compose_clip(skeleton: Skeleton, local: np.ndarray) -> np.ndarray:
@@ -351,12 +432,19 @@ def _parse_joint(lines: _Lines, name: str, parent: int, out: dict) -> None:
         n, tokens = lines.next()
 
 
-def read_bvh(path: str | os.PathLike) -> Motion:
+def read_bvh(path: str | os.PathLike, position_channels: str = "replace") -> Motion:
     """Read a BVH file into a :class:`Motion`.
 
     Parameters
     ----------
     path : str or path-like
+    position_channels : {"replace", "add", "ignore"}
+        How position channels on joints other than the root combine with
+        their ``OFFSET``, a point on which BVH readers disagree:
+        ``"replace"`` (each channel replaces its component of the offset;
+        bvhio, Blender), ``"add"`` (added to the offset; PyMO) or ``"ignore"``
+        (the offset alone; bvhtoolbox). The root's position channels always
+        replace its offset's components (the readers agree there).
 
     Returns
     -------
@@ -377,18 +465,21 @@ def read_bvh(path: str | os.PathLike) -> Motion:
     >>> import artanim_ref as ref
     >>> clip = ref.read_bvh(ref.SAMPLE_CAPTURE)
     >>> clip.skeleton.n_joints, clip.n_frames, clip.frame_time
-    (24, 455, 0.033333)
+    (38, 344, 0.0083333)
     """
+    if position_channels not in POSITION_MODES:
+        raise ValueError(f"position_channels must be one of {', '.join(map(repr, POSITION_MODES))}, "
+                         f"got {position_channels!r}")
     path = os.fspath(path)
     try:
         with open(path, encoding="utf-8-sig") as f:
             text = f.read()
     except UnicodeDecodeError:
         raise ValueError(f"{path} is not a text file (a BVH file is plain text)") from None
-    return _parse(text, os.path.basename(path))
+    return _parse(text, os.path.basename(path), position_channels)
 
 
-def _parse(text: str, source: str) -> Motion:
+def _parse(text: str, source: str, position_channels: str = "replace") -> Motion:
     lines = _Lines(text, source)
     try:
         lines.expect("HIERARCHY")
@@ -437,7 +528,7 @@ def _parse(text: str, source: str) -> Motion:
         dofs[j] = axes
     skeleton = Skeleton(out["names"], out["parents"], out["offsets"], dofs)
     values = np.array(rows, dtype=float).reshape(frames, n_channels)
-    return Motion(skeleton, tuple(out["channels"]), values, frame_time, tuple(out["end"]))
+    return Motion(skeleton, tuple(out["channels"]), values, frame_time, tuple(out["end"]), position_channels)
 
 
 # --------------------------------------------------------------------------- writing
@@ -452,7 +543,9 @@ def write_bvh(motion: Motion, path: str | os.PathLike) -> None:
     """Write a :class:`Motion` as a BVH file that :func:`read_bvh` reads back exactly.
 
     Numbers are written with as many digits as needed to read back the same
-    floats (``repr``); channel orders, offsets and End Sites are kept.
+    floats (``repr``); channel orders, offsets and End Sites are kept. The
+    file does not record :attr:`Motion.position_channels`: read it back with
+    the same choice.
 
     Parameters
     ----------

@@ -1,13 +1,18 @@
-"""BVH reading and writing: hand-written files with hand-derived poses, a round trip, and a peer library.
+"""BVH reading and writing: hand-written files with hand-derived poses, a round trip, and two peer libraries.
 
-The peer is bvhtoolbox (MIT, PyPI), used only here as an oracle. Its world
-positions come from its own per-joint affines (``get_affines``, built on
-transforms3d's Euler matrices) composed down the tree as its
-``bvh2csv.write_joint_positions`` does. Two of its defaults differ from ours and
-differ from ours: it rounds matrix entries below 1e-8 to zero (``prune``; on
-the shipped clip this moves no position by more than 1e-13), and it ignores
-position channels on non-root joints (the shipped clip has them on its root
-only). It also needs three rotation channels per joint.
+The peers (both MIT, PyPI) are used only here as oracles.
+
+* bvhtoolbox: its world positions come from its own per-joint affines
+  (``get_affines``, built on transforms3d's Euler matrices) composed down the
+  tree as its ``bvh2csv.write_joint_positions`` does. Two of its defaults differ
+  from ours: it rounds matrix entries below 1e-8 to zero (``prune``; on the
+  shipped clip this moves no position by more than 1e-12), and it ignores
+  position channels on non-root joints (our ``position_channels="ignore"``).
+  It also needs three rotation channels per joint.
+* bvhio: its joints' world positions (``PositionWorld`` after ``loadPose``),
+  computed in single precision with glm; it reads non-root position channels
+  as replacing their components of the offset (our ``"replace"``). It has no
+  End Sites in its hierarchy.
 """
 
 from __future__ import annotations
@@ -116,8 +121,7 @@ def test_scipy_agrees_on_channel_order():
     np.testing.assert_allclose(R, Rotation.from_euler("ZXY", deg, degrees=True).as_matrix(), atol=1e-14)
 
 
-def test_position_channels_on_a_non_root_joint_replace_its_offset(tmp_path):
-    text = """HIERARCHY
+SLIDER = """HIERARCHY
 ROOT r
 {
   OFFSET 5 5 5
@@ -126,22 +130,97 @@ ROOT r
   {
     OFFSET 100 100 100
     CHANNELS 4 Zrotation Yposition Xposition Zposition
-    End Site
+    JOINT part
     {
-      OFFSET 1 0 0
+      OFFSET 1 2 3
+      CHANNELS 2 Yposition Xrotation
+      End Site
+      {
+        OFFSET 1 0 0
+      }
     }
   }
 }
 MOTION
 Frames: 2
 Frame Time: 1
-0 1 2 3
-90 0 0 0
+0 1 2 3 7 0
+90 0 0 0 -4 30
 """
-    m = ref.read_bvh(write(tmp_path, text))
-    P = m.joint_positions()
-    np.testing.assert_allclose(P[0], [[5, 5, 5], [7, 6, 8], [8, 6, 8]], atol=1e-12)
-    np.testing.assert_allclose(P[1], [[5, 5, 5], [5, 5, 5], [5, 6, 5]], atol=1e-12)
+
+# World positions of r, slider, part, part_end worked out by hand for each reading of the position channels.
+# Frame 0 has no rotation: positions are sums of translations. slider's channels are (Z=0°, y=1, x=2, z=3) and
+# part's (y=7, X=0°). Frame 1: slider turns 90° about z (x -> y, y -> -x) with its channels (y=0, x=0, z=0);
+# part has y=-4 and turns 30° about x, which leaves its End Site (1, 0, 0) along part's x, i.e. world +y.
+SLIDER_BY_HAND = {
+    # each channel replaces its component of the offset: slider t = (2, 1, 3); part t = (1, 7, 3)
+    "replace": [[[5, 5, 5], [7, 6, 8], [8, 13, 11], [9, 13, 11]],
+                #  slider t = (0, 0, 0); part t = (1, -4, 3), turned by Rz(90°): (4, 1, 3) from the slider
+                [[5, 5, 5], [5, 5, 5], [9, 6, 8], [9, 7, 8]]],
+    # added to the offset: slider t = (102, 101, 103); part t = (1, 9, 3)
+    "add": [[[5, 5, 5], [107, 106, 108], [108, 115, 111], [109, 115, 111]],
+            #  slider t = (100, 100, 100); part t = (1, -2, 3) -> (2, 1, 3) from the slider
+            [[5, 5, 5], [105, 105, 105], [107, 106, 108], [107, 107, 108]]],
+    # the offsets alone: slider t = (100, 100, 100), part t = (1, 2, 3)
+    "ignore": [[[5, 5, 5], [105, 105, 105], [106, 107, 108], [107, 107, 108]],
+               #  part t = (1, 2, 3) -> (-2, 1, 3) from the slider
+               [[5, 5, 5], [105, 105, 105], [103, 106, 108], [103, 107, 108]]],
+}
+
+
+@pytest.mark.parametrize("mode", sorted(SLIDER_BY_HAND))
+def test_position_channels_on_non_root_joints_each_reading_by_hand(tmp_path, mode):
+    m = ref.read_bvh(write(tmp_path, SLIDER), position_channels=mode)
+    assert m.position_channels == mode and m.skeleton.names == ("r", "slider", "part", "part_end")
+    np.testing.assert_allclose(m.joint_positions(), SLIDER_BY_HAND[mode], atol=1e-12)
+    np.testing.assert_allclose(m.world_transforms(compose=ref.world_transforms), m.world_transforms(), atol=1e-12)
+    assert m.with_values(m.values).position_channels == mode
+
+
+def test_the_root_position_channels_replace_their_components_in_every_reading(tmp_path):
+    text = ("HIERARCHY\nROOT r\n{\n  OFFSET 1 90 2\n  CHANNELS 3 Xposition Zposition Yrotation\n  End Site\n"
+            "  {\n    OFFSET 0 0 1\n  }\n}\nMOTION\nFrames: 1\nFrame Time: 1\n10 20 90\n")
+    for mode in ("replace", "add", "ignore"):                    # x, z from the channels, y kept from the OFFSET
+        P = ref.read_bvh(write(tmp_path, text), position_channels=mode).joint_positions()[0]
+        np.testing.assert_allclose(P, [[10, 90, 20], [11, 90, 20]], atol=1e-12)   # Ry(90°) turns +z into +x
+
+
+def test_an_unknown_position_channels_reading_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="'replace', 'add', 'ignore'"):
+        ref.read_bvh(write(tmp_path, SLIDER), position_channels="offset")
+
+
+def test_bvhio_reads_non_root_position_channels_as_replace(tmp_path):
+    """The peer on the hand-written file, and on a random one with position channels on every joint."""
+    bvhio = pytest.importorskip("bvhio")
+    rng = np.random.default_rng(11)
+    chans = "CHANNELS 6 Zposition Xrotation Xposition Yrotation Yposition Zrotation"
+    rows = "\n".join(" ".join(f"{v:.4f}" for v in row) for row in rng.uniform(-60, 60, (4, 18)))
+    random_file = (f"HIERARCHY\nROOT a\n{{\n  OFFSET 1 2 3\n  {chans}\n  JOINT b\n  {{\n    OFFSET 4 -5 6\n"
+                   f"    {chans}\n    JOINT c\n    {{\n      OFFSET -1 3 2\n      {chans}\n      End Site\n"
+                   f"      {{\n        OFFSET 0 1 0\n      }}\n    }}\n  }}\n}}\nMOTION\nFrames: 4\n"
+                   f"Frame Time: 0.1\n{rows}\n")
+    for name, text in [("slider.bvh", SLIDER), ("random.bvh", random_file)]:
+        path = write(tmp_path, text, name)
+        ours = ref.read_bvh(path, position_channels="replace")
+        P = ours.joint_positions()
+        root = bvhio.readAsHierarchy(str(path))
+        for f in range(ours.n_frames):
+            root.loadPose(f)
+            for joint, _, _ in root.layout():
+                peer = np.array(joint.PositionWorld, dtype=float)
+                np.testing.assert_allclose(P[f, ours.skeleton.index(joint.Name)], peer, atol=2e-4,
+                                           err_msg=f"{name}, frame {f}, joint {joint.Name}")
+
+
+def test_scaled_multiplies_every_length_and_keeps_the_angles(tmp_path):
+    m = ref.read_bvh(write(tmp_path, SLIDER), position_channels="add")
+    big = m.scaled(2.5)
+    np.testing.assert_allclose(big.joint_positions(), 2.5 * np.array(SLIDER_BY_HAND["add"]), atol=1e-12)
+    np.testing.assert_array_equal(big.angles(), m.angles())
+    assert big.position_channels == "add"
+    with pytest.raises(ValueError, match="positive"):
+        m.scaled(0.0)
 
 
 def test_zero_frames(tmp_path):
@@ -231,11 +310,27 @@ def test_world_transforms_accepts_a_students_compose():
 # --------------------------------------------------------------------------- the shipped clip and a peer library
 
 
-def test_shipped_clip_has_tens_of_joints_and_hundreds_of_frames():
+def test_shipped_clip_is_the_cmu_walk():
     m = ref.read_bvh(CLIP)
-    assert m.skeleton.n_joints == 24 and m.n_frames == 455
-    assert m.frame_time == pytest.approx(1 / 30, rel=1e-4)
-    assert m.joint_positions().shape == (455, 24, 3)
+    assert CLIP.name == "cmu_02_01_walk.bvh"
+    assert m.skeleton.n_joints == 38 and sum(m.end_sites) == 7 and m.n_frames == 344
+    assert m.frame_time == pytest.approx(1 / 120, rel=1e-4)
+    assert m.joint_positions().shape == (344, 38, 3)
+    assert set(m.skeleton.dofs) == {"zyx", ""}
+    data = CLIP.read_bytes()
+    assert b"HIERARCHY\r\nROOT Hips\n{\r\n" in data                                # its mixed line endings, kept
+
+
+def test_the_clip_in_centimetres_has_a_persons_proportions():
+    """CMU's factor (2.54 / 0.45 cm per unit, its FAQ): thigh and shin about 42 cm, a walk of about 1.2 m/s."""
+    assert ref.CMU_UNIT_CM == pytest.approx((1.0 / 0.45) * 2.54 / 100.0 * 100.0, rel=1e-15)
+    cm = ref.read_bvh(CLIP).scaled(ref.CMU_UNIT_CM)
+    sk = cm.skeleton
+    thigh, shin = (np.linalg.norm(sk.offsets[sk.index(n)]) for n in ("LeftLeg", "LeftFoot"))
+    assert 40 < thigh < 46 and 38 < shin < 44
+    P = cm.joint_positions()[1:]                                     # frame 0 is the conversion's T-pose
+    speed = np.linalg.norm((P[-1, 0] - P[0, 0])[[0, 2]]) / ((len(P) - 1) * cm.frame_time)
+    assert 100 < speed < 140                                         # cm/s
 
 
 def peer_world_positions(path):
