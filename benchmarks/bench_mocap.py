@@ -1,7 +1,7 @@
 """Whole-clip forward kinematics of the shipped motion capture: batched vs a per-frame loop vs a peer library.
 
 Three ways to get every joint's world position on every frame of
-``artanim_ref/data/mocapbank_kneel.bvh`` (24 joints, 455 frames):
+``artanim_ref/data/cmu_02_01_walk.bvh`` (the CMU walk: 38 joints with End Sites, 344 frames):
 
 * **batched** -- ``read_bvh(...).joint_positions()``: every joint's local
   transform for all frames at once, then one batched matrix product per depth

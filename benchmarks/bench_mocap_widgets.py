@@ -87,7 +87,7 @@ def _moves(widget, sliders: list, steps: dict, moves: int) -> tuple[list[float],
 
 def measure(module, moves: int) -> dict:
     """Median update and render times (ms) of one move, per widget of notebook 08."""
-    clip = ref.read_bvh(ref.SAMPLE_CAPTURE)
+    clip = ref.read_bvh(ref.SAMPLE_CAPTURE).scaled(ref.CMU_UNIT_CM)     # centimetres, as in notebook 08
     P = clip.joint_positions()
     player = module.MocapPlayer(clip.skeleton, P, clip.frame_time, ghost=P - 4.0, floor=0.0, frame=150)
     chain = module.ChainIKWidget(bones=[[0, 0.3, 0], [0, 0.25, 0], [0, 0.2, 0], [0, 0.15, 0]],

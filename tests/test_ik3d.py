@@ -193,22 +193,22 @@ def test_two_bone_ik_pole_on_the_line_keeps_the_current_side():
 
 
 def test_apply_two_bone_ik_on_the_clip_keeps_bones_rigid_and_is_a_hierarchy():
-    clip = ref.read_bvh(CLIP)
+    clip = ref.read_bvh(CLIP).scaled(ref.CMU_UNIT_CM)
     sk = clip.skeleton
     W = clip.world_transforms()
     hip = W[:, sk.index("Hips")]
-    goal = (hip @ [14.0, 2.0, 0.0, 1.0])[:, :3]
-    pole = W[:, sk.index("LeftElbow"), :3, 3] + 10 * (hip[:, :3, :3] @ [1.0, 0, -1.0])
-    new = ik3d.apply_two_bone_ik(sk, W, "LeftShoulder", "LeftElbow", "LeftWrist", goal, pole)
+    goal = (hip @ [16.0, 2.0, 0.0, 1.0])[:, :3]
+    pole = W[:, sk.index("LeftForeArm"), :3, 3] + 10 * (hip[:, :3, :3] @ [1.0, 0, -1.0])
+    new = ik3d.apply_two_bone_ik(sk, W, "LeftArm", "LeftForeArm", "LeftHand", goal, pole)
     P = new[..., :3, 3]
-    assert np.abs(P[:, sk.index("LeftWrist")] - goal).max() < 1e-9
+    assert np.abs(P[:, sk.index("LeftHand")] - goal).max() < 1e-9
     local_new = np.linalg.inv(new[:, sk.parents[1:]]) @ new[:, 1:]
     local_old = np.linalg.inv(W[:, sk.parents[1:]]) @ W[:, 1:]
     np.testing.assert_allclose(local_new[..., :3, 3], local_old[..., :3, 3], atol=1e-9)   # offsets unchanged
     changed = np.abs(local_new[..., :3, :3] - local_old[..., :3, :3]).max(axis=(0, 2, 3)) > 1e-9
     names = [sk.names[j + 1] for j in np.flatnonzero(changed)]
-    assert names == ["LeftShoulder", "LeftElbow", "LeftWrist"]
-    np.testing.assert_allclose(new[:, sk.index("LeftWrist"), :3, :3], W[:, sk.index("LeftWrist"), :3, :3],
+    assert names == ["LeftArm", "LeftForeArm", "LeftHand"]
+    np.testing.assert_allclose(new[:, sk.index("LeftHand"), :3, :3], W[:, sk.index("LeftHand"), :3, :3],
                                atol=1e-9)                                         # hand keeps its orientation
 
 

@@ -34,7 +34,10 @@ def test_player_draws_the_frame_of_its_slider_and_links_the_play_button():
     P = clip.joint_positions()
     target = P[:, clip.skeleton.index("Head")]
     player = vmo.play_motion(clip, floor=0.0, markers={"head": target}, ghost=P + 5.0)
-    assert player.play.interval == 33 and player.play.max == clip.n_frames - 1
+    assert player.play.max == clip.n_frames - 1
+    assert player.play.step == 4 and player.play.interval == 33                # 120 fps: every 4th frame, real time
+    slow = vmo.MocapPlayer(clip.skeleton, P, 1 / 30)
+    assert slow.play.step == 1 and slow.play.interval == 33
     for k in (0, 123, clip.n_frames - 1):
         player.slider.value = k
         np.testing.assert_allclose(_xyz(player._joints), P[k])

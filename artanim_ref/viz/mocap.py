@@ -58,7 +58,10 @@ class MocapPlayer(FigureWidget):
     positions : array_like, shape (F, J, 3)
         World joint positions of every frame (the whole clip's FK, done once).
     frame_time : float
-        Seconds per frame (the play button's interval).
+        Seconds per frame. The play button runs the clip at this rate: it
+        shows every ``step``-th frame, the smallest step that draws at most
+        about 30 frames a second (a 120 fps capture shows every 4th frame,
+        one every 33 ms).
     ghost : array_like, shape (F, J, 3), optional
         A second version of the clip drawn thin and grey (e.g. before an edit).
     markers : dict of str -> array_like (F, 3), optional
@@ -112,8 +115,9 @@ class MocapPlayer(FigureWidget):
         n = self.positions.shape[0]
         self.slider = widgets.IntSlider(value=int(frame), min=0, max=n - 1, step=1, description="frame",
                                         continuous_update=True, layout=widgets.Layout(width="420px"))
-        self.play = widgets.Play(value=int(frame), min=0, max=n - 1, step=1,
-                                 interval=max(int(round(1000 * self.frame_time)), 10), description="play")
+        step = max(1, int(np.ceil(1 / (30.5 * self.frame_time))))     # draw at most about 30 frames a second
+        self.play = widgets.Play(value=int(frame), min=0, max=n - 1, step=step,
+                                 interval=max(int(round(1000 * step * self.frame_time)), 10), description="play")
         widgets.jslink((self.play, "value"), (self.slider, "value"))
         self.slider.observe(self._on_change, names="value")
         self.update()
