@@ -48,6 +48,7 @@ __all__ = [
     "euler_dof_axes",
     "floor_constraint",
     "foot_contacts",
+    "gradient_ik_3d",
     "plant_targets",
     "positional_jacobian",
     "rotation_between",
@@ -481,6 +482,93 @@ def dls_ik_3d(quats, bones, target, damping: float = 0.1, iterations: int = 200,
         pending = now > tol
         for k in range(HALVINGS + 1):
             trial = dls_step(quats, bones, target, damping, max_swing, twist_range, base, scale=0.5**k)
+            after = miss(trial)
+            take = pending & (after < now)
+            quats = np.where(take[..., None, None], trial, quats)
+            now = np.where(take, after, now)
+            pending &= ~take
+            if not np.any(pending):
+                break
+        if np.any(pending & (now > tol)) and np.all(pending | (now <= tol)):
+            break   # no step brings any unfinished chain closer: settled
+    return quats
+
+
+def gradient_ik_3d(quats, bones, target, iterations: int = 200, tol: float = 1e-6, max_swing=None,
+                   twist_range=None, base=None) -> np.ndarray:
+    """Projected gradient descent on a ball-joint chain: a step down the gradient, then the joint limits.
+
+    The distance to be made small is :math:`f = \\tfrac12|\\mathbf e|^2`,
+    :math:`\\mathbf e = \\mathbf t - \\mathbf p_n`. For turns of the joints by world
+    rotation vectors its gradient is :math:`-J^\\top \\mathbf e` (:func:`ball_chain_jacobian`),
+    so each iteration turns the joints by
+
+    .. math::
+
+        \\Delta\\boldsymbol\\omega = \\alpha\\, J^\\top \\mathbf e, \\qquad
+        \\alpha = \\frac{\\mathbf e \\cdot J J^\\top \\mathbf e}{|J J^\\top \\mathbf e|^2}
+
+    (the Jacobian-transpose step with the length that best reduces the
+    linearised error, Buss 2004), then limits every joint with
+    :func:`artanim_ref.clamp_joint`, the projection back onto the allowed
+    set. As in :func:`dls_ik_3d`, ``e`` is shortened to :data:`MAX_STEP_3D` times
+    the chain's length and a step is kept only if it brings the end closer,
+    else halved. Unlike a damped least-squares step, whose clamped remainder
+    can be nothing while the pose is not the best the limits allow, a short
+    gradient step followed by the projection stops only where no allowed
+    direction brings the end closer: at a (local) optimum of the constrained
+    problem. It gets there slowly, which is why it is not the default solver.
+
+    Parameters
+    ----------
+    quats, bones, target, max_swing, twist_range, base
+        As for :func:`dls_step`.
+    iterations : int
+    tol : float
+
+    Returns
+    -------
+    ndarray, shape (..., n, 4)
+
+    References
+    ----------
+    S. R. Buss, "Introduction to inverse kinematics with Jacobian transpose,
+    pseudoinverse and damped least squares methods", 2004.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> bones = [[0, 1, 0]] * 2
+    >>> q = gradient_ik_3d(np.tile([1.0, 0, 0, 0], (2, 1)), bones, [0.0, 0.0, 2.0], max_swing=np.radians(30))
+    >>> tip = ball_chain_fk(q, bones)[0][-1]
+    >>> round(float(np.degrees(np.arctan2(tip[2], tip[1]))), 4)  # both joints on their rims: 30° + 30° from +y
+    45.0
+    """
+    quats, bones, target, base, iterations, tol = _solver_inputs(quats, bones, target, base, iterations, tol)
+    limits = _limits(bones, max_swing, twist_range)
+    quats = _clamp(quats, bones, limits)
+    n = bones.shape[0]
+    max_step = MAX_STEP_3D * float(np.linalg.norm(bones, axis=-1).sum())
+
+    def miss(q):
+        return np.linalg.norm(target - _chain_matrices(quat_normalize(q), bones, base)[0][..., -1, :], axis=-1)
+
+    now = miss(quats)
+    for _ in range(iterations):
+        if np.all(now <= tol):
+            break
+        P, world = ball_chain_fk(quats, bones, base)
+        e = target - P[..., -1, :]
+        e = e * np.minimum(1.0, max_step / np.maximum(np.linalg.norm(e, axis=-1, keepdims=True), 1e-300))
+        J = ball_chain_jacobian(quats, bones, base)
+        g = np.einsum("...ki,...k->...i", J, e)
+        Jg = np.einsum("...ki,...i->...k", J, g)
+        alpha = _dot(e, Jg) / np.maximum(_dot(Jg, Jg), 1e-300)
+        step = (alpha[..., None] * g).reshape(e.shape[:-1] + (n, 3))
+        pending = now > tol
+        for k in range(HALVINGS + 1):
+            trial = np.stack([_turn_joint(quats, world, i, 0.5**k * step[..., i, :]) for i in range(n)], axis=-2)
+            trial = _clamp(trial, bones, limits)
             after = miss(trial)
             take = pending & (after < now)
             quats = np.where(take[..., None, None], trial, quats)

@@ -308,3 +308,73 @@ def test_euler_dls_step_hardly_moves_the_tip_about_the_missing_direction_at_gimb
         ik3d.euler_dls_step(start, "zxy", [[0.0, 1.0, 0.0]], goal)
     with pytest.raises(ValueError, match="seq"):
         ik3d.euler_dls_step(start, "zxw", bone, goal)
+
+
+# --------------------------------------------------------------------------- the constrained optimum (notebook 08)
+
+CHAIN = np.array([[0, 0.3, 0], [0, 0.25, 0], [0, 0.2, 0], [0, 0.15, 0]])
+CONE = np.radians(35)
+
+
+def _slsqp(objective, starts=20, seed=0):
+    """The best of several SLSQP runs over the joints' rotation vectors, each joint's swing at most CONE.
+
+    The swing is computed here independently of the package: the angle between a bone and its turned self.
+    """
+    from scipy.optimize import minimize
+    from scipy.spatial.transform import Rotation
+
+    unit = CHAIN / np.linalg.norm(CHAIN, axis=1, keepdims=True)
+
+    def tip(x):
+        R = Rotation.from_rotvec(x.reshape(4, 3)).as_matrix()
+        world, p = np.eye(3), np.zeros(3)
+        for Ri, bone in zip(R, CHAIN, strict=True):
+            world = world @ Ri
+            p = p + world @ bone
+        return p
+
+    def swings(x):
+        R = Rotation.from_rotvec(x.reshape(4, 3)).as_matrix()
+        return np.arccos(np.clip(np.einsum("ij,ijk,ik->i", unit, R, unit), -1.0, 1.0))
+
+    rng = np.random.default_rng(seed)
+    best = np.inf
+    for _ in range(starts):
+        r = minimize(lambda x: objective(tip(x)), rng.normal(scale=0.3, size=12), method="SLSQP",
+                     constraints=[{"type": "ineq", "fun": lambda x: CONE - swings(x)}],
+                     options={"maxiter": 500, "ftol": 1e-15})
+        if r.success and np.all(swings(r.x) <= CONE + 1e-7):
+            best = min(best, float(np.sqrt(objective(tip(r.x)))))
+    return best
+
+
+def _miss(q, target):
+    return float(np.linalg.norm(target - ik3d.ball_chain_fk(q, CHAIN)[0][-1]))
+
+
+@pytest.mark.parametrize("target", [[0.35, 0.5, 0.2], [-0.2, 0.45, -0.3], [0.5, 0.1, 0.1]])
+def test_projected_gradient_reaches_the_constrained_optimum_of_scipys_slsqp(target):
+    target = np.array(target)
+    rest = np.tile([1.0, 0, 0, 0], (4, 1))
+    q = ik3d.gradient_ik_3d(rest, CHAIN, target, max_swing=CONE, iterations=400)
+    assert np.all(ref.swing_angle(q, CHAIN) <= CONE + 1e-9)
+    optimum = _slsqp(lambda p: np.sum((target - p) ** 2))
+    assert _miss(q, target) == pytest.approx(optimum, abs=1e-6)
+
+
+def test_clamped_dls_stalls_short_of_the_constrained_optimum_on_notebook_08s_target():
+    """The notebook's claim: clamping after each free DLS step is a heuristic that stalls (0.141 vs 0.0735)."""
+    target = np.array([0.35, 0.5, 0.2])
+    rest = np.tile([1.0, 0, 0, 0], (4, 1))
+    optimum = _slsqp(lambda p: np.sum((target - p) ** 2))
+    dls = _miss(ik3d.dls_ik_3d(rest, CHAIN, target, iterations=2000, max_swing=CONE), target)
+    assert optimum == pytest.approx(0.0735, abs=1e-4) and dls == pytest.approx(0.141, abs=1e-3)
+
+
+def test_curled_in_one_plane_is_the_closest_the_tip_comes_to_the_base_within_the_cones():
+    """Notebook 08: every joint at 35° in one plane leaves the tip 0.716 from the base, and no pose does better."""
+    curled = np.tile(ref.axis_angle_to_quat([0.0, 0.0, 1.0], CONE), (4, 1))
+    closest = np.linalg.norm(ik3d.ball_chain_fk(curled, CHAIN)[0][-1])
+    assert closest == pytest.approx(_slsqp(lambda p: np.sum(p**2), starts=30), abs=1e-6)
+    assert closest > np.linalg.norm([0.35, 0.5, 0.2])          # so the target is out of the cones' reach
