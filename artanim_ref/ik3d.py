@@ -46,6 +46,7 @@ __all__ = [
     "dls_step",
     "euler_dls_step",
     "euler_dof_axes",
+    "fit_floor",
     "floor_constraint",
     "foot_contacts",
     "gradient_ik_3d",
@@ -765,14 +766,15 @@ def _rotate_about(world, joints, R, pivot):
 
 
 def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end_orientation: bool = True,
-                      solver=None):
+                      solver=None, end_rotation=None):
     """Pose a limb of a skeleton with :func:`two_bone_ik`, keeping every bone rigid.
 
     The subtree of ``upper`` turns about it by the shortest rotation taking the
     old upper bone to the new one, then the subtree of ``lower`` turns about the
     new middle joint to put the end on the new tip. Only the local rotations
     of ``upper`` and ``lower`` change (and of ``end``, with
-    ``keep_end_orientation``, so that a hand or foot keeps its world orientation).
+    ``keep_end_orientation``, so that a hand or foot keeps its world
+    orientation, or with ``end_rotation``, so that it takes a given one).
 
     Parameters
     ----------
@@ -784,8 +786,14 @@ def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end
         ``upper`` and ``end``'s parent is ``lower``.
     target, pole : array_like, shape (F, 3)
     keep_end_orientation : bool
+        Turn the end's subtree back to its world orientation before the solve
+        (else it turns with the lower bone).
     solver : callable, optional
         ``solver(root, mid, tip, target, pole) -> (mid, tip)``; :func:`two_bone_ik` by default.
+    end_rotation : array_like, shape (F, 3, 3) or (3, 3), optional
+        The end's world rotation after the solve (a hand laid flat on a hip);
+        its subtree turns rigidly about the end to take it. Given, it replaces
+        ``keep_end_orientation``.
 
     Returns
     -------
@@ -821,7 +829,7 @@ def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end
     target = np.broadcast_to(_vec(target, "target"), (F, 3))
     pole = np.broadcast_to(_vec(pole, "pole"), (F, 3))
     P = world[..., :3, 3]
-    end_rotation = world[:, c, :3, :3].copy()
+    captured_end = world[:, c, :3, :3].copy()
     new_mid, new_tip = (solver or two_bone_ik)(P[:, a], P[:, b], P[:, c], target, pole)
     new_mid, new_tip = np.asarray(new_mid, dtype=float), np.asarray(new_tip, dtype=float)
     R1 = quat_to_matrix(rotation_between(P[:, b] - P[:, a], new_mid - P[:, a]))
@@ -829,8 +837,14 @@ def apply_two_bone_ik(skeleton, world, upper, lower, end, target, pole, keep_end
     P = world[..., :3, 3]
     R2 = quat_to_matrix(rotation_between(P[:, c] - P[:, b], new_tip - P[:, b]))
     _rotate_about(world, _subtree(skeleton.parents, b), R2, P[:, b].copy())
-    if keep_end_orientation:
-        R3 = end_rotation @ np.swapaxes(world[:, c, :3, :3], -1, -2)
+    if end_rotation is not None:
+        wanted = np.broadcast_to(np.asarray(end_rotation, dtype=float), (F, 3, 3))
+        if not np.allclose(wanted @ np.swapaxes(wanted, -1, -2), np.eye(3), atol=1e-9):
+            raise ValueError("end_rotation must hold rotation matrices (orthonormal, shape (F, 3, 3))")
+    elif keep_end_orientation:
+        wanted = captured_end
+    if end_rotation is not None or keep_end_orientation:
+        R3 = wanted @ np.swapaxes(world[:, c, :3, :3], -1, -2)
         _rotate_about(world, _subtree(skeleton.parents, c), R3, world[:, c, :3, 3].copy())
     return world
 
@@ -879,12 +893,56 @@ def floor_constraint(points, normal=(0.0, 1.0, 0.0), height: float = 0.0) -> np.
     return x + depth[..., None] * n
 
 
+def fit_floor(points) -> tuple[np.ndarray, float]:
+    """The plane that best fits points resting on a floor: unit normal and height.
+
+    Total least squares: the plane through the points' mean whose normal is
+    the direction of least spread (the right singular vector of the
+    smallest singular value of the centred points), oriented upwards
+    (positive ``y``). The floor is then :math:`\\hat{\\mathbf n}\\cdot\\mathbf x = h`, as
+    in :func:`floor_constraint`.
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 3)
+        At least three points not on one line (e.g. a foot's positions on
+        the frames where it rests).
+
+    Returns
+    -------
+    normal : ndarray, shape (3,)
+        Unit normal with ``normal[1] > 0``.
+    height : float
+        :math:`h = \\hat{\\mathbf n}\\cdot\\bar{\\mathbf x}`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, z = np.meshgrid([0.0, 1.0, 2.0], [0.0, 1.0])
+    >>> pts = np.stack([x.ravel(), 0.5 + 0.1 * z.ravel(), z.ravel()], axis=-1)   # y rises 0.1 per unit of z
+    >>> n, h = fit_floor(pts)
+    >>> np.round(n * np.sqrt(1.01), 12) + 0.0, round(float(h * np.sqrt(1.01)), 12)   # n ∝ (0, 1, -0.1)
+    (array([ 0. ,  1. , -0.1]), 0.5)
+    """
+    X = _vec(points, "points")
+    if X.ndim != 2 or X.shape[0] < 3:
+        raise ValueError(f"points must have shape (N, 3) with N >= 3; got {X.shape}")
+    mean = X.mean(axis=0)
+    _, sigma, vt = np.linalg.svd(X - mean, full_matrices=False)
+    if sigma[1] <= 1e-12 * max(sigma[0], 1e-300):
+        raise ValueError("the points lie on one line (or one point): they do not fix a plane")
+    n = vt[-1] * (1.0 if vt[-1][1] >= 0 else -1.0)
+    return n, float(n @ mean)
+
+
 def foot_contacts(positions, frame_time: float, floor: float = 0.0, height_tol: float = 2.0,
-                  speed_tol: float = 15.0, up: int = 1) -> np.ndarray:
+                  speed_tol: float = 15.0, up: int = 1, normal=None, min_frames: int = 1) -> np.ndarray:
     """Frames on which a foot is planted: low and slow.
 
     A frame is a contact when the point is less than ``height_tol`` above the
-    floor and moves slower than ``speed_tol`` (central differences).
+    floor and moves slower than ``speed_tol`` (central differences); runs of
+    contact frames shorter than ``min_frames`` are dropped (a captured foot's
+    jitter makes such slivers as it lifts).
 
     Parameters
     ----------
@@ -893,11 +951,17 @@ def foot_contacts(positions, frame_time: float, floor: float = 0.0, height_tol: 
     frame_time : float
         Seconds per frame.
     floor, height_tol : float
-        In the clip's units.
+        In the clip's units. The height of a point is ``x[up] - floor``, or
+        :math:`\\hat{\\mathbf n}\\cdot\\mathbf x - \\text{floor}` with a ``normal``.
     speed_tol : float
         Units per second.
     up : int
-        The vertical axis (1 for y).
+        The vertical axis (1 for y), for a horizontal floor.
+    normal : array_like, shape (3,), optional
+        The floor's normal (normalized here), for a tilted floor
+        (:func:`fit_floor`); it replaces ``up``.
+    min_frames : int
+        The shortest run of frames kept as a contact.
 
     Returns
     -------
@@ -910,6 +974,8 @@ def foot_contacts(positions, frame_time: float, floor: float = 0.0, height_tol: 
     >>> toe[:, 1] = [0, 0, 0, 0, 3, 6]                    # on the floor, then lifted 3 units a frame
     >>> foot_contacts(toe, frame_time=1 / 30)             # frame 3 is low but already moving at 45 units/s
     array([ True,  True,  True, False, False, False])
+    >>> foot_contacts(toe, frame_time=1 / 30, min_frames=4)   # three frames are too short a contact
+    array([False, False, False, False, False, False])
     """
     P = _vec(positions, "positions")
     if P.ndim != 2:
@@ -917,20 +983,47 @@ def foot_contacts(positions, frame_time: float, floor: float = 0.0, height_tol: 
     if not frame_time > 0:
         raise ValueError("frame_time must be positive")
     speed = np.linalg.norm(np.gradient(P, frame_time, axis=0), axis=-1) if len(P) > 1 else np.zeros(len(P))
-    return (P[:, up] - floor < height_tol) & (speed < speed_tol)
+    if normal is None:
+        height = P[:, up]
+    else:
+        n, norm = _unit(_vec(normal, "normal"))
+        if n.shape != (3,) or norm == 0:
+            raise ValueError("normal must be one non-zero vector of shape (3,)")
+        height = P @ n
+    if isinstance(min_frames, bool) or not isinstance(min_frames, (int, np.integer)) or min_frames < 1:
+        raise ValueError(f"min_frames must be a whole number >= 1, got {min_frames!r}")
+    c = (height - floor < height_tol) & (speed < speed_tol)
+    edges = np.diff(np.concatenate([[0], c.astype(int), [0]]))
+    for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
+        if b - a < min_frames:
+            c[a:b] = False
+    return c
 
 
-def plant_targets(positions, contacts) -> np.ndarray:
-    """Where a foot should be: held where each contact began, free elsewhere.
+def plant_targets(positions, contacts, blend: int = 0) -> np.ndarray:
+    """Where a foot should be: held where each contact began, free elsewhere, blended back after a contact.
 
     During every run of consecutive contact frames the target stays at the
     position of the run's first frame, so a planted foot does not slide;
-    outside contacts it is the captured position.
+    outside contacts it is the captured position. When a contact ends the
+    held target is, in general, away from the captured foot (by however far
+    the capture slid during the contact); with ``blend = B > 0`` that offset
+    fades out over the next ``B`` frames instead of vanishing in one:
+
+    .. math::
+
+        \\mathbf t_{e+k} = \\mathbf p_{e+k} + w_k\\,(\\mathbf t_e - \\mathbf p_e), \\qquad
+        w_k = 1 - s\\!\\left(\\tfrac{k}{B + 1}\\right),\\; s(u) = 3u^2 - 2u^3,
+
+    for :math:`k = 1 \\dots B` after the last contact frame :math:`e` (smoothstep
+    weights; cut short where the next contact begins).
 
     Parameters
     ----------
     positions : array_like, shape (F, 3)
     contacts : array_like of bool, shape (F,)
+    blend : int
+        Frames over which the offset of a contact's end fades out (0: snap back).
 
     Returns
     -------
@@ -943,12 +1036,28 @@ def plant_targets(positions, contacts) -> np.ndarray:
     >>> sliding[:, 0] = [0, 1, 2, 3, 4]
     >>> plant_targets(sliding, [False, True, True, False, True])[:, 0]   # held at frame 1 while planted
     array([0., 1., 1., 3., 4.])
+    >>> walk = np.zeros((8, 3))
+    >>> walk[:, 0] = [0, 1, 2, 3, 4, 5, 6, 7]
+    >>> plant_targets(walk, [True, True, True, False, False, False, False, False], blend=3)[:, 0]
+    array([0.    , 0.    , 0.    , 1.3125, 3.    , 4.6875, 6.    , 7.    ])
     """
     P = _vec(positions, "positions")
     c = np.asarray(contacts, dtype=bool)
     if P.ndim != 2 or c.shape != P.shape[:1]:
         raise ValueError(f"contacts must have shape ({P.shape[0]},), one flag per frame")
+    if isinstance(blend, bool) or not isinstance(blend, (int, np.integer)) or blend < 0:
+        raise ValueError(f"blend must be a whole number of frames >= 0, got {blend!r}")
     start = np.arange(len(c))
     begins = c & ~np.concatenate([[False], c[:-1]])
     first = np.maximum.accumulate(np.where(begins, start, 0))
-    return np.where(c[:, None], P[first], P)
+    out = np.where(c[:, None], P[first], P)
+    ends = np.flatnonzero(c & ~np.concatenate([c[1:], [False]]))
+    for e in ends:
+        offset = out[e] - P[e]
+        for k in range(1, int(blend) + 1):
+            f = e + k
+            if f >= len(c) or c[f]:
+                break
+            u = k / (blend + 1)
+            out[f] = P[f] + (1.0 - (3 * u * u - 2 * u ** 3)) * offset
+    return out

@@ -242,6 +242,77 @@ def test_foot_contacts_low_and_slow():
     assert c[:14].all() and not c[16:].any()
 
 
+def test_plant_targets_blend_the_offset_out_after_a_contact_with_smoothstep_weights():
+    """By hand: held at x = 1 from frame 1 to 3, the captured toe at x = f; the offset at the end is 1 - 3 = -2."""
+    P = np.zeros((9, 3))
+    P[:, 0] = np.arange(9.0)
+    c = np.array([0, 1, 1, 1, 0, 0, 0, 0, 0], dtype=bool)
+    T = ik3d.plant_targets(P, c, blend=3)
+    w = [1 - (3 * u**2 - 2 * u**3) for u in (0.25, 0.5, 0.75)]                  # 0.84375, 0.5, 0.15625
+    np.testing.assert_allclose(T[:, 0], [0, 1, 1, 1, 4 - 2 * w[0], 5 - 2 * w[1], 6 - 2 * w[2], 7, 8])
+    np.testing.assert_array_equal(ik3d.plant_targets(P, c, blend=0), ik3d.plant_targets(P, c))
+    cut = ik3d.plant_targets(P, np.array([0, 1, 1, 1, 0, 1, 1, 0, 0], dtype=bool), blend=3)
+    np.testing.assert_allclose(cut[[4, 5, 6], 0], [4 - 2 * w[0], 5, 5])       # the next contact takes over
+    with pytest.raises(ValueError, match="blend"):
+        ik3d.plant_targets(P, c, blend=-1)
+
+
+def test_blending_makes_the_largest_per_frame_jump_at_a_contact_end_smaller():
+    P = np.zeros((40, 3))
+    P[:, 0] = np.linspace(0, 10, 40)                                           # a foot sliding forward
+    c = np.arange(40) < 20
+    jump = {b: np.abs(np.diff(ik3d.plant_targets(P, c, blend=b)[:, 0])).max() for b in (0, 10)}
+    assert jump[0] > 5 and jump[10] < 0.3 * jump[0]
+
+
+def test_foot_contacts_on_a_tilted_floor_and_without_slivers():
+    n = np.array([0.0, 1.0, -0.1])                    # the floor y = 0.1 z (height 0), a normal of length 1.005
+    still = np.tile([0.0, 1.0, 5.0], (6, 1))          # at rest at z = 5, y = 1: 0.5 above the floor along y,
+    along_normal = 0.5 / np.linalg.norm(n)            # 0.4975 along the unit normal
+    assert along_normal == pytest.approx(0.4975, abs=1e-4)
+    assert ik3d.foot_contacts(still, 0.1, height_tol=0.6, normal=n).all()
+    assert not ik3d.foot_contacts(still, 0.1, height_tol=0.49, normal=n).any()
+    assert not ik3d.foot_contacts(still, 0.1, height_tol=0.6).any()          # y = 1 is above a horizontal tolerance
+    toe = np.zeros((12, 3))                            # low from frame 2 to 4 and from frame 7 on; moving until 7
+    toe[:, 1] = [5, 5, 0, 0, 0, 5, 5, 0, 0, 0, 0, 0]
+    toe[:, 0] = [0, 9, 18, 18, 18, 27, 36, 45, 45, 45, 45, 45]
+    # speeds (central differences, x and y): frames 2, 4 and 7 move at sqrt(4.5² + 2.5²) = 5.1 > 5
+    expected = np.array([0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 1, 1], dtype=bool)
+    np.testing.assert_array_equal(ik3d.foot_contacts(toe, 1.0, height_tol=1.0, speed_tol=5.0), expected)
+    expected[3] = False                                # a contact of one frame is shorter than 4
+    np.testing.assert_array_equal(ik3d.foot_contacts(toe, 1.0, height_tol=1.0, speed_tol=5.0, min_frames=4), expected)
+    with pytest.raises(ValueError, match="min_frames"):
+        ik3d.foot_contacts(toe, 1.0, min_frames=0)
+
+
+def test_fit_floor_recovers_a_tilted_plane_as_numpy_lstsq_does():
+    rng = np.random.default_rng(4)
+    xz = rng.uniform(-100, 100, size=(60, 2))
+    y = 3.0 + 0.02 * xz[:, 0] - 0.015 * xz[:, 1]                     # exactly on a plane
+    n, h = ik3d.fit_floor(np.column_stack([xz[:, 0], y, xz[:, 1]]))
+    (a, b, c), *_ = np.linalg.lstsq(np.column_stack([xz, np.ones(60)]), y, rcond=None)   # y = a x + b z + c
+    expected = np.array([-a, 1.0, -b]) / np.linalg.norm([-a, 1.0, -b])
+    np.testing.assert_allclose(n, expected, atol=1e-12)
+    assert h == pytest.approx(c / np.linalg.norm([-a, 1.0, -b]), abs=1e-9)
+    with pytest.raises(ValueError, match="one line"):
+        ik3d.fit_floor(np.outer(np.arange(5.0), [1.0, 2.0, 3.0]))
+
+
+def test_apply_two_bone_ik_gives_the_end_the_rotation_asked_for():
+    """The leg of the docstring: the foot turned 90° about x carries the toe (0, 0, 0.3) to (0, -0.3, 0)."""
+    leg = ref.Skeleton(["hip", "knee", "ankle", "toe"], [-1, 0, 1, 2],
+                       [[0, 0, 0], [0, -1, 0], [0, -1, 0], [0, 0, 0.3]], ["x", "x", "x", ""])
+    world = ref.forward_kinematics(leg, np.zeros((1, 3)))
+    R = ref.rot_x(np.pi / 2)
+    posed = ik3d.apply_two_bone_ik(leg, world, "hip", "knee", "ankle", [0, -np.sqrt(2), 0], [0, -1, 5],
+                                   end_rotation=R[None])
+    np.testing.assert_allclose(posed[0, 2, :3, :3], R, atol=1e-12)
+    np.testing.assert_allclose(posed[0, 3, :3, 3], [0, -np.sqrt(2) - 0.3, 0], atol=1e-12)
+    np.testing.assert_allclose(posed[0, 1, :3, 3], [0, -np.sqrt(0.5), np.sqrt(0.5)], atol=1e-12)
+    with pytest.raises(ValueError, match="rotation"):
+        ik3d.apply_two_bone_ik(leg, world, "hip", "knee", "ankle", [0, -1.4, 0], [0, -1, 5], end_rotation=2 * R)
+
+
 # --------------------------------------------------------------------------- Euler axes and the damped solve
 
 
