@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 
 import nbformat
+import pytest
 
 from autograder.suites import get_suite
 
@@ -60,7 +61,47 @@ def test_every_cell_a_student_reads_is_short():
 def test_notebook_reads_the_shipped_clip_and_the_clip_is_documented():
     nb = nbformat.read(NOTEBOOK, as_version=4)
     source = "\n".join(c.source for c in nb.cells)
-    assert "mocapbank_kneel.bvh" in source
+    assert "cmu_02_01_walk.bvh" in source and "ref.SAMPLE_CAPTURE" in source
+    assert "obtained from mocap.cs.cmu.edu" in source            # CMU's acknowledgement, where the data is used
     readme = (ROOT / "artanim_ref" / "data" / "README.md").read_text()
-    assert "mocapbank_kneel.bvh" in readme and "MIT" in readme
+    assert "cmu_02_01_walk.bvh" in readme and "Terms of the data" in readme
     assert "data/" in (ROOT / "README.md").read_text()
+
+
+# --------------------------------------------------------------------------- every quoted number is printed
+
+
+def test_the_number_finder_sees_quoted_numbers_and_only_them():
+    from notebook_numbers import quoted_numbers, shown
+
+    text = "DLS stops at 0.141, CCD at 0.0735 with 35° cones and 4 cm; $x = 0.5$, `0.2`, notebook 05, 3 joints."
+    assert quoted_numbers(text) == ["0.141", "0.0735", "35", "4"]
+    assert shown("0.0735", [7.35158e-02]) and shown("35", [35.0]) and shown("13", [12.99])
+    assert not shown("0.141", [0.1404]) and not shown("0.716", [0.7149]) and not shown("4", [4.6])
+
+
+@pytest.fixture(scope="module")
+def executed_08():
+    """Notebook 08 run from top to bottom in its own folder (so it finds notebook 01), outputs kept."""
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    NotebookClient(nb, timeout=300, kernel_name="python3",
+                   resources={"metadata": {"path": str(NOTEBOOK.parent)}}).execute()
+    return nb
+
+
+def test_every_number_the_text_quotes_is_printed_by_a_cell_next_to_it(executed_08):
+    from notebook_numbers import unbacked_numbers
+
+    missing = unbacked_numbers(executed_08)
+    assert not missing, "numbers in the text that no nearby cell prints: " + ", ".join(
+        f"cell {i}: {n}" for i, n in missing)
+
+
+def test_the_summary_quotes_only_numbers_its_own_cell_prints(executed_08):
+    from notebook_numbers import quoted_numbers
+
+    summary = next(i for i, c in enumerate(executed_08.cells) if c.cell_type == "markdown"
+                   and c.source.startswith("- A **BVH** file"))
+    assert executed_08.cells[summary - 1].cell_type == "code" and quoted_numbers(executed_08.cells[summary].source)

@@ -22,6 +22,7 @@ from autograder.formatting import angle
 ASSIGNMENT = "08_motion_capture_ik"
 
 ZXY = ["Zrotation", "Xrotation", "Yrotation"]
+ZYX = ["Zrotation", "Yrotation", "Xrotation"]
 ROOT6 = ["Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation"]
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
 BONES = np.array([[0.0, 0.3, 0.0], [0.0, 0.25, 0.0], [0.0, 0.2, 0.0]])
@@ -40,7 +41,7 @@ def _rot(axis, deg):
 
 
 def _channel_cases(rng):
-    yield Case("the clip's ZXY order, (30°, -50°, 70°)", (ZXY, np.array([30.0, -50.0, 70.0])))
+    yield Case("the clip's ZYX order, (30°, -50°, 70°)", (ZYX, np.array([30.0, -50.0, 70.0])))
     yield Case("one channel: Zrotation 90°", (["Zrotation"], np.array([90.0])))
     yield Case("XYZ order, (10°, 20°, 30°)", (["Xrotation", "Yrotation", "Zrotation"], np.array([10.0, 20.0, 30.0])))
     yield Case("root with position channels first", (ROOT6, np.array([12.0, 93.5, -4.0, 15.0, -25.0, 40.0])))
@@ -233,7 +234,7 @@ $q_i' = Q_{i-1}^* \otimes r \otimes Q_i$ ($Q_{-1} = 1$). Then
 
 PREDICT_EULER_LOCK_STEP = prediction(
     "predict_euler_lock_step", "b", choices=["a", "b", "c", "d"],
-    wrong={"a": f"Damped least squares finds the best step among the moves its Jacobian has. At X = {angle(np.pi / 2)} "
+    wrong={"a": f"Damped least squares finds the best step among the moves its Jacobian has. At Y = {angle(np.pi / 2)} "
                 "two Euler axes coincide (ik3d.euler_dof_axes), so no change of the three angles turns the bone "
                 "about the missing direction: the step gives it the weight σ²/(σ² + λ²), almost 0 when σ ≪ λ.",
            "c": "The Euler step is not shortened, but it can only move the tip along the directions its Jacobian "
@@ -241,7 +242,7 @@ PREDICT_EULER_LOCK_STEP = prediction(
            "d": "Only the Euler parametrisation loses a direction. The quaternion joint turns by a rotation vector "
                 "about the three world axes, a Jacobian of full rank at every orientation."},
     hint="Which world axes can each joint turn about? For the Euler joint print "
-         "`ik3d.euler_dof_axes(start, \"zxy\")`: are two rows (almost) equal? The quaternion joint turns about the "
+         "`ik3d.euler_dof_axes(start, \"zyx\")`: are two rows (almost) equal? The quaternion joint turns about the "
          "world's x, y and z. A damped step takes a direction whose singular value is σ with the factor "
          "σ²/(σ² + λ²).")
 
