@@ -27,6 +27,9 @@ Errata to the slides
   column vectors the rotation matrix is its transpose (:func:`quat_to_matrix`).
 * "Quaternion Rotation": ``w(wp - pv)`` should read ``w(wp - p × v)``; the
   result is :math:`p' = (w^2 - v\\cdot v)\\,p + 2(v\\cdot p)\\,v + 2w\\,(v \\times p)`.
+* The sphere of unit quaternions, :math:`S^3`, does not have "the same topology
+  as rotation space": rotation space is :math:`\\mathbb{RP}^3` (:math:`q` and
+  :math:`-q` glued together), and :math:`S^3` is its double cover.
 
 Examples
 --------

@@ -333,17 +333,20 @@ def dls_ik(lengths, angles, target, damping: float = 0.05, iterations: int = 100
     :math:`\\mathbf{e}` is first shortened to at most :data:`MAX_STEP` times
     the chain's length.
 
-    The term :math:`\\tfrac12|\\mathbf{e}|\\sum_i l_i` (damping that grows with
-    the error, as in Levenberg–Marquardt with :math:`\\mu_k \\propto |F(x_k)|`,
-    Fan & Yuan 2005) matters where the error cannot vanish. Near a straight
-    arm a bend :math:`\\delta` pulls the tip in by at most
-    :math:`\\tfrac12 \\delta^2 \\sum_i l_i`, a curvature the linearisation
-    leaves out; with the textbook step (``settle=False``, :math:`\\mu = \\lambda^2`)
-    an unreachable target then makes the arm bend and unbend by up to
-    :math:`|\\mathbf{e}|/(2\\lambda)` radians per iteration for ever. With the
-    term no bend overshoots, and the arm settles stretched towards the
-    target. Near a reachable target :math:`|\\mathbf{e}| \\to 0` and the step
-    becomes the textbook one.
+    The term :math:`\\tfrac12|\\mathbf{e}|\\sum_i l_i` is damping that grows with
+    the error, the form :math:`\\mu_k \\propto |F(x_k)|` of Levenberg–Marquardt
+    for which Fan & Yuan (2005) prove local quadratic convergence on
+    zero-residual problems (here: a reachable target); near such a target
+    :math:`|\\mathbf{e}| \\to 0` and the step becomes the textbook one. Where the
+    error cannot vanish their theorem says nothing; what the term does there
+    is what notebook 07 shows by computation. Near a straight arm a bend
+    :math:`\\delta` pulls the tip in by at most :math:`\\tfrac12 \\delta^2 \\sum_i l_i`,
+    a curvature the linearisation leaves out; with the textbook step
+    (``settle=False``, :math:`\\mu = \\lambda^2`) an unreachable target then makes
+    the arm bend and unbend by up to :math:`|\\mathbf{e}|/(2\\lambda)` radians per
+    iteration for ever. With the term, in the notebook's runs and in
+    ``tests/test_inverse_kinematics.py``, no bend overshoots and the arm
+    settles stretched towards the target.
 
     Parameters
     ----------
