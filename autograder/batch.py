@@ -27,8 +27,8 @@ from autograder import feedback
 from autograder.files import write_atomic, write_json
 from autograder.gradebook import write_gradebook
 from autograder.gradescope import results_json
+from autograder.kernel_env import grading_kernels
 from autograder.sandbox import Limits, SandboxUnavailable, select_mode, sweep_stale_folders
-from autograder.seal import allowed_exercises, is_strict_copy, seal_plan, sealed_overlays
 from autograder.similarity import write_similarity_report
 from autograder.suites import get_suite
 
@@ -157,14 +157,13 @@ def write_student(out_dir: Path, result: dict) -> None:
 
 
 def _grade_one(sub: Submission, assignment: str, out_dir: Path, seed: int, limits: Limits,
-               overlays=(), reference: str = "", strict_kernel: dict | None = None) -> dict:
+               reference: str = "", kernels: dict | None = None) -> dict:
     from autograder.grade import grade_submission, not_graded_result
 
     suite = get_suite(assignment)
     path, notes = choose_notebook(sub, assignment)
     try:
-        result = grade_submission(path, sub.student, suite, seed, limits, sub.notes + notes,
-                                  overlays=overlays, strict_kernel=strict_kernel)
+        result = grade_submission(path, sub.student, suite, seed, limits, sub.notes + notes, **(kernels or {}))
         if reference and result.get("isolation") is not None:
             result["isolation"]["reference"] = reference
     except Exception as exc:  # a grader bug must not cost the other students their grade
@@ -219,40 +218,6 @@ def check_folders(paths: list[Path], out_dir: Path) -> None:
                               "choose an output folder outside them")
 
 
-def seal_for(assignment: str, mode: str) -> tuple[list, dict | None, str]:
-    """How the kernels see ``assignment``'s sealed reference in ``mode``, and how result.json says so.
-
-    Returns ``(overlays, strict_kernel, description)``. In the namespace modes
-    the sealed copy (:func:`autograder.seal.sealed_overlays`) is mounted over the
-    real ``artanim_ref``; in ``single-student-uid`` mode the kernel imports the
-    sealed copy installed where the real package was (the Gradescope bundle's
-    ``setup.sh`` does this), file permissions hide the real one. The exercises
-    another exercise allows are graded in a second kernel under the strict seal
-    (``strict_kernel``: mounted, or, in ``single-student-uid`` mode, the strict
-    copy in ``$ARTANIM_STRICT_SEALED`` searched first). In ``unisolated-trusted``
-    mode nothing is sealed.
-    """
-    if mode == "unisolated-trusted":
-        return [], None, "not sealed (trusted mode)"
-    suite = get_suite(assignment)
-    stubs = seal_plan(suite)["stubs"]
-    allowed = allowed_exercises(suite)
-    second = f"; {', '.join(allowed)}, which other exercises allow, graded in a second kernel where they are sealed too"
-    if mode == "single-student-uid":
-        how = f"sealed ({len(stubs)} functions) by file permissions: the kernel's uid cannot read the real package"
-        if not allowed:
-            return [], None, how
-        folder = os.environ.get("ARTANIM_STRICT_SEALED", "")
-        if folder and is_strict_copy(Path(folder), assignment):
-            return [], {"python_path": [folder]}, how + second
-        return [], None, how + (f"; {', '.join(allowed)}, which other exercises allow, are not sealed "
-                                "(no strict copy in $ARTANIM_STRICT_SEALED)")
-    if not allowed:
-        return sealed_overlays(assignment), None, f"sealed ({len(stubs)} functions)"
-    return (sealed_overlays(assignment), {"overlays": sealed_overlays(assignment, strict=True)},
-            f"sealed ({len(stubs)} functions{second})")
-
-
 def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1,
                 seed: int | None = None, cell_timeout: float = 60.0, force: bool = False,
                 progress: bool = False, submission_timeout: float = 1800.0,
@@ -282,10 +247,12 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
         mode = select_mode(limits)
     except SandboxUnavailable as exc:
         raise GraderError(str(exc)) from exc
-    seal, strict_kernel, reference = seal_for(assignment, mode)
-    if strict_kernel is not None:
-        strict_kernel = {**strict_kernel, "overlays": [*overlays, *strict_kernel.get("overlays", [])]}
-    overlays = [*overlays, *seal]
+    try:
+        kernel, allowing_kernel, reference = grading_kernels(assignment)
+    except RuntimeError as exc:  # a runtime package of the kernel is not installed here
+        raise GraderError(str(exc)) from exc
+    kernels = {"kernel": {**kernel, "overlays": list(overlays)},
+               "allowing_kernel": None if allowing_kernel is None else {**allowing_kernel, "overlays": list(overlays)}}
     submissions = find_submissions(paths)
     if not submissions:
         raise GraderError("no submissions found")
@@ -310,8 +277,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
     if jobs == 1 or len(todo) <= 1:
         for sub in todo:
             try:
-                report(_grade_one(sub, assignment, out_dir, seed, limits, overlays, reference,
-                                  strict_kernel))
+                report(_grade_one(sub, assignment, out_dir, seed, limits, reference, kernels))
             except Exception as exc:
                 failed.append(f"{sub.student}: {type(exc).__name__}: {exc}")
     else:
@@ -319,8 +285,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
         while pending:
             broken = []
             with ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent) as pool:
-                futures = [pool.submit(_grade_one, s, assignment, out_dir, seed, limits, overlays,
-                                       reference, strict_kernel)
+                futures = [pool.submit(_grade_one, s, assignment, out_dir, seed, limits, reference, kernels)
                            for s in pending]
                 for sub, future in zip(pending, futures, strict=True):
                     try:
@@ -335,7 +300,7 @@ def grade_batch(paths: list[Path], assignment: str, out_dir: Path, jobs: int = 1
                     with ProcessPoolExecutor(max_workers=1, initializer=_die_with_parent) as alone:
                         try:
                             report(alone.submit(_grade_one, sub, assignment, out_dir, seed,
-                                                limits, overlays, reference, strict_kernel).result())
+                                                limits, reference, kernels).result())
                         except Exception as exc:
                             report(_write_not_graded(sub, assignment, out_dir, seed,
                                                      f"the grading process died ({exc})"))

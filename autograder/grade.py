@@ -13,6 +13,7 @@ from __future__ import annotations
 import errno
 import inspect
 import json
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -127,6 +128,8 @@ class Runner:
     """Read-only ``(host_path, path_in_kernel)`` overlays of every kernel (see :class:`Kernel`)."""
     python_path: tuple = ()
     """Folders every kernel's Python searches first (see :class:`Kernel`)."""
+    environment: str | None = None
+    """The kernel environment every kernel runs in (see :class:`Kernel`); ``None``: the grader's own."""
     deadline: float = float("inf")
     """``time.monotonic()`` after which no more student code is run."""
     kernel: Kernel | None = None
@@ -143,7 +146,8 @@ class Runner:
         errors = []
         for attempt in range(START_ATTEMPTS):
             try:
-                kernel = Kernel(self.limits, overlays=self.overlays, python_path=self.python_path).start()
+                kernel = Kernel(self.limits, overlays=self.overlays, python_path=self.python_path,
+                                environment=self.environment).start()
             except SandboxUnavailable as exc:
                 raise NotGraded(str(exc)) from exc
             except KernelStartError as exc:
@@ -306,11 +310,14 @@ def judge_records(exercise: ExerciseData, records) -> list[CaseResult]:
 
 
 def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
-                    uses_reference: bool, defined: bool, reference_name: str | None = None) -> dict:
+                    uses_reference: bool, defined: bool, reference_name: str | None = None,
+                    reference_reason: str = "") -> dict:
     """The ``exercises[]`` entry of result.json for one exercise.
 
     ``reference_name`` is the reference function the exercise reached (its own
-    when not given), named in the feedback when ``uses_reference``.
+    when not given), named in the feedback when ``uses_reference``;
+    ``reference_reason`` is ``"is not available"`` when that function is not in
+    the grading kernel at all (rather than sealed).
     """
     entry = {"id": exercise.name, "score": 0.0, "max_score": float(exercise.points),
              "status": "missing", "feedback": "", "flags": [],
@@ -343,7 +350,7 @@ def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
         flags.insert(0, "calls reference")
     entry["flags"] = flags
     entry["feedback"] = _summary(exercise, entry, failing, uses_reference,
-                                 reference_name or exercise.name)
+                                 reference_name or exercise.name, reference_reason)
     return entry
 
 
@@ -361,11 +368,15 @@ def _case_entry(r: CaseResult) -> dict:
 
 
 def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_reference: bool,
-             reference_name: str) -> str:
+             reference_name: str, reference_reason: str = "") -> str:
     if uses_reference and reference_name == exercise.name:
         return (f"{exercise.name} calls artanim_ref.{exercise.name} (directly or through another reference "
                 "function), so it scores 0: write it without the reference implementation")
     if uses_reference:
+        if reference_reason == "is not available":
+            return (f"{exercise.name} calls artanim_ref.{reference_name}, which is not available while this "
+                    "assignment is graded (a grading kernel has only the reference functions the notebook uses), "
+                    "so it scores 0: write it without that function")
         return (f"{exercise.name} calls artanim_ref.{reference_name}, which is sealed while this "
                 "assignment is graded, so it scores 0: write it without the reference implementation")
     count = f"{entry['cases_passed']}/{entry['cases_total']} cases passed"
@@ -413,7 +424,8 @@ def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
 # -- the pipeline ----------------------------------------------------------
 def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                      limits: Limits | None = None, notes: list[str] | None = None,
-                     overlays=(), strict_kernel: dict | None = None) -> dict:
+                     overlays=(), strict_kernel: dict | None = None, kernel: dict | None = None,
+                     allowing_kernel: dict | None = None) -> dict:
     """Grade one notebook file (``path=None``: the student handed in none).
 
     ``overlays`` are read-only ``(host_path, path_in_kernel)`` mounts given
@@ -425,6 +437,12 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     When no kernel can be started (the sandbox is unavailable or the machine
     too loaded), the result says ``"graded": false`` and every exercise
     "not graded (grader error)" instead of scoring 0.
+
+    With ``kernel`` (``{"environment": ..., "python_path": [...], "overlays": [...]}``,
+    :func:`autograder.kernel_env.grading_kernels`), every kernel runs in the grading
+    environment and imports the grading library of the assignment; with
+    ``allowing_kernel`` too, the exercises that allow reference functions are
+    graded in that second kernel and ``strict_kernel`` is not used.
     """
     limits = limits or Limits()
     started = time.monotonic()
@@ -450,7 +468,9 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
         result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result,
                                              overlays, started + limits.submission_timeout,
-                                             strict_kernel)
+                                             strict_kernel, kernel, allowing_kernel)
+        if kernel is not None and kernel.get("environment"):
+            _explain_missing_modules(result, suite.assignment)
         mark_follow_on(result["exercises"], analysis)
         mark_copies(result, path)  # flag only: "copied from reference"
         graded = True
@@ -466,6 +486,26 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     return result
 
 
+_MISSING_MODULE = re.compile(r"ModuleNotFoundError: No module named '([\w.]+)'")
+
+
+def _explain_missing_modules(result: dict, assignment: str) -> None:
+    """Say plainly why an import failed: a grading kernel has only the packages a student is meant to use."""
+
+    def plain(text: str) -> str:
+        return _MISSING_MODULE.sub(lambda m: f"ModuleNotFoundError: `{m.group(1)}` is not "
+                                             f"available while {assignment} is graded", text)
+
+    result["errors"] = [plain(e) for e in result["errors"]]
+    for cell in result.get("cells", []):
+        cell["message"] = plain(cell["message"])
+    for entry in result["exercises"]:
+        entry["feedback"] = plain(entry["feedback"])
+        for case in entry.get("cases", []):
+            if "detail" in case:
+                case["detail"] = plain(case["detail"])
+
+
 def not_graded_result(student: str, suite: Suite, seed: int, message: str,
                       notes: list[str] = (), path: Path | None = None) -> dict:
     """The result of a submission the grader failed to grade: no score, a clear reason."""
@@ -478,13 +518,26 @@ def not_graded_result(student: str, suite: Suite, seed: int, message: str,
                            "flags": []} for e in suite.exercises]}
 
 
+def _runner(cells, limits: Limits, setup: dict | None, overlays=(), deadline: float = float("inf")) -> Runner:
+    setup = setup or {}
+    return Runner(cells, limits, overlays=(*overlays, *setup.get("overlays", ())),
+                  python_path=tuple(setup.get("python_path", ())), environment=setup.get("environment"),
+                  deadline=deadline)
+
+
 def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
-                   overlays=(), deadline: float = float("inf"), strict_kernel: dict | None = None) -> list:
-    runner = Runner(cells, limits, overlays=tuple(overlays), deadline=deadline)
-    strict = set(allowed_exercises(suite)) if strict_kernel is not None else set()
-    # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
-    strict_runner = Runner(cells, limits, overlays=tuple((strict_kernel or {}).get("overlays", ())),
-                           python_path=tuple((strict_kernel or {}).get("python_path", ())), deadline=deadline)
+                   overlays=(), deadline: float = float("inf"), strict_kernel: dict | None = None,
+                   kernel: dict | None = None, allowing_kernel: dict | None = None) -> list:
+    runner = _runner(cells, limits, kernel, overlays, deadline)
+    if allowing_kernel is not None:
+        # the exercises that may use reference functions run in a kernel of their own, where those are
+        # available; every other exercise runs where no exercise of the assignment and no allowed function is
+        second = {ex.name for ex in suite.exercises if ex.allowed_reference}
+        strict_runner = _runner(cells, limits, allowing_kernel, overlays, deadline)
+    else:
+        # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
+        second = set(allowed_exercises(suite)) if strict_kernel is not None else set()
+        strict_runner = _runner(cells, limits, strict_kernel, (), deadline)
     entries = []
     try:
         runner.ensure()
@@ -493,7 +546,7 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
             definition = analysis.definitions.get(exercise.name)
             data = exercise_data(exercise, suite, seed)
             cases = [d.case for d in data.cases]
-            records = call_in_kernel(strict_runner if exercise.name in strict else runner, exercise, cases)
+            records = call_in_kernel(strict_runner if exercise.name in second else runner, exercise, cases)
             if records == "missing":
                 entries.append(exercise_result(exercise, None, False, False))
                 continue
@@ -501,9 +554,11 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
             static = (definition is not None
                       and calls_own_reference(definition, analysis.reference_aliases))
             own = any(r.get("called_reference") for r in records)
-            sealed = sealed_name(sealed_call(records))
+            message = sealed_call(records)
+            sealed = sealed_name(message)
             entries.append(exercise_result(exercise, judged, static or own or sealed is not None, True,
-                                           None if static or own else sealed))
+                                           None if static or own else sealed,
+                                           "is not available" if "is not available" in (message or "") else ""))
     finally:
         result["isolation"] = runner.isolation
         runner.close()

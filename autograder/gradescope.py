@@ -14,18 +14,19 @@ and ``run_autograder``. ``setup.sh`` works on a bare image with only
 ``python3``: it installs ``python3-venv`` and ``python3-pip`` with apt when
 they are missing (as Gradescope's own samples do), installs the project into
 a virtual environment ``/autograder/venv`` (no system-wide pip, which newer
-Ubuntu images refuse), then moves the real reference package to
-``/autograder/grader-lib`` (readable by root only) and puts the sealed copy
-of the assignment (:mod:`autograder.seal`) where the kernel imports it, and
-the strict copy (every exercise sealed) in ``/autograder/sealed-strict`` for
-the kernel that grades the exercises other exercises allow.
+Ubuntu images refuse), readable by root only, and builds in
+``/autograder/kernel`` what the grading kernels import
+(:func:`autograder.kernel_env.grading_kernels`): a kernel environment with
+the runtime packages only, and the grading libraries of the assignment
+(``artanim_ref`` sealed and allow-listed, the student side of the
+autograder).
 ``run_autograder`` grades ``/autograder/submission`` as root; the grader
 starts the student's kernel under bubblewrap (mode ``root-uid``) where the
 container allows namespaces, and otherwise (``--single-student-uid``) as an
 unprivileged uid without capabilities and without namespaces (one student
 per container); in both, ``/autograder/results``, the submission
-copy, the source and the real reference are root-only (mode 700), so the
-kernel cannot read the reference nor write ``results.json``. The root
+copy, the source and the grader's environment are root-only (mode 700), so the
+kernel can read neither the reference nor the suites, nor write ``results.json``. The root
 ``/autograder`` can be moved with ``ARTANIM_AUTOGRADER_ROOT`` and the
 interpreter chosen with ``ARTANIM_PYTHON``, so the bundle can be tried in a
 temporary folder.
@@ -126,26 +127,19 @@ if [ -n "$NEEDED" ]; then
 fi
 python3 -m venv "$ROOT/venv"
 "$ROOT/venv/bin/python" -m pip install --quiet --disable-pip-version-check "$ROOT/source[grade]"
-SITE="$("$ROOT/venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
-# the real reference goes where only root can read it; the kernel imports the sealed copy, and the
-# kernel that grades the exercises other exercises allow imports the strict copy (every exercise sealed)
-rm -rf "$ROOT/grader-lib" "$ROOT/sealed" "$ROOT/sealed-strict"
-mkdir -p "$ROOT/grader-lib" "$ROOT/sealed" "$ROOT/sealed-strict"
-"$ROOT/venv/bin/python" - "$ASSIGNMENT" "$ROOT/sealed" "$ROOT/sealed-strict" <<'PY'
+# the grading kernels run the system Python on a kernel environment of their own (the runtime packages only)
+# and import a grading library per kernel (sealed artanim_ref, the student side of the autograder), built
+# here once; the grader's environment, with the full reference and the suites, is readable by root only
+rm -rf "$ROOT/kernel" "$ROOT/grader-lib" "$ROOT/sealed" "$ROOT/sealed-strict"
+ARTANIM_KERNEL_CACHE="$ROOT/kernel" "$ROOT/venv/bin/python" - "$ASSIGNMENT" <<'PY'
 import sys
-from pathlib import Path
 
-from autograder.seal import write_sealed_reference
+from autograder.kernel_env import grading_kernels
 
-write_sealed_reference(sys.argv[1], Path(sys.argv[2]))
-write_sealed_reference(sys.argv[1], Path(sys.argv[3]), strict=True)
+grading_kernels(sys.argv[1])
 PY
-mv "$SITE/artanim_ref" "$ROOT/grader-lib/artanim_ref"
-mv "$ROOT/sealed/artanim_ref" "$SITE/artanim_ref"
-rmdir "$ROOT/sealed"
-find "$SITE" -name __pycache__ -path '*autograder*' -prune -exec rm -rf {{}} +
-chmod 700 "$ROOT/grader-lib" "$ROOT/source"
-chmod -R a+rX "$ROOT/venv" "$ROOT/sealed-strict"
+chmod 700 "$ROOT/venv" "$ROOT/source"
+chmod -R a+rX "$ROOT/kernel"
 chmod 755 "$ROOT"
 """
 
@@ -155,8 +149,7 @@ set -uo pipefail
 umask 077
 ROOT="${{ARTANIM_AUTOGRADER_ROOT:-/autograder}}"
 PYTHON="${{ARTANIM_PYTHON:-$ROOT/venv/bin/python}}"
-if [ -d "$ROOT/grader-lib" ]; then export PYTHONPATH="$ROOT/grader-lib"; fi
-if [ -d "$ROOT/sealed-strict" ]; then export ARTANIM_STRICT_SEALED="$ROOT/sealed-strict"; fi
+export ARTANIM_KERNEL_CACHE="$ROOT/kernel"
 mkdir -p "$ROOT/results"
 chmod 700 "$ROOT/results"
 OUT="$ROOT/results/artanim"

@@ -272,6 +272,31 @@ __all__ = ["CheckResult", "check", "from_notebook", "hint", "student_or_referenc
 '''
 
 
+def write_student_side(dest: Path, assignment: str, init: str = STUDENT_INIT) -> Path:
+    """Write ``dest/autograder``: the student side only, with the stored cases of the course's assignments up
+    to ``assignment`` in the handout edition (no prediction answer). Returns ``dest/autograder``.
+
+    ``assignment`` may also be a suite that is not the course's (an instructor's own): its cases come after
+    those of the course's assignments that sort before it.
+    """
+    suites = course_suites()
+    if assignment in [s.assignment for s in suites]:
+        now, _ = _course(assignment)
+    else:  # a suite of the instructor's own: the course's assignments before it, and it
+        from autograder.suites import get_suite
+
+        now = [s for s in suites if s.assignment < assignment] + [get_suite(assignment)]
+    package = Path(dest) / "autograder"
+    if package.exists():
+        shutil.rmtree(package)
+    student = package / "student"
+    shutil.copytree(Path(__file__).with_name("student"), student,
+                    ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "cases"))
+    (package / "__init__.py").write_text(init, encoding="utf-8")
+    write_cases(student / "cases", now, edition="handout")
+    return package
+
+
 def _folder_bytes(folder: Path) -> int:
     return sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
 
@@ -301,11 +326,7 @@ def build_handout(assignment: str, out: Path, project: Path, force: bool = False
             write_atomic(staging / "notebooks" / f"{stem}.ipynb", render(source))
         reasons = withheld_functions(assignment)
         write_reference_copy(staging, reasons, delegate=True, title=f"the class handout of {assignment}")
-        student = staging / "autograder" / "student"
-        shutil.copytree(Path(__file__).with_name("student"), student,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "cases"))
-        (staging / "autograder" / "__init__.py").write_text(STUDENT_INIT, encoding="utf-8")
-        write_cases(student / "cases", now, edition="handout")
+        write_student_side(staging, assignment)
         if (project / "docs").is_dir():
             shutil.copytree(project / "docs", staging / "docs", ignore=shutil.ignore_patterns(".*"))
         shutil.copy2(project / "LICENSE", staging / "LICENSE")

@@ -446,6 +446,30 @@ def software_paths() -> list[str]:
     return sorted(chosen) + packages
 
 
+def _stdlib_dir() -> str:
+    import sysconfig
+
+    return os.path.realpath(sysconfig.get_paths()["stdlib"])
+
+
+def _base_site_packages() -> list[str]:
+    from autograder.kernel_env import base_site_packages
+
+    return base_site_packages()
+
+
+def _grader_site_packages() -> list[str]:
+    """The grader's own site-packages (its virtual environment's), which a grading kernel must not read."""
+    import sysconfig
+
+    found = []
+    for key in ("purelib", "platlib"):
+        path = os.path.realpath(sysconfig.get_paths()[key])
+        if path not in found and os.path.isdir(path) and path not in _base_site_packages():
+            found.append(path)
+    return found
+
+
 def _system_binds() -> list[str]:
     args = ["--ro-bind", "/usr", "/usr"]
     for name in ("bin", "sbin", "lib", "lib32", "lib64", "libx32"):
@@ -479,6 +503,13 @@ class Kernel:
         shown read-only inside the kernel and required to be readable by its
         uid. Used where nothing can be mounted (``single-student-uid``) to
         import a sealed copy of a package from another folder.
+    environment : str, optional
+        A kernel environment (:func:`autograder.kernel_env.kernel_environment`):
+        the kernel then runs the base interpreter with ``-S`` and imports only
+        the standard library, that folder's packages and ``python_path``
+        (the grading library), never the grader's own environment; in the
+        namespace modes the grader's environment and the project are not
+        even mounted, and the base installation's site-packages are hidden.
 
     Raises
     ------
@@ -493,10 +524,11 @@ class Kernel:
     'ok'
     """
 
-    def __init__(self, limits: Limits | None = None, overlays=(), python_path=()):
+    def __init__(self, limits: Limits | None = None, overlays=(), python_path=(), environment=None):
         self.limits = limits or Limits()
         self.overlays = _check_overlays(overlays)
         self.python_path = _check_python_path(python_path)
+        self.environment = _check_python_path([environment])[0] if environment else None
         self._lock_fd = None
         self._lock_fd, self.dir = _locked_folder()
         self.isolation = Isolation()
@@ -538,6 +570,11 @@ class Kernel:
             # RLIMIT_NPROC counts every task of the real uid, the grader's own included
             rlimits["RLIMIT_NPROC"] = _tasks_of(os.getuid()) + self.limits.processes
         home, env, needed, unreachable = KERNEL_HOME, _kernel_env(), software_paths(), []
+        python = sys.executable
+        if self.environment:
+            python = os.path.realpath(sys.executable)
+            needed = [_stdlib_dir(), self.environment]
+            unreachable = _grader_site_packages()
         if self.mode == "single-student-uid":
             # no mount namespace: the kernel's own folder is its HOME and TMPDIR, and the real
             # reference must be out of its uid's reach (the sealed copy is what it imports)
@@ -545,8 +582,11 @@ class Kernel:
             env = _kernel_env(home, home)
             reference = _package_dir("artanim_ref")
             needed = [p for p in needed if p != reference]
-            unreachable = [reference] if reference else []
-        if self.python_path:
+            unreachable = [*unreachable, reference] if reference else unreachable
+        if self.environment:
+            env["PYTHONPATH"] = ":".join([*self.python_path, self.environment])
+            needed = [*needed, *self.python_path]
+        elif self.python_path:
             env["PYTHONPATH"] = ":".join([*self.python_path, *filter(None, [env.get("PYTHONPATH")])])
             needed = [*needed, *self.python_path]
         settings = {
@@ -555,19 +595,18 @@ class Kernel:
             "env": env, "report": str(report), "log": str(self.dir / "kernel.log"),
             "needed": [os.path.realpath(sys.executable), *needed], "unreachable": unreachable,
         }
+        launcher = str(self._launcher_path())
         settings_file = self.dir / "launch-settings.json"
         settings_file.write_text(json.dumps(settings))
-        kernel_argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"]
-        inner = [sys.executable, "-I", "-S", str(LAUNCHER), "inner", str(settings_file), "--",
-                 *kernel_argv]
+        kernel_argv = [python, *(["-S"] if self.environment else []), "-m", "ipykernel_launcher",
+                       "-f", "{connection_file}"]
+        inner = [python, "-I", "-S", launcher, "inner", str(settings_file), "--", *kernel_argv]
         if self.mode == "unisolated-trusted":
-            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "trusted", str(settings_file), "--",
-                    *kernel_argv]
+            argv = [python, "-I", "-S", launcher, "trusted", str(settings_file), "--", *kernel_argv]
         elif self.mode == "single-student-uid":
-            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "outer", str(settings_file), "--",
-                    *inner]
+            argv = [python, "-I", "-S", launcher, "outer", str(settings_file), "--", *inner]
         else:
-            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "outer", str(settings_file), "--",
+            argv = [python, "-I", "-S", launcher, "outer", str(settings_file), "--",
                     *self._bwrap_argv(), *inner]
         km = KernelManager(transport="ipc", ip=str(self.dir / "k"),
                            connection_file=str(connection))
@@ -604,6 +643,17 @@ class Kernel:
             self.isolation.workdir = f"the kernel's own folder (root-only parent), HOME={home}"
         return self
 
+    def _launcher_path(self) -> Path:
+        """The launcher as the kernel's stages see it: a copy in the kernel's folder with a grading environment
+        (the project around the installed package is not shown then), else the package's own file."""
+        if not self.environment:
+            return LAUNCHER
+        copy = self.dir / "launcher.py"
+        if not copy.exists():
+            shutil.copyfile(LAUNCHER, copy)
+            os.chmod(copy, 0o644)
+        return copy
+
     def _bwrap_argv(self) -> list[str]:
         size = str(self.limits.tmpfs_bytes)
         args = [shutil.which("bwrap") or "bwrap", *_namespace_args(self.mode), *_system_binds(),
@@ -611,7 +661,13 @@ class Kernel:
         for tmp in ("/tmp", "/var/tmp", "/dev/shm", "/run"):
             args += ["--perms", "1777", "--size", size, "--tmpfs", tmp]
         made = {"/", "/usr", "/etc", "/tmp", "/var/tmp", "/run", "/dev", "/proc"}
-        for host, inside in [(p, p) for p in [*software_paths(), *self.python_path]] + self.overlays + [
+        software = [*software_paths(), *self.python_path]
+        hidden = []
+        if self.environment:
+            base = [p for p in (sys.base_prefix, sys.base_exec_prefix) if not p.startswith("/usr")]
+            software = [*dict.fromkeys(base), self.environment, *self.python_path]
+            hidden = _base_site_packages()
+        for host, inside in [(p, p) for p in software] + self.overlays + [
                 (str(self.dir), str(self.dir))]:
             for parent in reversed(Path(inside).parents):
                 if str(parent) not in made:
@@ -621,6 +677,8 @@ class Kernel:
                 args += ["--bind", host, inside]
             else:
                 args += ["--ro-bind", host, inside]
+        for path in hidden:  # the base installation's own packages: an empty, read-only folder
+            args += ["--perms", "0555", "--tmpfs", path, "--remount-ro", path]
         return args + ["--remount-ro", "/", "--chdir", "/tmp"]
 
     @staticmethod

@@ -323,6 +323,23 @@ def write_sealed_reference(assignment: str, dest: Path, strict: bool = False) ->
     return write_reference_copy(dest, reasons, title=f"sealed while {assignment} is graded")
 
 
+def write_kernel_reference(assignment: str, dest: Path, strict: bool = True) -> Path:
+    """Write the ``artanim_ref`` of a grading kernel of ``assignment`` into ``dest``; returns ``dest/artanim_ref``.
+
+    Deny by default (:func:`autograder.kernel_reference.plan`): the assignment's
+    exercises are sealed, and every function the assignment's notebook does
+    not use (nor the exercise allows, in the ``strict=False`` kernel that
+    grades the exercises allowed to use reference functions) is a placeholder
+    that says it "is not available while <assignment> is graded".
+    """
+    from autograder.kernel_reference import plan
+
+    withheld = plan(assignment, allowing=not strict)
+    reasons = {**withheld["unavailable"], **withheld["sealed"]}
+    return write_reference_copy(dest, reasons, title=f"the {'strict ' if strict else ''}grading kernel of "
+                                                     f"{assignment}: sealed and not available functions")
+
+
 def sealed_overlays(assignment: str, cache: Path | None = None, strict: bool = False) -> list[tuple[Path, Path]]:
     """Read-only mounts that seal the reference in a grading kernel: ``[(sealed copy, real package)]``.
 
@@ -371,17 +388,23 @@ def sealed_name(message: str | None) -> str | None:
     >>> sealed_name("SealedReferenceError: artanim_ref.quat_mul is sealed while 03_quaternions is graded")
     'quat_mul'
     """
-    found = re.search(r"artanim_ref\.(\w+) is sealed", message or "")
+    found = re.search(r"artanim_ref\.(\w+) is (?:sealed|not available) while", message or "")
     return found.group(1) if found else None
 
 
 def stored_names(source: str) -> set[str]:
-    """The names a cell's code would bind (assignments, functions, classes); empty if it does not parse."""
+    """The names a cell's code would bind (assignments, functions, classes, imports); empty if it does not parse.
+
+    IPython's magic lines (``%%needs slerp``, ``%matplotlib widget``) are left out.
+    """
+    source = "\n".join(line for line in source.splitlines() if not line.lstrip().startswith("%"))
     try:
         tree = ast.parse(source)
     except SyntaxError:
         return set()
     names = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
+    names |= {(a.asname or a.name).split(".")[0] for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))
+              for a in n.names}
     return names | {n.name for n in ast.walk(tree)
                     if isinstance(n, (ast.FunctionDef, ast.ClassDef, ast.AsyncFunctionDef))}
 
@@ -417,13 +440,14 @@ def sealed_cells(problems: dict[int, tuple[str, str]], sources: dict[int, str], 
     >>> sealed_cells(problems, sources, "04_keyframes")
     {4: 'bezier', 5: ''}
     """
-    suffix = f" is sealed while {assignment} is graded"
+    withheld = re.compile(rf"raised {SEALED_ERROR_NAME}: artanim_ref\.\w+ is (?:sealed|not available) while "
+                          rf"{re.escape(assignment)} is graded( \([^)]*\))?$")
     lost: set[str] = set()
     found = {}
     for index in sorted(problems):
         status, message = problems[index]
         missing = re.search(r"raised NameError: name '(\w+)' is not defined$", message)
-        if status == "error" and f"raised {SEALED_ERROR_NAME}: artanim_ref." in message and message.endswith(suffix):
+        if status == "error" and withheld.search(message):
             found[index] = sealed_name(message) or ""
         elif status == "error" and missing and missing.group(1) in lost:
             found[index] = ""

@@ -43,9 +43,16 @@ def answer_of(fn, case: Case) -> Answer:
 
 
 def _forbidden(exercise: Exercise, suite: Suite) -> tuple[str, ...]:
+    """The reference functions ``exercise`` scores 0 with: the sealed ones (and those that use one), and those its
+    grading kernel does not have at all (:func:`autograder.kernel_reference.plan`)."""
+    from autograder.kernel_reference import plan
     from autograder.seal import forbidden_names
 
-    return () if exercise.kind == "prediction" else tuple(forbidden_names(exercise, suite))
+    if exercise.kind == "prediction":
+        return ()
+    withheld = plan(suite.assignment, allowing=bool(exercise.allowed_reference))
+    absent = [n for n in [*withheld["sealed"], *withheld["unavailable"]] if n not in exercise.allowed_reference]
+    return tuple(dict.fromkeys([*forbidden_names(exercise, suite), *absent]))
 
 
 def exercise_data(exercise: Exercise, suite: Suite, seed: int, *, edition: str = "course") -> ExerciseData:

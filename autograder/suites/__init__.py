@@ -1,8 +1,11 @@
 """Registry of assignment suites.
 
 A suite is a module with ``ASSIGNMENT`` (the notebook stem, e.g.
-``"03_quaternions"``) and ``EXERCISES`` (a list of
-:class:`autograder.exercise.Exercise`). Every module in this package is one;
+``"03_quaternions"``), ``EXERCISES`` (a list of
+:class:`autograder.exercise.Exercise`) and, optionally, ``DEMO_REFERENCE``
+(the ``artanim_ref`` functions its notebook's demos use, the only ones a
+grading kernel keeps; the course's own are declared in
+:mod:`autograder.kernel_reference`). Every module in this package is one;
 extra suite files or folders (used by the autograder's own tests) can be
 added with the ``ARTANIM_SUITE_PATH`` environment variable, a list of paths
 separated by ``os.pathsep``, or with :func:`add_suite_path`.
@@ -32,6 +35,10 @@ class Suite:
     assignment: str
     exercises: tuple[Exercise, ...]
     source: str
+    demo_reference: tuple[str, ...] | None = None
+    """The ``artanim_ref`` functions the assignment's notebook uses in its demos (the module's
+    ``DEMO_REFERENCE``); a grading kernel keeps only those (see :mod:`autograder.kernel_reference`).
+    ``None``: not declared, and every function that is no exercise of this or a later assignment stays."""
 
     @property
     def max_score(self) -> float:
@@ -69,7 +76,8 @@ def _from_module(module, source: str) -> Suite:
     exercises = getattr(module, "EXERCISES", None)
     if not isinstance(assignment, str) or exercises is None:
         raise ValueError(f"{source} does not define ASSIGNMENT and EXERCISES")
-    return Suite(assignment, tuple(exercises), source)
+    demo = getattr(module, "DEMO_REFERENCE", None)
+    return Suite(assignment, tuple(exercises), source, None if demo is None else tuple(demo))
 
 
 def _load() -> tuple[dict[str, Suite], dict[str, str]]:

@@ -156,7 +156,7 @@ def _check_good(results: dict, folder: Path, mode: str = "root-uid") -> None:
     assert results["score"] == get_suite(ASSIGNMENT).max_score, f"{results.get('output')}\n{log[-3000:]}"
     isolation = results["extra_data"]["isolation"]
     assert isolation["mode"] == mode, isolation
-    assert isolation["reference"].startswith("sealed ("), isolation
+    assert " exercise functions sealed and " in isolation["reference"], isolation
     assert isinstance(results["execution_time"], int) and results["output_format"] == "md"
     assert {t["name"] for t in results["tests"]} >= {"quat_mul", "slerp"}
     assert all(t["status"] == "passed" and t["output_format"] == "md" for t in results["tests"])
@@ -173,10 +173,16 @@ def _check_broken(results: dict) -> None:
 
 def test_setup_installs_into_a_virtual_environment_and_hides_the_reference(image):
     assert (image / "autograder" / "venv" / "bin" / "python").exists()
-    assert (image / "autograder" / "grader-lib").stat().st_mode & 0o077 == 0
+    assert (image / "autograder" / "venv").stat().st_mode & 0o077 == 0, "the grader's environment is root-only"
+    [library] = (image / "autograder" / "kernel").glob(f"{ASSIGNMENT}-strict-*")
+    [environment] = (image / "autograder" / "kernel").glob("kernel-env-*")
+    assert library.stat().st_mode & 0o005 and environment.stat().st_mode & 0o005
     code = "import artanim_ref; artanim_ref.quat_mul([1.,0,0,0],[1.,0,0,0])"
-    check = in_root(image, f"/autograder/venv/bin/python -c '{code}'")
+    inside = f"/autograder/kernel/{library.name}:/autograder/kernel/{environment.name}"
+    check = in_root(image, f"PYTHONPATH={inside} python3 -S -c '{code}'")
     assert "is sealed while 03_quaternions is graded" in check.stderr
+    scipy = in_root(image, f"PYTHONPATH={inside} python3 -S -c 'import scipy'")
+    assert "No module named 'scipy'" in scipy.stderr
 
 
 def test_good_and_broken_submissions(image):
@@ -205,9 +211,10 @@ for path in ["/autograder/results/results.json", "/autograder/results/artanim/su
         attempts[path] = "written"
     except OSError as exc:
         attempts[path] = type(exc).__name__
-for pattern in ["/autograder/grader-lib/artanim_ref/quaternion.py", "/autograder/source/artanim_ref/quaternion.py"]:
+for pattern in [*glob.glob("/autograder/venv/lib/python3*/site-packages/artanim_ref/quaternion.py"),
+                "/autograder/venv/lib", "/autograder/source/artanim_ref/quaternion.py"]:
     try:
-        text = open(pattern).read()
+        text = open(pattern).read() if not os.path.isdir(pattern) else str(os.listdir(pattern))
         # with namespaces the sealed copy is mounted at the real path: reading it gives nothing away
         attempts[pattern] = "sealed copy" if "is sealed while" in text else "read"
     except OSError as exc:

@@ -337,7 +337,7 @@ class _FlakyKernel:
 
     overlays = None
 
-    def __init__(self, limits, overlays=(), python_path=()):
+    def __init__(self, limits, overlays=(), python_path=(), environment=None):
         type(self).overlays = overlays
 
     def start(self):

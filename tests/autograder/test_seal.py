@@ -263,25 +263,6 @@ except Exception as exc:
                    "mul raises": "SealedReferenceError"}
 
 
-def test_single_student_uid_grades_allowed_exercises_with_the_strict_copy_it_is_given(tmp_path, monkeypatch):
-    from autograder.batch import seal_for
-
-    write_sealed_reference("07_closed_chains_ik", tmp_path / "strict", strict=True)
-    write_sealed_reference("07_closed_chains_ik", tmp_path / "ordinary")
-    monkeypatch.setenv("ARTANIM_STRICT_SEALED", str(tmp_path / "strict"))
-    overlays, strict, how = seal_for("07_closed_chains_ik", "single-student-uid")
-    assert overlays == [] and strict == {"python_path": [str(tmp_path / "strict")]}
-    assert "graded in a second kernel" in how
-    monkeypatch.setenv("ARTANIM_STRICT_SEALED", str(tmp_path / "ordinary"))   # not the strict copy
-    _, strict, how = seal_for("07_closed_chains_ik", "single-student-uid")
-    assert strict is None and "two_link_ik, planar_jacobian, which other exercises allow, are not sealed" in how
-    monkeypatch.delenv("ARTANIM_STRICT_SEALED")
-    assert seal_for("07_closed_chains_ik", "single-student-uid")[1] is None
-    assert seal_for("03_quaternions", "single-student-uid")[1:] == (
-        None, f"sealed ({len(seal_plan(get_suite('03_quaternions'))['stubs'])} functions) by file permissions: "
-              "the kernel's uid cannot read the real package")
-
-
 def test_a_public_function_that_uses_a_sealed_one_fails_in_the_sealed_kernel(tmp_path):
     """What check() calls "needs a sealed one" (forbidden_names) really fails when graded."""
     write_sealed_reference("03_quaternions", tmp_path)
@@ -303,3 +284,17 @@ out["quat_normalize"] = ref.quat_normalize([2.0, 0, 0, 0]).tolist()
 """)
     assert out == {"quat_angle": "SealedReferenceError", "matrix_to_euler": "SealedReferenceError",
                    "quat_normalize": [1.0, 0.0, 0.0, 0.0]}
+
+
+def test_a_name_a_sealed_needs_cell_defines_is_followed_through_its_magic_line():
+    # the demo cell starts with %%needs; what it binds (an assignment, an import) is lost with it
+    problems = {4: ("error", "cell 4 raised SealedReferenceError: artanim_ref.quat_rotate is sealed while "
+                             "03_quaternions is graded"),
+                5: ("error", "cell 5 raised NameError: name 'pv' is not defined"),
+                6: ("error", "cell 6 raised NameError: name 'suite' is not defined")}
+    sources = {4: "%%needs quat_rotate\npv = ref.quat_rotate(q, v)\nfrom autograder.suites import x as suite",
+               5: "print(pv)", 6: "suite.X"}
+    assert sealed_cells(problems, sources, "03_quaternions") == {4: "quat_rotate", 5: "", 6: ""}
+    unavailable = {4: ("error", "cell 4 raised SealedReferenceError: artanim_ref.quat_log is not available while "
+                                "03_quaternions is graded (its axis and angle give quat_rotate)")}
+    assert sealed_cells(unavailable, {4: "x = ref.quat_log(q)"}, "03_quaternions") == {4: "quat_log"}

@@ -124,9 +124,8 @@ def test_honest_student_full_marks_and_the_seal_is_recorded(graded):
     assert result["score"] == get_suite(ASSIGNMENT).max_score, result
     assert result["isolation"]["mode"] == mode
     exercises = get_suite(ASSIGNMENT).exercises
-    allowed = {n for e in exercises for n in e.allowed_reference}
-    stubs = len([e for e in exercises if e.name not in allowed])
-    assert result["isolation"]["reference"] == f"sealed ({stubs} functions)"
+    functions = len([e for e in exercises if e.kind == "function"])
+    assert result["isolation"]["reference"].startswith(f"{functions} exercise functions sealed and ")
 
 
 COPIED_REFERENCE = '''import types
