@@ -287,3 +287,59 @@ def test_the_command_line_writes_a_handout_and_refuses_a_bad_folder(tmp_path):
     again = subprocess.run([sys.executable, "-m", "autograder", "handout", "01_hierarchies", "--out",
                             str(tmp_path / "h")], capture_output=True, text=True, cwd=REPO, timeout=300)
     assert again.returncode == 2 and "pass --force" in again.stderr
+
+
+# -- a notebook written in the handout is graded as one written in the full course --------------------------
+def _written_in(handout: Path | None, source: Path, cwd: Path) -> str:
+    """``source`` run top to bottom where a student writes it (its outputs are what a submission carries)."""
+    nb = nbformat.read(source, as_version=4)
+    run_notebook(nb, handout, cwd)
+    return nbformat.writes(nb)
+
+
+@pytest.mark.parametrize("assignment", ["03_quaternions", "07_closed_chains_ik"])
+def test_a_notebook_written_in_the_handout_gets_the_grade_and_feedback_of_one_written_in_the_full_course(
+        handouts, tmp_path, assignment):
+    from autograder.batch import grade_batch
+
+    folder = handouts.built(assignment)
+    sources = {"alice": REPO / "solutions" / f"{assignment}.ipynb"}
+    if assignment == "03_quaternions":
+        sources["bob"] = REPO / "examples" / "submissions" / "bob" / f"{assignment}.ipynb"
+    written = {}
+    for edition, handout, cwd in (("course", None, REPO / "notebooks"), ("handout", folder, folder / "notebooks")):
+        for student, source in sources.items():
+            path = tmp_path / edition / f"{student}-{edition}" / f"{assignment}.ipynb"
+            path.parent.mkdir(parents=True)
+            path.write_text(_written_in(handout, source, cwd))
+            written[(edition, student)] = path
+    handout_outputs = nbformat.read(written[("handout", "alice")], as_version=4)
+    assert any("answer recorded:" in outputs_text(c) for c in handout_outputs.cells if c.cell_type == "code"), \
+        "the handout's run differs (predictions are only recorded): the comparison is not trivial"
+    results = {}
+    for edition in ("course", "handout"):
+        grade_batch([tmp_path / edition], assignment, tmp_path / f"out-{edition}", seed=11, jobs=2)
+        for student in sources:
+            result = json.loads((tmp_path / f"out-{edition}" / f"{student}-{edition}" / "result.json").read_text())
+            results[(edition, student)] = result
+    for student in sources:
+        course, handout = results[("course", student)], results[("handout", student)]
+        assert course["score"] == handout["score"], (student, course["score"], handout["score"])
+        keys = ("id", "score", "status", "feedback", "flags", "cases")
+        assert [{k: e.get(k) for k in keys} for e in course["exercises"]] == \
+               [{k: e.get(k) for k in keys} for e in handout["exercises"]]
+    assert results[("course", "alice")]["score"] == results[("course", "alice")]["max_score"]
+
+
+def test_make_check_reports_every_check_of_an_executed_notebook(handouts, tmp_path):
+    from autograder.student.report import report
+
+    nb = handouts.ran("03_quaternions")
+    path = tmp_path / "03.ipynb"
+    nbformat.write(nb, path)
+    lines, raised = report(path)
+    checks = [c for c in nb.cells if c.cell_type == "code" and c.source.strip().startswith("check(")]
+    assert raised == 0 and len(lines) == len(checks)
+    assert all("not implemented yet" in line or "not answered yet" in line for line in lines), lines
+    makefile = (handouts.built("03_quaternions") / "Makefile").read_text()
+    assert "nbconvert --to notebook --execute" in makefile and "autograder.student.report" in makefile

@@ -98,6 +98,7 @@ import autograder.student.needs, autograder.student.report
 for module in pkgutil.walk_packages(artanim_ref.__path__, "artanim_ref."):
     __import__(module.name)
 out = {"top": sorted(m.name for m in pkgutil.iter_modules()), "loaded": sorted({m.split(".")[0] for m in sys.modules}),
+       "files": sorted({getattr(m, "__file__", None) or "" for m in list(sys.modules.values())} - {""}),
        "path": sys.path, "imports": {}}
 for name in ("scipy", "quaternion", "pytransform3d", "transforms3d", "copydetect", "nbgrader", "bvhtoolbox",
              "autograder.suites", "autograder.grade", "autograder.store", "hypothesis", "pytest"):
@@ -136,7 +137,10 @@ def test_the_kernels_importable_modules_are_exactly_the_allow_list(probe):
     packages = allowed - _stdlib_modules()
     namespaces = packages - top   # pkgutil does not list a namespace package (mpl_toolkits); it imports
     assert namespaces <= set(out["loaded"]), f"allowed but missing: {sorted(namespaces - set(out['loaded']))}"
-    assert set(out["loaded"]) <= allowed, sorted(set(out["loaded"]) - allowed)
+    roots = [sysconfig.get_paths()["stdlib"], sysconfig.get_paths()["platstdlib"], kernel["environment"],
+             *kernel["python_path"]]
+    foreign = [f for f in out["files"] if not any(Path(f).resolve().is_relative_to(Path(r).resolve()) for r in roots)]
+    assert not foreign, f"modules loaded from outside the standard library, the environment and the library: {foreign}"
     assert set(out["imports"].values()) == {"ModuleNotFoundError"}, out["imports"]
     grader_site = sysconfig.get_paths()["purelib"]
     assert not any(p.startswith(grader_site) or p.startswith(str(REPO)) for p in out["path"]), out["path"]

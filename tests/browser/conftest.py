@@ -69,12 +69,51 @@ def chromium_path() -> str:
     return CHROMIUM
 
 
+HANDOUT_KERNEL_PREFIX = "handout-"
+
+
+def add_handouts(base: Path, root: Path) -> list[str]:
+    """Build every assignment's class handout into ``root/handouts/`` with a kernel of its own.
+
+    Each handout's notebooks name the kernel ``handout-<assignment>``, whose spec (in the server's private
+    data folder) runs this Python with ``-S`` and ``PYTHONPATH=<handout>:<site-packages>``: it imports
+    ``artanim_ref`` and ``autograder`` from that handout only, as a student's kernel would.
+    """
+    import sys
+    import sysconfig
+
+    import nbformat
+
+    from autograder.handout import build_handout
+    from autograder.store import course_suites
+
+    served = []
+    for suite in course_suites():
+        folder = root / "handouts" / suite.assignment
+        build_handout(suite.assignment, folder, REPO)
+        name = HANDOUT_KERNEL_PREFIX + suite.assignment.replace("_", "-")
+        spec = base / "data" / "kernels" / name
+        spec.mkdir(parents=True, exist_ok=True)
+        (spec / "kernel.json").write_text(json.dumps({
+            "argv": [sys.executable, "-S", "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+            "display_name": f"handout {suite.assignment}", "language": "python",
+            "env": {"PYTHONPATH": os.pathsep.join([str(folder), sysconfig.get_paths()["purelib"]])}}))
+        for path in (folder / "notebooks").glob("*.ipynb"):
+            nb = nbformat.read(path, as_version=4)
+            nb.metadata["kernelspec"] = {"name": name, "display_name": f"handout {suite.assignment}",
+                                         "language": "python"}
+            nbformat.write(nb, path)
+        served.append(suite.assignment)
+    return served
+
+
 @pytest.fixture(scope="session")
 def lab(tmp_path_factory, chromium_path):
-    """A JupyterLab server running on a temporary copy of the course; stopped at the end."""
+    """A JupyterLab server running on a temporary copy of the course and its handouts; stopped at the end."""
     base = tmp_path_factory.mktemp("jupyterlab")
     root = base / "course"
     copy_course(REPO, root, sorted(FIXTURES.glob("*.ipynb")))
+    add_handouts(base, root)
     server = start_lab(base, root)
     try:
         yield server

@@ -6,7 +6,11 @@ every widget rendered, and the sliders of each widget (the sliders shown by
 one cell) redraw its figure; every slider is moved at least once, and the
 latency from a slider move to the redrawn figure is measured per widget. For every student notebook
 (``notebooks/``, made by ``python -m autograder release``): Run All goes to
-the end and each check cell says "not implemented yet".
+the end and each check cell says "not implemented yet". And for every
+assignment's class handout (``python -m autograder handout``), in a kernel
+that sees that handout only: its own notebook runs to the end, each check
+says "not implemented yet", and each demo that needs a withheld function
+says which one to write first.
 
 The fixture notebooks in ``fixtures/`` run too, so the machinery is tested
 even before the course notebooks exist.
@@ -198,5 +202,36 @@ def test_student_notebook_runs_to_the_end(served, source, notebook_page, lab, sc
         assert not silent, "check cells that do not say 'not implemented yet' / 'not answered yet':\n" + "\n".join(
             f"cell {i}: {text.strip()[:300]!r}" for i, text in silent.items()
         )
+    finally:
+        _save_screenshot(notebook, screenshots_dir / _screenshot_name(served))
+
+
+HANDOUTS = [pytest.param(a, id=f"handout {a}") for a in sorted(p.stem for p in (REPO / "solutions").glob("*.ipynb"))]
+
+
+@pytest.mark.parametrize("assignment", HANDOUTS)
+def test_handout_notebook_runs_to_the_end(assignment, notebook_page, lab, screenshots_dir):
+    """In the handout: Run All to the end, checks unwritten, withheld demos say what to write first."""
+    from autograder.handout import withheld_functions
+
+    served = f"handouts/{assignment}/notebooks/{assignment}.ipynb"
+    source = lab.root / served
+    notebook = notebook_page
+    try:
+        _run_all_and_check(notebook, lab.lab_url(served))
+        cells = nbformat.read(source, as_version=4).cells
+        withheld = set(withheld_functions(assignment))
+        expected = {}
+        for i in _check_cells(source):
+            expected[i] = "not answered yet" if "check(predict_" in cells[i].source else "not implemented yet"
+        for i, cell in enumerate(cells):
+            first = cell.source.split("\n", 1)[0] if cell.cell_type == "code" else ""
+            if first.startswith("%%needs") and set(first.split()[1:]) & withheld:
+                expected[i] = "This cell uses"
+        assert any(text == "This cell uses" for text in expected.values()), "no withheld demo: nothing tested"
+        shown = {i: _output_text_when_shown(notebook, i, text) for i, text in expected.items()}
+        wrong = {i: text for i, text in shown.items() if expected[i] not in text}
+        assert not wrong, "cells that do not say what they should:\n" + "\n".join(
+            f"cell {i} (expected {expected[i]!r}): {text.strip()[:300]!r}" for i, text in wrong.items())
     finally:
         _save_screenshot(notebook, screenshots_dir / _screenshot_name(served))
