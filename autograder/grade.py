@@ -10,7 +10,6 @@ and functions all end up as statuses and messages in the result.
 
 from __future__ import annotations
 
-import errno
 import inspect
 import json
 import re
@@ -18,10 +17,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import nbformat
-
 from autograder.analysis import Analysis, analyze, calls_own_reference, exercise_functions_used
 from autograder.exercise import Case, Exercise
+from autograder.intake import IntakeError, read_code_cells
 from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
 from autograder.seal import allowed_exercises, sealed_call, sealed_cells, sealed_name
 from autograder.similarity import mark_copies
@@ -36,8 +34,6 @@ MAX_FAILING_CASES_SHOWN = 3
 MAX_KERNEL_STARTS = 6
 START_ATTEMPTS = 3
 """Attempts to start one kernel (a loaded machine can make a start time out)."""
-MAX_NOTEBOOK_BYTES = 32 * 2**20
-"""Largest notebook file read; larger ones are refused before reading."""
 EXERCISE_SLACK_SECONDS = 5.0
 """Added to cases x per-call limit for the wall-clock deadline of one exercise."""
 _HELPER_SOURCE = None
@@ -60,37 +56,13 @@ def _helper_source() -> str:
 
 
 # -- loading ---------------------------------------------------------------
-def load_notebook(path: Path) -> nbformat.NotebookNode:
-    """Read a notebook; raise :class:`SubmissionError` with a clear message."""
+def load_code_cells(path: Path) -> list[tuple[int, str]]:
+    """The code cells of a submitted notebook (:func:`autograder.intake.read_code_cells`: parsed in a child
+    process under memory and time limits); :class:`SubmissionError` with a clear message when it cannot be."""
     try:
-        raw = read_limited(path, MAX_NOTEBOOK_BYTES)
-    except OSError as exc:
-        why = exc.strerror or str(exc)
-        if exc.errno == errno.ELOOP:
-            why = "it is a symbolic link (only regular files are graded)"
-        raise SubmissionError(f"cannot read {path.name}: {why}") from exc
-    if len(raw) > MAX_NOTEBOOK_BYTES:
-        raise SubmissionError(f"{path.name} is larger than {MAX_NOTEBOOK_BYTES // 2**20} MiB; "
-                              "clear its outputs and hand it in again")
-    try:
-        data = json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, ValueError) as exc:
-        raise SubmissionError(f"{path.name} is not a notebook: invalid JSON ({exc})") from exc
-    if not isinstance(data, dict) or "cells" not in data and "worksheets" not in data:
-        raise SubmissionError(f"{path.name} is not a notebook: no cells")
-    version = data.get("nbformat")
-    if not isinstance(version, int) or not 3 <= version <= 4:
-        raise SubmissionError(f"{path.name} has nbformat version {version!r}; "
-                              "only versions 3 and 4 can be read (save it again from Jupyter)")
-    try:
-        return nbformat.reads(json.dumps(data), as_version=4)
-    except Exception as exc:
-        raise SubmissionError(f"{path.name} could not be read as a notebook: {exc}") from exc
-
-
-def code_cells(nb) -> list[tuple[int, str]]:
-    return [(i, c.source if isinstance(c.source, str) else "".join(c.source))
-            for i, c in enumerate(nb.cells) if c.get("cell_type") == "code"]
+        return read_code_cells(path)
+    except IntakeError as exc:
+        raise SubmissionError(str(exc)) from exc
 
 
 def other_assignment(defined: set[str], suite: Suite) -> str | None:
@@ -457,8 +429,7 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     try:
         if path is None:
             raise SubmissionError("no notebook (.ipynb) was handed in")
-        nb = load_notebook(path)
-        cells = code_cells(nb)
+        cells = load_code_cells(path)
         analysis = analyze(cells)
         definitions = analysis.definitions
         other = other_assignment(set(definitions), suite)

@@ -71,6 +71,12 @@ UID_RANGE = range(61000, 65000)
 """Sandbox uids for kernels started by root; each kernel leases one under a lock."""
 UID_LOCK_DIRS = ("/run/artanim-sandbox", "/var/lock/artanim-sandbox")
 MODES = ("root-uid", "user-namespace", "single-student-uid", "unisolated-trusted")
+UNCONTAINED_TASKS = 24
+"""Tasks (threads and processes) a kernel may add in ``user-namespace`` mode without a cgroup: an ipykernel
+runs about 12 threads, so this leaves room for a few subprocesses, not for a fork bomb."""
+UNCONTAINED_SHARES = 2
+"""In ``user-namespace`` mode without a cgroup each process may use ``memory_bytes / UNCONTAINED_SHARES`` of data
+(a kernel that ran notebook 08 used 264 MiB); the tasks limit keeps the number of such processes small."""
 KERNEL_HOME = "/tmp/home"
 
 
@@ -99,6 +105,8 @@ class Limits:
     tmpfs_bytes: int = 64 * 2**20
     folder_bytes: int = 256 * 2**20
     """Most bytes the kernel may keep in its own (host) folder; past it the kernel is killed."""
+    folder_entries: int = 2000
+    """Most files and folders the kernel may keep in its own (host) folder; past it the kernel is killed."""
     cell_timeout: float = 60.0
     startup_timeout: float = 60.0
     submission_timeout: float = 1800.0
@@ -567,8 +575,11 @@ class Kernel:
         report = self.dir / "launch-report.json"
         rlimits = self.limits.rlimits()
         if self.mode == "user-namespace" and not self.cgroup.procs:
-            # RLIMIT_NPROC counts every task of the real uid, the grader's own included
-            rlimits["RLIMIT_NPROC"] = _tasks_of(os.getuid()) + self.limits.processes
+            # Without a cgroup nothing counts a student's processes together: RLIMIT_NPROC counts every task
+            # of the real uid (the grader's own included) and memory is limited per process. So the kernel
+            # gets few tasks beyond its own threads and each process a share of the kernel's memory.
+            rlimits["RLIMIT_NPROC"] = _tasks_of(os.getuid()) + UNCONTAINED_TASKS
+            rlimits["RLIMIT_DATA"] = self.limits.memory_bytes // UNCONTAINED_SHARES
         home, env, needed, unreachable = KERNEL_HOME, _kernel_env(), software_paths(), []
         python = sys.executable
         if self.environment:
@@ -631,16 +642,28 @@ class Kernel:
         data = self._report(report)
         if data.get("fatal"):
             raise SandboxUnavailable(data["fatal"])
+        if uid is not None:
+            # its sockets are bound: from now on the kernel writes only the files the grader makes for it
+            os.chown(self.dir, 0, uid)
+            os.chmod(self.dir, 0o750)
         self.isolation = Isolation(
             mode=self.mode, user=data.get("user", "unknown"), network=data.get("network", "unknown"),
             files=data.get("files", "unknown"), processes=data.get("processes", "unknown"),
             resources=self.cgroup.describe if self.cgroup.procs else
             f"rlimits only ({self.cgroup.describe}): memory and CPU per process, "
             + ("processes per sandbox uid" if self.mode in ("root-uid", "single-student-uid")
-               else "processes per grader uid (shared)"),
+               else f"{UNCONTAINED_TASKS} tasks beyond the grader uid's (shared), data of each process at most "
+                    f"{(self.limits.memory_bytes // UNCONTAINED_SHARES) >> 20} MiB: a kernel and its children can "
+                    f"hold about {UNCONTAINED_SHARES} times that; give the grader a delegated cgroup (systemd-run "
+                    "--user --scope) or run it as root for a per-kernel total"),
             limits={k: v for k, v in data.items() if k.startswith("RLIMIT_")})
         if self.mode == "single-student-uid":
             self.isolation.workdir = f"the kernel's own folder (root-only parent), HOME={home}"
+        if uid is not None:
+            self.isolation.files += ("; once started it cannot add to its own folder (only the grader's "
+                                     "results files there are writable)")
+        self.isolation.files += (f"; its folder is watched: past {self.limits.folder_bytes >> 20} MiB or "
+                                 f"{self.limits.folder_entries} entries the kernel is stopped")
         return self
 
     def _launcher_path(self) -> Path:
@@ -738,9 +761,14 @@ class Kernel:
 
     # -- running code -------------------------------------------------------
     def new_file(self, stem: str) -> Path:
-        """A fresh path in the kernel's folder that the kernel may write."""
+        """A fresh, empty file in the kernel's folder that the kernel may write (the only kind it can)."""
         self._counter += 1
-        return self.dir / f"{stem}-{self._counter}-{os.urandom(4).hex()}.jsonl"
+        path = self.dir / f"{stem}-{self._counter}-{os.urandom(4).hex()}.jsonl"
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o600)
+        os.close(fd)
+        if self.lease is not None:
+            os.chown(path, self.lease.uid, self.lease.uid)
+        return path
 
     def execute(self, code: str, timeout: float, silent: bool = False) -> ExecOutcome:
         """Run ``code``; interrupt it ``timeout`` seconds (wall clock) after it was sent.
@@ -756,10 +784,12 @@ class Kernel:
         while True:
             if time.monotonic() >= next_check:
                 next_check = time.monotonic() + 0.5
-                if _folder_bytes(self.dir, self.limits.folder_bytes) > self.limits.folder_bytes:
+                used, entries = _folder_usage(self.dir, self.limits.folder_bytes, self.limits.folder_entries)
+                if used > self.limits.folder_bytes or entries > self.limits.folder_entries:
                     self.km.shutdown_kernel(now=True)
-                    return ExecOutcome("died", "the kernel was stopped: it wrote more than "
-                                       f"{self.limits.folder_bytes >> 20} MiB in its folder",
+                    what = (f"more than {self.limits.folder_bytes >> 20} MiB" if used > self.limits.folder_bytes
+                            else f"more than {self.limits.folder_entries} files")
+                    return ExecOutcome("died", f"the kernel was stopped: it wrote {what} in its folder",
                                        output_chars=chars)
             chars += self._drain_iopub()
             try:
@@ -815,18 +845,19 @@ class Kernel:
         return chars
 
 
-def _folder_bytes(folder: Path, stop_after: int) -> int:
-    """Bytes used under ``folder`` (symlinks not followed); stops counting past ``stop_after``."""
-    total = 0
+def _folder_usage(folder: Path, max_bytes: int, max_entries: int) -> tuple[int, int]:
+    """Bytes and entries under ``folder`` (symlinks not followed); stops counting past either limit."""
+    total = entries = 0
     for top, dirs, files in os.walk(folder):
         for name in files + dirs:
+            entries += 1
             try:
                 total += os.lstat(os.path.join(top, name)).st_blocks * 512
             except OSError:
                 pass
-            if total > stop_after:
-                return total
-    return total
+            if total > max_bytes or entries > max_entries:
+                return total, entries
+    return total, entries
 
 
 FOLDER_PREFIX = "artanim-sb-"

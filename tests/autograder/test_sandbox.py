@@ -404,6 +404,7 @@ def test_a_dead_worker_costs_only_its_own_student(tmp_path, monkeypatch):
 
 @needs_sandbox
 def test_filling_the_kernels_own_folder_stops_the_kernel():
+    # with a leased uid the kernel cannot add to its folder at all; without one, the watch stops it
     limits = Limits(folder_bytes=64 * 2**20)
     with Kernel(limits) as kernel:
         folder = str(kernel.dir)
@@ -412,8 +413,52 @@ for i in range(200):
     with open({folder!r} + f'/fill-{{i}}', 'wb') as fh:
         fh.write(b'x' * 2**20)
 time.sleep(30)""", 20)
-        assert outcome.status == "died" and "more than 64 MiB" in outcome.error, outcome
-        assert not kernel.alive
+        if kernel.lease is not None:
+            assert outcome.status == "error" and "PermissionError" in outcome.error, outcome
+            assert not list(Path(folder).glob("fill-*"))
+        else:
+            assert outcome.status == "died" and "more than 64 MiB" in outcome.error, outcome
+            assert not kernel.alive
+
+
+@needs_sandbox
+def test_a_flood_of_files_or_a_preallocated_giant_stays_out_of_the_kernels_folder():
+    """fallocate writes GiBs between two polls and empty files cost inodes no byte count sees: with a leased uid
+    neither reaches the host folder, and the one file the kernel may write is capped by RLIMIT_FSIZE."""
+    limits = Limits(folder_entries=500)
+    with Kernel(limits) as kernel:
+        folder = str(kernel.dir)
+        results = kernel.new_file("calls")
+        outcome = kernel.execute(f"""import os
+out = {{}}
+try:
+    fd = os.open({folder!r} + '/giant', os.O_WRONLY | os.O_CREAT, 0o600)
+    os.posix_fallocate(fd, 0, 2**31)
+    out['giant'] = 'allocated'
+except OSError as exc:
+    out['giant'] = type(exc).__name__
+try:
+    fd = os.open({str(results)!r}, os.O_WRONLY)
+    os.posix_fallocate(fd, 0, 2**31)
+    out['results'] = 'allocated'
+except OSError as exc:
+    out['results'] = type(exc).__name__
+made = 0
+try:
+    for i in range(20000):
+        open({folder!r} + f'/empty-{{i}}', 'w').close()
+        made += 1
+except OSError as exc:
+    pass
+out['made'] = made
+""", 60)
+        used = sum(1 for _ in Path(folder).iterdir())
+        if kernel.lease is not None:
+            assert outcome.status == "ok", outcome
+            assert used < 20 and not (Path(folder) / "giant").exists(), sorted(Path(folder).iterdir())[:5]
+            assert results.stat().st_size < limits.file_bytes
+        else:
+            assert outcome.status == "died" and "files in its folder" in outcome.error, outcome
 
 
 @needs_sandbox
