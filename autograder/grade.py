@@ -534,6 +534,10 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
         result["isolation"] = runner.isolation
         runner.close()
         strict_runner.close()
+    if allowing_kernel is not None and strict_runner.starts:
+        # a demo that ran in the kernel with the allowed functions did run while grading
+        for index in [i for i in runner.problems if i not in strict_runner.problems]:
+            del runner.problems[index]
     for index, message in analysis.syntax_errors.items():
         runner.problems.setdefault(index, ("error", f"cell {index} has a syntax error, {message}"))
     sealed = sealed_cells(runner.problems, dict(cells), suite.assignment)

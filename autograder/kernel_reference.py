@@ -41,7 +41,7 @@ DEMO_REFERENCE: dict[str, tuple[str, ...]] = {
         "viz.skeleton.plot_skeleton_3d", "viz.skeleton_widgets.skeleton_widget"),
     "02_euler_angles": (
         "axis_angle_to_quat", "euler_rate_jacobian", "euler_to_matrix", "euler_to_quat", "gimbal_lock_angles",
-        "joint_rotation", "matrix_to_quat", "other_euler_angles", "quat_angle", "quat_to_euler", "quat_to_matrix",
+        "matrix_to_quat", "other_euler_angles", "quat_angle", "quat_to_euler", "quat_to_matrix",
         "rot_axis", "rot_x", "rot_z", "slerp", "unreachable_axis", "viz.euler_plots.plot_euler_vs_slerp",
         "viz.euler_plots.plot_jacobian_singular_values", "viz.gimbal.gimbal_widget", "viz.gimbal.plot_gimbals"),
     "03_quaternions": (
