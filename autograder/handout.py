@@ -255,7 +255,8 @@ MIT licence (`LICENSE`); the motion capture in `artanim_ref/data/` has its own t
 """
 
 
-INSTALL_TIME = "about 2 minutes the first time (measured on 2 cores with an empty pip cache)"
+INSTALL_TIME = ("under a minute the first time: 43 s on 2 cores with an empty pip cache, 434 MB in .venv; "
+                "later `make lab` installs nothing")
 """How long ``make lab`` takes to install the handout (``tests/autograder/test_handout.py`` measures it)."""
 
 

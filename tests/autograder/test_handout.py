@@ -343,3 +343,54 @@ def test_make_check_reports_every_check_of_an_executed_notebook(handouts, tmp_pa
     assert all("not implemented yet" in line or "not answered yet" in line for line in lines), lines
     makefile = (handouts.built("03_quaternions") / "Makefile").read_text()
     assert "nbconvert --to notebook --execute" in makefile and "autograder.student.report" in makefile
+
+
+def test_a_fresh_clone_of_a_handout_installs_the_runtime_only_and_make_lab_serves_it(handouts, tmp_path):
+    """The class repository an instructor pushes: cloned, ``make lab`` on a machine with python3 and make."""
+    import socket
+    import time
+    import urllib.error
+    import urllib.request
+
+    repo, clone = tmp_path / "class", tmp_path / "clone"
+    shutil.copytree(handouts.built("01_hierarchies"), repo)
+    git = ["git", "-c", "user.name=instructor", "-c", "user.email=instructor@example.org"]
+    for command in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "handout 01"]):
+        subprocess.run([*git, *command], cwd=repo, check=True, capture_output=True)
+    subprocess.run(["git", "clone", "-q", str(repo), str(clone)], check=True, capture_output=True)
+    python = shutil.which("python3", path="/usr/local/bin:/usr/bin:/bin") or shutil.which("python3")
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("VIRTUAL_ENV", "PYTHONPATH"))}
+    start = time.monotonic()
+    install = subprocess.run(["make", ".venv/.installed", f"PYTHON={python}"], cwd=clone, env=env,
+                             capture_output=True, text=True, timeout=1200)
+    seconds = time.monotonic() - start
+    assert install.returncode == 0, install.stdout[-2000:] + install.stderr[-2000:]
+    print(f"\nmake lab's install of a fresh handout clone took {seconds:.0f} s")
+    venv_python = clone / ".venv" / "bin" / "python"
+    probe = subprocess.run([str(venv_python), "-c", "import importlib.util as u, json; print(json.dumps("
+                            "{m: u.find_spec(m) is not None for m in ['numpy', 'matplotlib', 'jupyterlab', "
+                            "'ipympl', 'artanim_ref', 'autograder.student', 'scipy', 'pytest', 'nbgrader', "
+                            "'autograder.suites', 'autograder.grade']}))"],
+                           capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    found = json.loads(probe.stdout)
+    assert all(found[m] for m in ("numpy", "matplotlib", "jupyterlab", "ipympl", "artanim_ref", "autograder.student"))
+    assert not any(found[m] for m in ("scipy", "pytest", "nbgrader", "autograder.suites", "autograder.grade")), found
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    lab = subprocess.Popen(["make", "lab", f"PORT={port}"], cwd=clone, env={**env, "HOME": str(tmp_path)},
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline, status = time.monotonic() + 120, None
+        while time.monotonic() < deadline and status is None:
+            try:
+                urllib.request.urlopen(f"http://127.0.0.1:{port}/api/status", timeout=2)
+                status = 200
+            except urllib.error.HTTPError as exc:  # up, and asking for its token
+                status = exc.code
+            except (urllib.error.URLError, ConnectionError, TimeoutError):
+                time.sleep(0.5)
+        assert status in (200, 403), "make lab did not serve JupyterLab within 120 s"
+    finally:
+        os.killpg(lab.pid, 15)
+        lab.wait(timeout=30)
