@@ -212,8 +212,8 @@ make lab
 ```
 
 The first time, this creates a virtual environment `.venv` with numpy, matplotlib, ipywidgets, ipympl and
-JupyterLab ({INSTALL_TIME}); it needs only `python3` (3.10 or newer) and `make`. Then JupyterLab opens on
-`notebooks/`: open `notebooks/{last}.ipynb`.
+JupyterLab ({INSTALL_TIME}); it needs only `python3` (3.10 or newer) and
+`make`. Then JupyterLab opens on `notebooks/`: open `notebooks/{last}.ipynb`.
 
 ## Work and check
 
@@ -225,8 +225,9 @@ by its check cell (`answer recorded: ... — graded when you hand in`); its answ
 
 `artanim_ref` is the course's reference package without this assignment's exercises (and the later ones): a demo
 cell that needs one of your functions starts with `%%needs name` and says "This cell uses your `name`: it runs once
-`check(name)` passes"; once it passes, the demo runs on your function. Calling a reference function of this
-assignment from your own code does not work here, and scores 0 when graded.
+`check(name)` passes"; once it passes, the demo runs on your function (run the cell again). Your functions may use
+the reference functions the notebook allows; `check()` says when one would score 0 when graded ("calls
+artanim_ref...: this scores 0 when graded").
 
 Before you hand in, run the notebook once from a fresh kernel, as the grader will:
 
@@ -326,7 +327,8 @@ def build_handout(assignment: str, out: Path, project: Path, force: bool = False
                 raise HandoutError(f"no solution notebook {source} for {stem}")
             write_atomic(staging / "notebooks" / f"{stem}.ipynb", render(source))
         reasons = withheld_functions(assignment)
-        write_reference_copy(staging, reasons, delegate=True, title=f"the class handout of {assignment}")
+        write_reference_copy(staging, reasons, delegate=True, title=f"the class handout of {assignment}",
+                             assignment=assignment)
         write_student_side(staging, assignment)
         if (project / "docs").is_dir():
             shutil.copytree(project / "docs", staging / "docs", ignore=shutil.ignore_patterns(".*"))

@@ -109,6 +109,9 @@ SEALED = frozenset({names!r})
 DELEGATE = {delegate!r}
 """Whether a withheld function runs the student's own once ``check()`` passes it (a class handout)."""
 
+ASSIGNMENT = {assignment!r}
+"""The assignment this copy was written for (the handout's, or the one being graded)."""
+
 _REASONS = {reasons!r}
 _provided = {{}}
 
@@ -262,7 +265,7 @@ class _Withholder(ast.NodeTransformer):
 
 
 def write_reference_copy(dest: Path, reasons: dict[str, str], *, delegate: bool = False,
-                         title: str = "") -> Path:
+                         title: str = "", assignment: str = "") -> Path:
     """Write a copy of ``artanim_ref`` into ``dest`` in which every function of ``reasons`` is withheld.
 
     Each withheld function becomes a placeholder that raises
@@ -290,6 +293,7 @@ def write_reference_copy(dest: Path, reasons: dict[str, str], *, delegate: bool 
                   "(:func:`provide`)." if delegate else "")
     (target / "_sealed.py").write_text(_SEALED_MODULE.format(
         title=title or "withheld", delegation=delegation, names=sorted(stubs), delegate=bool(delegate),
+        assignment=assignment,
         reasons={n: reasons[n] for n in sorted(stubs)}), encoding="utf-8")
     for path in [target, *target.rglob("*")]:
         os.chmod(path, 0o755 if path.is_dir() else 0o644)
@@ -320,7 +324,7 @@ def write_sealed_reference(assignment: str, dest: Path, strict: bool = False) ->
 
     plan = seal_plan(get_suite(assignment), strict=strict)
     reasons = {n: f"artanim_ref.{n} is sealed while {assignment} is graded" for n in plan["stubs"]}
-    return write_reference_copy(dest, reasons, title=f"sealed while {assignment} is graded")
+    return write_reference_copy(dest, reasons, title=f"sealed while {assignment} is graded", assignment=assignment)
 
 
 def write_kernel_reference(assignment: str, dest: Path, strict: bool = True) -> Path:
@@ -337,7 +341,8 @@ def write_kernel_reference(assignment: str, dest: Path, strict: bool = True) -> 
     withheld = plan(assignment, allowing=not strict)
     reasons = {**withheld["unavailable"], **withheld["sealed"]}
     return write_reference_copy(dest, reasons, title=f"the {'strict ' if strict else ''}grading kernel of "
-                                                     f"{assignment}: sealed and not available functions")
+                                                     f"{assignment}: sealed and not available functions",
+                                assignment=assignment)
 
 
 def sealed_overlays(assignment: str, cache: Path | None = None, strict: bool = False) -> list[tuple[Path, Path]]:

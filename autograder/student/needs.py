@@ -54,7 +54,7 @@ def provide(name: str, fn) -> bool:
 
 
 def missing(names, namespace: dict) -> list[str]:
-    """One sentence per name the cell cannot run without yet (empty: the cell can run).
+    """What the cell cannot run without yet, as one or two sentences (empty: the cell can run).
 
     A function name is missing only in a class handout, where its reference
     function is withheld, and only while the student's function of that name
@@ -66,7 +66,7 @@ def missing(names, namespace: dict) -> list[str]:
     from autograder.student import stored
     from autograder.student.check import passes_silently
 
-    sentences = []
+    yours, elsewhere, modules = [], [], []
     for name in names:
         if "." in name:
             try:
@@ -74,31 +74,47 @@ def missing(names, namespace: dict) -> list[str]:
             except (ImportError, ValueError):
                 found = False
             if not found:
-                sentences.append(f"This cell uses `{name}`, which a class handout leaves out (the full course "
-                                 "has it).")
+                modules.append(name)
             continue
         sealed = _placeholder(name)
         if sealed is None or sealed.provided(name) is not None:
             continue
         exercise = stored.find(name)
+        here = _notebook_of(namespace) or getattr(sealed, "ASSIGNMENT", "")
+        if exercise is None or exercise.assignment != here:
+            elsewhere.append((name, exercise.assignment if exercise is not None else ""))
+            continue
         own = namespace.get(name)
-        if exercise is None:
-            sentences.append(f"This cell uses `{name}`, which a later notebook asks you to write: it runs in "
-                             "the handout that includes it.")
-            continue
-        if not callable(own):
-            sentences.append(f"This cell uses `{name}`, an exercise of {exercise.assignment}: it runs once "
-                             f"that notebook's reference is handed out.")
-            continue
-        if passes_silently(exercise, own) == "passed":
+        if callable(own) and passes_silently(exercise, own) == "passed":
             provide(name, own)
             continue
-        sentences.append(f"This cell uses your `{name}`: it runs once `check({name})` passes.")
+        yours.append(name)
+    sentences = []
+    if yours:
+        checks = _names([f"check({n})" for n in yours], quote=True)
+        sentences.append(f"This cell uses your {_names(yours)}: it runs once {checks} "
+                         + ("passes." if len(yours) == 1 else "pass."))
+    if elsewhere:
+        owners = sorted({a for _, a in elsewhere if a})
+        which = f" of {', '.join(owners)}" if owners else ", which a later notebook asks you to write"
+        sentences.append(("It also uses " if sentences else "This cell uses ") + _names([n for n, _ in elsewhere])
+                         + which + ": it runs once a handout with " + ("that reference" if len(elsewhere) == 1
+                                                                       else "those references") + " is given out.")
+    if modules:
+        sentences.append(("It also uses " if sentences else "This cell uses ") + _names(modules)
+                         + ", which a class handout leaves out (the full course has it).")
     return sentences
 
 
-def _names(names: list[str]) -> str:
-    quoted = [f"`{n}`" for n in names]
+def _notebook_of(namespace: dict) -> str:
+    """The stem of the notebook this kernel runs, when the front end says (JupyterLab sets ``__session__``)."""
+    session = namespace.get("__session__") or namespace.get("__vsc_ipynb_file__") or ""
+    name = str(session).rsplit("/", 1)[-1]
+    return name[: -len(".ipynb")] if name.endswith(".ipynb") else ""
+
+
+def _names(names: list[str], quote: bool = True) -> str:
+    quoted = [f"`{n}`" if quote else n for n in names]
     return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
