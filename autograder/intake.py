@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import json
 import os
-import resource
 import subprocess
 import sys
 from pathlib import Path
@@ -42,9 +41,12 @@ PARSE_SECONDS = 60
 """CPU seconds the parsing child may use."""
 
 _CHILD = r'''
-import json, sys
+import json, resource, sys
 
-path, max_bytes, max_code = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+path, max_bytes, max_code, memory, seconds = sys.argv[1], *map(int, sys.argv[2:6])
+resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+resource.setrlimit(resource.RLIMIT_CPU, (seconds, seconds))
+resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
 name = path.rsplit("/", 1)[-1]
 
 def done(value):
@@ -100,12 +102,6 @@ class IntakeError(ValueError):
     """The notebook cannot be taken in; the message says why (and what to do) in the student's words."""
 
 
-def _limits() -> None:  # runs in the child before exec
-    resource.setrlimit(resource.RLIMIT_AS, (PARSE_MEMORY_BYTES, PARSE_MEMORY_BYTES))
-    resource.setrlimit(resource.RLIMIT_CPU, (PARSE_SECONDS, PARSE_SECONDS))
-    resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-
-
 def read_code_cells(path: Path) -> list[tuple[int, str]]:
     """``(cell index, source)`` of the notebook's code cells, in order; :class:`IntakeError` if it cannot be read.
 
@@ -121,9 +117,12 @@ def read_code_cells(path: Path) -> list[tuple[int, str]]:
     """
     path = Path(path)
     try:
+        # the child sets its own limits first thing (no preexec_fn: a fork of a large grader costs more than the
+        # parse), before it reads a byte of the notebook
         run = subprocess.run([os.path.realpath(sys.executable), "-I", "-S", "-c", _CHILD, str(path),
-                              str(MAX_NOTEBOOK_BYTES), str(MAX_CODE_BYTES)],
-                             capture_output=True, preexec_fn=_limits, timeout=PARSE_SECONDS * 2,
+                              str(MAX_NOTEBOOK_BYTES), str(MAX_CODE_BYTES), str(PARSE_MEMORY_BYTES),
+                              str(PARSE_SECONDS)],
+                             capture_output=True, timeout=PARSE_SECONDS * 2,
                              env={"PATH": "/usr/bin:/bin", "LC_ALL": "C.UTF-8"})
     except subprocess.TimeoutExpired as exc:
         raise IntakeError(f"{path.name} took too long to read; clear its outputs and hand it in again") from exc
