@@ -335,18 +335,23 @@ def check(fn, assignment: str | None = None) -> CheckResult:
     results: list[CaseResult] = []
     found: list[str] = []
     forbidden = [] if prediction else list(exercise.forbidden or [exercise.name])
-    for data in exercise.cases:
-        outcome = _run_case(exercise, fn, data, forbidden, found)
-        if outcome.outcome == "not_implemented" and not results:
-            if prediction:
-                print(f"{name}: not answered yet")
-                return _for_nbgrader(CheckResult(name, "not answered", 0, 0, kind="prediction",
-                                                 max_points=exercise.points, _shown=True))
-            waiting = _follow_on(fn, name, exercise_assignment)
-            print(f"{name}: not implemented yet" + (f" ({waiting})" if waiting else ""))
-            return _for_nbgrader(CheckResult(name, "not implemented", 0, 0, message=waiting,
+    with ReferenceWatch(forbidden) if forbidden else contextlib.nullcontext() as watch:  # one watch for every case
+        for data in exercise.cases:
+            outcome = _run_case(exercise, fn, data)
+            if outcome.outcome == "not_implemented" and not results:
+                break
+            results.append(outcome)
+    if watch is not None:
+        found.extend(f for f in watch.found if f not in found)
+    if not results:
+        if prediction:
+            print(f"{name}: not answered yet")
+            return _for_nbgrader(CheckResult(name, "not answered", 0, 0, kind="prediction",
                                              max_points=exercise.points, _shown=True))
-        results.append(outcome)
+        waiting = _follow_on(fn, name, exercise_assignment)
+        print(f"{name}: not implemented yet" + (f" ({waiting})" if waiting else ""))
+        return _for_nbgrader(CheckResult(name, "not implemented", 0, 0, message=waiting,
+                                         max_points=exercise.points, _shown=True))
     if forbidden:
         scan = ReferenceWatch(forbidden)
         scan.scan(fn)  # copies of reference code the function reaches, even those it did not run
