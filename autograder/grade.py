@@ -10,17 +10,16 @@ and functions all end up as statuses and messages in the result.
 
 from __future__ import annotations
 
-import errno
 import inspect
 import json
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import nbformat
-
 from autograder.analysis import Analysis, analyze, calls_own_reference, exercise_functions_used
 from autograder.exercise import Case, Exercise
+from autograder.intake import IntakeError, read_code_cells
 from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
 from autograder.seal import allowed_exercises, sealed_call, sealed_cells, sealed_name
 from autograder.similarity import mark_copies
@@ -35,8 +34,6 @@ MAX_FAILING_CASES_SHOWN = 3
 MAX_KERNEL_STARTS = 6
 START_ATTEMPTS = 3
 """Attempts to start one kernel (a loaded machine can make a start time out)."""
-MAX_NOTEBOOK_BYTES = 32 * 2**20
-"""Largest notebook file read; larger ones are refused before reading."""
 EXERCISE_SLACK_SECONDS = 5.0
 """Added to cases x per-call limit for the wall-clock deadline of one exercise."""
 _HELPER_SOURCE = None
@@ -59,37 +56,13 @@ def _helper_source() -> str:
 
 
 # -- loading ---------------------------------------------------------------
-def load_notebook(path: Path) -> nbformat.NotebookNode:
-    """Read a notebook; raise :class:`SubmissionError` with a clear message."""
+def load_code_cells(path: Path) -> list[tuple[int, str]]:
+    """The code cells of a submitted notebook (:func:`autograder.intake.read_code_cells`: parsed in a child
+    process under memory and time limits); :class:`SubmissionError` with a clear message when it cannot be."""
     try:
-        raw = read_limited(path, MAX_NOTEBOOK_BYTES)
-    except OSError as exc:
-        why = exc.strerror or str(exc)
-        if exc.errno == errno.ELOOP:
-            why = "it is a symbolic link (only regular files are graded)"
-        raise SubmissionError(f"cannot read {path.name}: {why}") from exc
-    if len(raw) > MAX_NOTEBOOK_BYTES:
-        raise SubmissionError(f"{path.name} is larger than {MAX_NOTEBOOK_BYTES // 2**20} MiB; "
-                              "clear its outputs and hand it in again")
-    try:
-        data = json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, ValueError) as exc:
-        raise SubmissionError(f"{path.name} is not a notebook: invalid JSON ({exc})") from exc
-    if not isinstance(data, dict) or "cells" not in data and "worksheets" not in data:
-        raise SubmissionError(f"{path.name} is not a notebook: no cells")
-    version = data.get("nbformat")
-    if not isinstance(version, int) or not 3 <= version <= 4:
-        raise SubmissionError(f"{path.name} has nbformat version {version!r}; "
-                              "only versions 3 and 4 can be read (save it again from Jupyter)")
-    try:
-        return nbformat.reads(json.dumps(data), as_version=4)
-    except Exception as exc:
-        raise SubmissionError(f"{path.name} could not be read as a notebook: {exc}") from exc
-
-
-def code_cells(nb) -> list[tuple[int, str]]:
-    return [(i, c.source if isinstance(c.source, str) else "".join(c.source))
-            for i, c in enumerate(nb.cells) if c.get("cell_type") == "code"]
+        return read_code_cells(path)
+    except IntakeError as exc:
+        raise SubmissionError(str(exc)) from exc
 
 
 def other_assignment(defined: set[str], suite: Suite) -> str | None:
@@ -127,6 +100,8 @@ class Runner:
     """Read-only ``(host_path, path_in_kernel)`` overlays of every kernel (see :class:`Kernel`)."""
     python_path: tuple = ()
     """Folders every kernel's Python searches first (see :class:`Kernel`)."""
+    environment: str | None = None
+    """The kernel environment every kernel runs in (see :class:`Kernel`); ``None``: the grader's own."""
     deadline: float = float("inf")
     """``time.monotonic()`` after which no more student code is run."""
     kernel: Kernel | None = None
@@ -143,7 +118,8 @@ class Runner:
         errors = []
         for attempt in range(START_ATTEMPTS):
             try:
-                kernel = Kernel(self.limits, overlays=self.overlays, python_path=self.python_path).start()
+                kernel = Kernel(self.limits, overlays=self.overlays, python_path=self.python_path,
+                                environment=self.environment).start()
             except SandboxUnavailable as exc:
                 raise NotGraded(str(exc)) from exc
             except KernelStartError as exc:
@@ -307,11 +283,14 @@ def judge_records(exercise: ExerciseData, records) -> list[CaseResult]:
 
 
 def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
-                    uses_reference: bool, defined: bool, reference_name: str | None = None) -> dict:
+                    uses_reference: bool, defined: bool, reference_name: str | None = None,
+                    reference_reason: str = "") -> dict:
     """The ``exercises[]`` entry of result.json for one exercise.
 
     ``reference_name`` is the reference function the exercise reached (its own
-    when not given), named in the feedback when ``uses_reference``.
+    when not given), named in the feedback when ``uses_reference``;
+    ``reference_reason`` is ``"is not available"`` when that function is not in
+    the grading kernel at all (rather than sealed).
     """
     entry = {"id": exercise.name, "score": 0.0, "max_score": float(exercise.points),
              "status": "missing", "feedback": "", "flags": [],
@@ -344,7 +323,7 @@ def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
         flags.insert(0, "calls reference")
     entry["flags"] = flags
     entry["feedback"] = _summary(exercise, entry, failing, uses_reference,
-                                 reference_name or exercise.name)
+                                 reference_name or exercise.name, reference_reason)
     return entry
 
 
@@ -362,11 +341,15 @@ def _case_entry(r: CaseResult) -> dict:
 
 
 def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_reference: bool,
-             reference_name: str) -> str:
+             reference_name: str, reference_reason: str = "") -> str:
     if uses_reference and reference_name == exercise.name:
         return (f"{exercise.name} calls artanim_ref.{exercise.name} (directly or through another reference "
                 "function), so it scores 0: write it without the reference implementation")
     if uses_reference:
+        if reference_reason == "is not available":
+            return (f"{exercise.name} calls artanim_ref.{reference_name}, which is not available while this "
+                    "assignment is graded (a grading kernel has only the reference functions the notebook uses), "
+                    "so it scores 0: write it without that function")
         return (f"{exercise.name} calls artanim_ref.{reference_name}, which is sealed while this "
                 "assignment is graded, so it scores 0: write it without the reference implementation")
     count = f"{entry['cases_passed']}/{entry['cases_total']} cases passed"
@@ -414,7 +397,8 @@ def mark_follow_on(entries: list[dict], analysis: Analysis) -> None:
 # -- the pipeline ----------------------------------------------------------
 def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                      limits: Limits | None = None, notes: list[str] | None = None,
-                     overlays=(), strict_kernel: dict | None = None) -> dict:
+                     overlays=(), strict_kernel: dict | None = None, kernel: dict | None = None,
+                     allowing_kernel: dict | None = None) -> dict:
     """Grade one notebook file (``path=None``: the student handed in none).
 
     ``overlays`` are read-only ``(host_path, path_in_kernel)`` mounts given
@@ -426,6 +410,12 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     When no kernel can be started (the sandbox is unavailable or the machine
     too loaded), the result says ``"graded": false`` and every exercise
     "not graded (grader error)" instead of scoring 0.
+
+    With ``kernel`` (``{"environment": ..., "python_path": [...], "overlays": [...]}``,
+    :func:`autograder.kernel_env.grading_kernels`), every kernel runs in the grading
+    environment and imports the grading library of the assignment; with
+    ``allowing_kernel`` too, the exercises that allow reference functions are
+    graded in that second kernel and ``strict_kernel`` is not used.
     """
     limits = limits or Limits()
     started = time.monotonic()
@@ -440,8 +430,7 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     try:
         if path is None:
             raise SubmissionError("no notebook (.ipynb) was handed in")
-        nb = load_notebook(path)
-        cells = code_cells(nb)
+        cells = load_code_cells(path)
         analysis = analyze(cells)
         definitions = analysis.definitions
         other = other_assignment(set(definitions), suite)
@@ -451,7 +440,9 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
         result["exercises"] = _run_and_judge(cells, analysis, suite, seed, limits, result,
                                              overlays, started + limits.submission_timeout,
-                                             strict_kernel)
+                                             strict_kernel, kernel, allowing_kernel)
+        if kernel is not None and kernel.get("environment"):
+            _explain_missing_modules(result, suite.assignment)
         mark_follow_on(result["exercises"], analysis)
         mark_copies(result, path)  # flag only: "copied from reference"
         graded = True
@@ -467,6 +458,26 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     return result
 
 
+_MISSING_MODULE = re.compile(r"ModuleNotFoundError: No module named '([\w.]+)'")
+
+
+def _explain_missing_modules(result: dict, assignment: str) -> None:
+    """Say plainly why an import failed: a grading kernel has only the packages a student is meant to use."""
+
+    def plain(text: str) -> str:
+        return _MISSING_MODULE.sub(lambda m: f"ModuleNotFoundError: `{m.group(1)}` is not "
+                                             f"available while {assignment} is graded", text)
+
+    result["errors"] = [plain(e) for e in result["errors"]]
+    for cell in result.get("cells", []):
+        cell["message"] = plain(cell["message"])
+    for entry in result["exercises"]:
+        entry["feedback"] = plain(entry["feedback"])
+        for case in entry.get("cases", []):
+            if "detail" in case:
+                case["detail"] = plain(case["detail"])
+
+
 def not_graded_result(student: str, suite: Suite, seed: int, message: str,
                       notes: list[str] = (), path: Path | None = None) -> dict:
     """The result of a submission the grader failed to grade: no score, a clear reason."""
@@ -479,13 +490,26 @@ def not_graded_result(student: str, suite: Suite, seed: int, message: str,
                            "flags": []} for e in suite.exercises]}
 
 
+def _runner(cells, limits: Limits, setup: dict | None, overlays=(), deadline: float = float("inf")) -> Runner:
+    setup = setup or {}
+    return Runner(cells, limits, overlays=(*overlays, *setup.get("overlays", ())),
+                  python_path=tuple(setup.get("python_path", ())), environment=setup.get("environment"),
+                  deadline=deadline)
+
+
 def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
-                   overlays=(), deadline: float = float("inf"), strict_kernel: dict | None = None) -> list:
-    runner = Runner(cells, limits, overlays=tuple(overlays), deadline=deadline)
-    strict = set(allowed_exercises(suite)) if strict_kernel is not None else set()
-    # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
-    strict_runner = Runner(cells, limits, overlays=tuple((strict_kernel or {}).get("overlays", ())),
-                           python_path=tuple((strict_kernel or {}).get("python_path", ())), deadline=deadline)
+                   overlays=(), deadline: float = float("inf"), strict_kernel: dict | None = None,
+                   kernel: dict | None = None, allowing_kernel: dict | None = None) -> list:
+    runner = _runner(cells, limits, kernel, overlays, deadline)
+    if allowing_kernel is not None:
+        # the exercises that may use reference functions run in a kernel of their own, where those are
+        # available; every other exercise runs where no exercise of the assignment and no allowed function is
+        second = {ex.name for ex in suite.exercises if ex.allowed_reference}
+        strict_runner = _runner(cells, limits, allowing_kernel, overlays, deadline)
+    else:
+        # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
+        second = set(allowed_exercises(suite)) if strict_kernel is not None else set()
+        strict_runner = _runner(cells, limits, strict_kernel, (), deadline)
     entries = []
     try:
         runner.ensure()
@@ -494,7 +518,7 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
             definition = analysis.definitions.get(exercise.name)
             data = exercise_data(exercise, suite, seed)
             cases = [d.case for d in data.cases]
-            records = call_in_kernel(strict_runner if exercise.name in strict else runner, exercise, cases)
+            records = call_in_kernel(strict_runner if exercise.name in second else runner, exercise, cases)
             if records == "missing":
                 entries.append(exercise_result(exercise, None, False, False))
                 continue
@@ -502,13 +526,19 @@ def _run_and_judge(cells, analysis, suite: Suite, seed: int, limits: Limits, res
             static = (definition is not None
                       and calls_own_reference(definition, analysis.reference_aliases))
             own = any(r.get("called_reference") for r in records)
-            sealed = sealed_name(sealed_call(records))
+            message = sealed_call(records)
+            sealed = sealed_name(message)
             entries.append(exercise_result(exercise, judged, static or own or sealed is not None, True,
-                                           None if static or own else sealed))
+                                           None if static or own else sealed,
+                                           "is not available" if "is not available" in (message or "") else ""))
     finally:
         result["isolation"] = runner.isolation
         runner.close()
         strict_runner.close()
+    if allowing_kernel is not None and strict_runner.starts:
+        # a demo that ran in the kernel with the allowed functions did run while grading
+        for index in [i for i in runner.problems if i not in strict_runner.problems]:
+            del runner.problems[index]
     for index, message in analysis.syntax_errors.items():
         runner.problems.setdefault(index, ("error", f"cell {index} has a syntax error, {message}"))
     sealed = sealed_cells(runner.problems, dict(cells), suite.assignment)

@@ -212,8 +212,8 @@ make lab
 ```
 
 The first time, this creates a virtual environment `.venv` with numpy, matplotlib, ipywidgets, ipympl and
-JupyterLab ({INSTALL_TIME}); it needs only `python3` (3.10 or newer) and `make`. Then JupyterLab opens on
-`notebooks/`: open `notebooks/{last}.ipynb`.
+JupyterLab ({INSTALL_TIME}); it needs only `python3` (3.10 or newer) and
+`make`. Then JupyterLab opens on `notebooks/`: open `notebooks/{last}.ipynb`.
 
 ## Work and check
 
@@ -225,8 +225,9 @@ by its check cell (`answer recorded: ... — graded when you hand in`); its answ
 
 `artanim_ref` is the course's reference package without this assignment's exercises (and the later ones): a demo
 cell that needs one of your functions starts with `%%needs name` and says "This cell uses your `name`: it runs once
-`check(name)` passes"; once it passes, the demo runs on your function. Calling a reference function of this
-assignment from your own code does not work here, and scores 0 when graded.
+`check(name)` passes"; once it passes, the demo runs on your function (run the cell again). Your functions may use
+the reference functions the notebook allows; `check()` says when one would score 0 when graded ("calls
+artanim_ref...: this scores 0 when graded").
 
 Before you hand in, run the notebook once from a fresh kernel, as the grader will:
 
@@ -255,7 +256,8 @@ MIT licence (`LICENSE`); the motion capture in `artanim_ref/data/` has its own t
 """
 
 
-INSTALL_TIME = "about 2 minutes the first time (measured on 2 cores with an empty pip cache)"
+INSTALL_TIME = ("under a minute the first time: 43 s on 2 cores with an empty pip cache, 434 MB in .venv; "
+                "later `make lab` installs nothing")
 """How long ``make lab`` takes to install the handout (``tests/autograder/test_handout.py`` measures it)."""
 
 
@@ -270,6 +272,31 @@ from autograder.student import CheckResult, check, from_notebook, hint, student_
 
 __all__ = ["CheckResult", "check", "from_notebook", "hint", "student_or_reference"]
 '''
+
+
+def write_student_side(dest: Path, assignment: str, init: str = STUDENT_INIT) -> Path:
+    """Write ``dest/autograder``: the student side only, with the stored cases of the course's assignments up
+    to ``assignment`` in the handout edition (no prediction answer). Returns ``dest/autograder``.
+
+    ``assignment`` may also be a suite that is not the course's (an instructor's own): its cases come after
+    those of the course's assignments that sort before it.
+    """
+    suites = course_suites()
+    if assignment in [s.assignment for s in suites]:
+        now, _ = _course(assignment)
+    else:  # a suite of the instructor's own: the course's assignments before it, and it
+        from autograder.suites import get_suite
+
+        now = [s for s in suites if s.assignment < assignment] + [get_suite(assignment)]
+    package = Path(dest) / "autograder"
+    if package.exists():
+        shutil.rmtree(package)
+    student = package / "student"
+    shutil.copytree(Path(__file__).with_name("student"), student,
+                    ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "cases"))
+    (package / "__init__.py").write_text(init, encoding="utf-8")
+    write_cases(student / "cases", now, edition="handout")
+    return package
 
 
 def _folder_bytes(folder: Path) -> int:
@@ -300,12 +327,9 @@ def build_handout(assignment: str, out: Path, project: Path, force: bool = False
                 raise HandoutError(f"no solution notebook {source} for {stem}")
             write_atomic(staging / "notebooks" / f"{stem}.ipynb", render(source))
         reasons = withheld_functions(assignment)
-        write_reference_copy(staging, reasons, delegate=True, title=f"the class handout of {assignment}")
-        student = staging / "autograder" / "student"
-        shutil.copytree(Path(__file__).with_name("student"), student,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "cases"))
-        (staging / "autograder" / "__init__.py").write_text(STUDENT_INIT, encoding="utf-8")
-        write_cases(student / "cases", now, edition="handout")
+        write_reference_copy(staging, reasons, delegate=True, title=f"the class handout of {assignment}",
+                             assignment=assignment)
+        write_student_side(staging, assignment)
         if (project / "docs").is_dir():
             shutil.copytree(project / "docs", staging / "docs", ignore=shutil.ignore_patterns(".*"))
         shutil.copy2(project / "LICENSE", staging / "LICENSE")

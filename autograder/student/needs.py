@@ -9,7 +9,13 @@ runs as written, on the reference. In a class handout, where
 function (inside the package too, so a reference function built on it works)
 and the figure is drawn with it. Until then the cell prints one line that
 says which function to write first, and nothing else: no traceback, and
-"Run All" goes on.
+"Run All" goes on. A demo may ask more of a function than its exercise does
+(a batch of times, a keyword only the reference has); when the cell then
+raises while it runs on the student's functions, it says so in one line.
+
+A dotted name (``%%needs autograder.suites``) is a module the cell imports
+that a class handout leaves out (the suites hold the wrong variants the
+"common mistakes" figures draw): there the cell says so and does not run.
 
 ``check(fn)`` does the same when it passes: from then on the withheld
 ``artanim_ref.<name>`` runs the student's ``fn`` (:func:`provide`).
@@ -48,35 +54,68 @@ def provide(name: str, fn) -> bool:
 
 
 def missing(names, namespace: dict) -> list[str]:
-    """One sentence per name the cell cannot run without yet (empty: the cell can run).
+    """What the cell cannot run without yet, as one or two sentences (empty: the cell can run).
 
-    A name is missing only in a class handout, where its reference function
-    is withheld, and only while the student's function of that name does not
-    pass its stored cases (a function that passes is provided on the spot).
+    A function name is missing only in a class handout, where its reference
+    function is withheld, and only while the student's function of that name
+    does not pass its stored cases (a function that passes is provided on the
+    spot). A dotted name is missing when that module cannot be imported.
     """
+    import importlib.util
+
     from autograder.student import stored
     from autograder.student.check import passes_silently
 
-    sentences = []
+    yours, elsewhere, modules = [], [], []
     for name in names:
+        if "." in name:
+            try:
+                found = importlib.util.find_spec(name) is not None
+            except (ImportError, ValueError):
+                found = False
+            if not found:
+                modules.append(name)
+            continue
         sealed = _placeholder(name)
         if sealed is None or sealed.provided(name) is not None:
             continue
         exercise = stored.find(name)
+        here = _notebook_of(namespace) or getattr(sealed, "ASSIGNMENT", "")
+        if exercise is None or exercise.assignment != here:
+            elsewhere.append((name, exercise.assignment if exercise is not None else ""))
+            continue
         own = namespace.get(name)
-        if exercise is None:
-            sentences.append(f"This cell uses `{name}`, which a later notebook asks you to write: it runs in "
-                             "the handout that includes it.")
-            continue
-        if not callable(own):
-            sentences.append(f"This cell uses `{name}`, an exercise of {exercise.assignment}: it runs once "
-                             f"that notebook's reference is handed out.")
-            continue
-        if passes_silently(exercise, own) == "passed":
+        if callable(own) and passes_silently(exercise, own) == "passed":
             provide(name, own)
             continue
-        sentences.append(f"This cell uses your `{name}`: it runs once `check({name})` passes.")
+        yours.append(name)
+    sentences = []
+    if yours:
+        checks = _names([f"check({n})" for n in yours], quote=True)
+        sentences.append(f"This cell uses your {_names(yours)}: it runs once {checks} "
+                         + ("passes." if len(yours) == 1 else "pass."))
+    if elsewhere:
+        owners = sorted({a for _, a in elsewhere if a})
+        which = f" of {', '.join(owners)}" if owners else ", which a later notebook asks you to write"
+        sentences.append(("It also uses " if sentences else "This cell uses ") + _names([n for n, _ in elsewhere])
+                         + which + ": it runs once a handout with " + ("that reference" if len(elsewhere) == 1
+                                                                       else "those references") + " is given out.")
+    if modules:
+        sentences.append(("It also uses " if sentences else "This cell uses ") + _names(modules)
+                         + ", which a class handout leaves out (the full course has it).")
     return sentences
+
+
+def _notebook_of(namespace: dict) -> str:
+    """The stem of the notebook this kernel runs, when the front end says (JupyterLab sets ``__session__``)."""
+    session = namespace.get("__session__") or namespace.get("__vsc_ipynb_file__") or ""
+    name = str(session).rsplit("/", 1)[-1]
+    return name[: -len(".ipynb")] if name.endswith(".ipynb") else ""
+
+
+def _names(names: list[str], quote: bool = True) -> str:
+    quoted = [f"`{n}`" if quote else n for n in names]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " and " + quoted[-1]
 
 
 def run_body(shell, body: str):
@@ -103,7 +142,19 @@ def needs(line: str, cell: str):
     if sentences:
         print(" ".join(sentences))
         return None
-    return run_body(shell, cell)
+    yours = [n for n in names if "." not in n and _placeholder(n) is not None]
+    if not yours:
+        return run_body(shell, cell)
+    try:
+        return run_body(shell, cell)
+    except NameError as exc:  # an earlier cell that waited for the student's functions did not run
+        print(f"This cell stopped: {exc}. An earlier cell that waits for your functions defines it: run that "
+              "cell again now that they pass, then this one.")
+        return None
+    except Exception as exc:  # the cell ran on the student's functions, which need not do all the reference does
+        print(f"This cell ran on your {_names(yours)} and stopped ({type(exc).__name__}: {str(exc)[:200]}): "
+              "it asks more of them than their exercises do; the full course runs it on the reference.")
+        return None
 
 
 def register(shell=None) -> bool:

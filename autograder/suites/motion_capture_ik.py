@@ -23,6 +23,7 @@ from autograder.suites._vary import Vary
 ASSIGNMENT = "08_motion_capture_ik"
 
 ZXY = ["Zrotation", "Xrotation", "Yrotation"]
+ZYX = ["Zrotation", "Yrotation", "Xrotation"]
 ROOT6 = ["Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation"]
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"]
 BONES = np.array([[0.0, 0.3, 0.0], [0.0, 0.25, 0.0], [0.0, 0.2, 0.0]])
@@ -47,7 +48,7 @@ def _deg3(values) -> str:
 def _channel_cases(rng):
     v = Vary(rng)
     clip = v.uniform(np.array([30.0, -50.0, 70.0]), -180, 180, 3)
-    yield Case(f"the clip's ZXY order, ({_deg3(clip)})", (ZXY, clip))
+    yield Case(f"the clip's ZYX order, ({_deg3(clip)})", (ZYX, clip))
     v = Vary(rng)
     letter = v.choice("Z", "XYZ")
     turn = v.uniform(90.0, -180, 180)
@@ -309,7 +310,7 @@ $q_i' = Q_{i-1}^* \otimes r \otimes Q_i$ ($Q_{-1} = 1$). Then
 
 PREDICT_EULER_LOCK_STEP = prediction(
     "predict_euler_lock_step", "b", choices=["a", "b", "c", "d"],
-    wrong={"a": f"Damped least squares finds the best step among the moves its Jacobian has. At X = {angle(np.pi / 2)} "
+    wrong={"a": f"Damped least squares finds the best step among the moves its Jacobian has. At Y = {angle(np.pi / 2)} "
                 "two Euler axes coincide (ik3d.euler_dof_axes), so no change of the three angles turns the bone "
                 "about the missing direction: the step gives it the weight σ²/(σ² + λ²), almost 0 when σ ≪ λ.",
            "c": "The Euler step is not shortened, but it can only move the tip along the directions its Jacobian "
@@ -317,7 +318,7 @@ PREDICT_EULER_LOCK_STEP = prediction(
            "d": "Only the Euler parametrisation loses a direction. The quaternion joint turns by a rotation vector "
                 "about the three world axes, a Jacobian of full rank at every orientation."},
     hint="Which world axes can each joint turn about? For the Euler joint print "
-         "`ik3d.euler_dof_axes(start, \"zxy\")`: are two rows (almost) equal? The quaternion joint turns about the "
+         "`ik3d.euler_dof_axes(start, \"zyx\")`: are two rows (almost) equal? The quaternion joint turns about the "
          "world's x, y and z. A damped step takes a direction whose singular value is σ with the factor "
          "σ²/(σ² + λ²).")
 
