@@ -192,14 +192,9 @@ def _exercise(name: str, assignment: str | None) -> ExerciseData | None:
     return stored.find(name, assignment)
 
 
-def _run_case(exercise: ExerciseData, fn, data: CaseData, forbidden: list[str] | None = None,
-              found: list[str] | None = None) -> CaseResult:
-    """Call ``fn`` on one stored case (with the time limit, watching for the reference) and judge it.
-
-    A case whose expected answer this edition does not hold (a prediction in
-    a class handout) comes back ``"passed"`` with what was received, unless
-    the comparator refuses the answer outright (not one of the choices).
-    """
+def _call_case(exercise: ExerciseData, fn, data: CaseData) -> CaseResult | tuple:
+    """Call ``fn`` on one stored case under the time limit: ``(received, changed)``, or the CaseResult of a call
+    that did not return (not implemented, too slow, raised)."""
     case = data.case
     quiet = under_nbgrader()  # nbgrader gives 0 to a test cell that writes to stderr
     limit = max(exercise.timeout, 1.0) * 4
@@ -210,23 +205,35 @@ def _run_case(exercise: ExerciseData, fn, data: CaseData, forbidden: list[str] |
                 warnings.simplefilter("ignore")
                 stack.enter_context(contextlib.redirect_stderr(io.StringIO()))
             stack.enter_context(_time_limit(limit))
-            watch = stack.enter_context(ReferenceWatch(forbidden)) if forbidden else None
-            try:
-                received, changed = call_watching(fn, case, exercise.parameters)
-            finally:
-                if watch is not None:
-                    found.extend(f for f in watch.found if f not in found)
+            return call_watching(fn, case, exercise.parameters)
     except NotImplementedError as exc:
         return CaseResult(case, "not_implemented", detail=str(exc))
     except _CallTimeout:
         return CaseResult(case, "timeout", detail=f"took longer than {limit:g} s")
     except Exception as exc:
         return CaseResult(case, "error", detail=f"{type(exc).__name__}: {exc}")
+
+
+def _judge_call(exercise: ExerciseData, data: CaseData, called: CaseResult | tuple) -> CaseResult:
+    """The verdict on one call (see :func:`_call_case`).
+
+    A case whose expected answer this edition does not hold (a prediction in
+    a class handout) comes back ``"passed"`` with what was received, unless
+    the comparator refuses the answer outright (not one of the choices).
+    """
+    if isinstance(called, CaseResult):
+        return called
+    received, changed = called
     if data.expected is None:
         refusal = getattr(exercise.compare, "refusal", None)
         problem = refusal(received) if refusal is not None else ""
-        return CaseResult(case, "failed" if problem else "passed", None, received, problem)
+        return CaseResult(data.case, "failed" if problem else "passed", None, received, problem)
     return judge(exercise, data, received, changed)
+
+
+def _run_case(exercise: ExerciseData, fn, data: CaseData) -> CaseResult:
+    """Call ``fn`` on one stored case and judge the answer."""
+    return _judge_call(exercise, data, _call_case(exercise, fn, data))
 
 
 def _code_names(code: types.CodeType) -> set[str]:
@@ -335,14 +342,17 @@ def check(fn, assignment: str | None = None) -> CheckResult:
     results: list[CaseResult] = []
     found: list[str] = []
     forbidden = [] if prediction else list(exercise.forbidden or [exercise.name])
-    with ReferenceWatch(forbidden) if forbidden else contextlib.nullcontext() as watch:  # one watch for every case
+    calls = []
+    # one watch for every call (not for the judging after it: a comparator may use the reference itself)
+    with ReferenceWatch(forbidden) if forbidden else contextlib.nullcontext() as watch:
         for data in exercise.cases:
-            outcome = _run_case(exercise, fn, data)
-            if outcome.outcome == "not_implemented" and not results:
+            called = _call_case(exercise, fn, data)
+            if isinstance(called, CaseResult) and called.outcome == "not_implemented" and not calls:
                 break
-            results.append(outcome)
+            calls.append((data, called))
     if watch is not None:
         found.extend(f for f in watch.found if f not in found)
+    results = [_judge_call(exercise, data, called) for data, called in calls]
     if not results:
         if prediction:
             print(f"{name}: not answered yet")
