@@ -83,7 +83,7 @@ def shell():
     shell = InteractiveShell.instance()
     needs.register(shell)
     yield shell
-    shell.user_ns.pop("quat_conj", None)
+    InteractiveShell.clear_instance()  # later tests must not find an IPython (get_ipython() would return it)
 
 
 def test_the_magic_skips_the_cell_in_one_line_then_runs_it_with_its_last_value_shown(handout, shell, capsys):
