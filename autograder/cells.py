@@ -72,6 +72,15 @@ def cell_labels(nb) -> dict[int, str]:
     return labels
 
 
+def cell_labels_from(code: list[tuple[int, str]], headings: dict[int, str]) -> dict[int, str]:
+    """:func:`cell_labels` from a notebook's outline: its code cells and its Markdown cells' heading lines
+    (what :func:`autograder.intake.read_outline` returns)."""
+    cells = {index: {"cell_type": "markdown", "source": text} for index, text in headings.items()}
+    cells.update({index: {"cell_type": "code", "source": source} for index, source in code})
+    last = max(cells, default=-1)
+    return cell_labels({"cells": [cells.get(i, {"cell_type": "raw", "source": ""}) for i in range(last + 1)]})
+
+
 def label_of(labels: dict[int, str], index: int) -> str:
     """The label of cell ``index``, or its position when the notebook gave none."""
     return labels.get(index, f"cell {index + 1} of the notebook")

@@ -10,7 +10,6 @@ and functions all end up as statuses and messages in the result.
 
 from __future__ import annotations
 
-import errno
 import inspect
 import json
 import re
@@ -18,12 +17,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import nbformat
-
 from autograder.analysis import Analysis, analyze, calls_own_reference, exercise_functions_used
-from autograder.cells import cell_labels, demo_note, label_of
+from autograder.cells import cell_labels_from, demo_note, label_of
 from autograder.exercise import Case, Exercise
 from autograder.files import text_safe
+from autograder.intake import IntakeError, read_outline
 from autograder.ran_code import compared_code, ran_definitions
 from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
 from autograder.seal import allowed_exercises, sealed_call, sealed_cells, sealed_name, sealed_names
@@ -31,7 +29,7 @@ from autograder.similarity import FLAG_COPIED, mark_copies, wrong_answer_digests
 from autograder.store import exercise_data
 from autograder.student import codec
 from autograder.student.formatting import MAX_DETAIL_CHARS, follow_on, short, short_args, short_text
-from autograder.student.judge import CaseResult, judge
+from autograder.student.judge import CaseResult, judge, most_telling_first, reported_changes, with_diagnosis
 from autograder.student.stored import ExerciseData
 from autograder.suites import Suite, all_suites
 
@@ -39,8 +37,6 @@ MAX_FAILING_CASES_SHOWN = 3
 MAX_KERNEL_STARTS = 6
 START_ATTEMPTS = 3
 """Attempts to start one kernel (a loaded machine can make a start time out)."""
-MAX_NOTEBOOK_BYTES = 32 * 2**20
-"""Largest notebook file read; larger ones are refused before reading."""
 CALL_GRACE_SECONDS = 1.0
 """How long past its limit a call may run before the grader interrupts the kernel. The call is a
 timeout either way: the limit is kept by the grader's clock, from sending the call to its answer."""
@@ -64,38 +60,16 @@ def _helper_source() -> str:
 
 
 # -- loading ---------------------------------------------------------------
-def load_notebook(path: Path) -> nbformat.NotebookNode:
-    """Read a notebook; raise :class:`SubmissionError` with a clear message."""
+def load_code_cells(path: Path) -> tuple[list[tuple[int, str]], dict[int, str]]:
+    """The code cells of a submitted notebook (parsed in a child process under memory and time limits,
+    :func:`autograder.intake.read_outline`; lone surrogates as U+FFFD) and their labels
+    (:func:`autograder.cells.cell_labels_from`); :class:`SubmissionError` with a clear message when it cannot be."""
     try:
-        raw = read_limited(path, MAX_NOTEBOOK_BYTES)
-    except OSError as exc:
-        why = exc.strerror or str(exc)
-        if exc.errno == errno.ELOOP:
-            why = "it is a symbolic link (only regular files are graded)"
-        raise SubmissionError(f"cannot read {path.name}: {why}") from exc
-    if len(raw) > MAX_NOTEBOOK_BYTES:
-        raise SubmissionError(f"{path.name} is larger than {MAX_NOTEBOOK_BYTES // 2**20} MiB; "
-                              "clear its outputs and hand it in again")
-    try:
-        data = json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, ValueError) as exc:
-        raise SubmissionError(f"{path.name} is not a notebook: invalid JSON ({exc})") from exc
-    if not isinstance(data, dict) or "cells" not in data and "worksheets" not in data:
-        raise SubmissionError(f"{path.name} is not a notebook: no cells")
-    version = data.get("nbformat")
-    if not isinstance(version, int) or not 3 <= version <= 4:
-        raise SubmissionError(f"{path.name} has nbformat version {version!r}; "
-                              "only versions 3 and 4 can be read (save it again from Jupyter)")
-    try:
-        return nbformat.reads(json.dumps(data), as_version=4)
-    except Exception as exc:
-        raise SubmissionError(f"{path.name} could not be read as a notebook: {exc}") from exc
-
-
-def code_cells(nb) -> list[tuple[int, str]]:
-    """``(cell index, source)`` of every code cell; lone surrogates (which no kernel can run) as U+FFFD."""
-    return [(i, text_safe(c.source if isinstance(c.source, str) else "".join(c.source)))
-            for i, c in enumerate(nb.cells) if c.get("cell_type") == "code"]
+        code, headings = read_outline(path)
+    except IntakeError as exc:
+        raise SubmissionError(str(exc)) from exc
+    code = [(index, text_safe(source)) for index, source in code]
+    return code, cell_labels_from(code, {i: text_safe(h) for i, h in headings.items()})
 
 
 def other_assignment(defined: set[str], suite: Suite, analysis_complete: bool = True) -> str | None:
@@ -138,6 +112,8 @@ class Runner:
     """Read-only ``(host_path, path_in_kernel)`` overlays of every kernel (see :class:`Kernel`)."""
     python_path: tuple = ()
     """Folders every kernel's Python searches first (see :class:`Kernel`)."""
+    environment: str | None = None
+    """The kernel environment every kernel runs in (see :class:`Kernel`); ``None``: the grader's own."""
     deadline: float = float("inf")
     """``time.monotonic()`` after which no more student code is run."""
     kernel: Kernel | None = None
@@ -154,7 +130,8 @@ class Runner:
         errors = []
         for attempt in range(START_ATTEMPTS):
             try:
-                kernel = Kernel(self.limits, overlays=self.overlays, python_path=self.python_path).start()
+                kernel = Kernel(self.limits, overlays=self.overlays, python_path=self.python_path,
+                                environment=self.environment).start()
             except SandboxUnavailable as exc:
                 raise NotGraded(str(exc)) from exc
             except KernelStartError as exc:
@@ -352,16 +329,20 @@ def judge_records(exercise: ExerciseData, records) -> list[CaseResult]:
         except (codec.CodecError, RecursionError) as exc:
             results.append(CaseResult(case, "error", detail=f"the answer could not be read: {exc}"))
             continue
-        results.append(judge(exercise, data, received))
-    return results
+        results.append(judge(exercise, data, received, reported_changes(record.get("changed"), case,
+                                                                         exercise.parameters)))
+    return with_diagnosis(exercise, results)
 
 
 def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
-                    uses_reference: bool, defined: bool, reference_name: str | None = None) -> dict:
+                    uses_reference: bool, defined: bool, reference_name: str | None = None,
+                    reference_reason: str = "") -> dict:
     """The ``exercises[]`` entry of result.json for one exercise.
 
     ``reference_name`` is the reference function the exercise reached (its own
-    when not given), named in the feedback when ``uses_reference``.
+    when not given), named in the feedback when ``uses_reference``;
+    ``reference_reason`` is ``"is not available"`` when that function is not in
+    the grading kernel at all (rather than sealed).
     """
     entry = {"id": exercise.name, "score": 0.0, "max_score": float(exercise.points),
              "status": "missing", "feedback": "", "flags": [],
@@ -386,7 +367,7 @@ def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
     for r in results:
         if r.misconception is not None and r.misconception.name not in flags:
             flags.append(r.misconception.name)
-    failing = [r for r in results if not r.passed]
+    failing = most_telling_first(results)
     entry["cases"] = [_case_entry(r) for r in failing[:MAX_FAILING_CASES_SHOWN]]
     if uses_reference:
         entry["score"] = 0.0
@@ -394,7 +375,7 @@ def exercise_result(exercise: Exercise, results: list[CaseResult] | None,
         flags.insert(0, "calls reference")
     entry["flags"] = flags
     entry["feedback"] = _summary(exercise, entry, failing, uses_reference,
-                                 reference_name or exercise.name)
+                                 reference_name or exercise.name, reference_reason)
     return entry
 
 
@@ -412,11 +393,15 @@ def _case_entry(r: CaseResult) -> dict:
 
 
 def _summary(exercise: Exercise, entry: dict, failing: list[CaseResult], uses_reference: bool,
-             reference_name: str) -> str:
+             reference_name: str, reference_reason: str = "") -> str:
     if uses_reference and reference_name == exercise.name:
         return (f"{exercise.name} calls artanim_ref.{exercise.name} (directly or through another reference "
                 "function), so it scores 0: write it without the reference implementation")
     if uses_reference:
+        if reference_reason == "is not available":
+            return (f"{exercise.name} calls artanim_ref.{reference_name}, which is not available while this "
+                    "assignment is graded (a grading kernel has only the reference functions the notebook uses), "
+                    "so it scores 0: write it without that function")
         return (f"{exercise.name} calls artanim_ref.{reference_name}, which is sealed while this "
                 "assignment is graded, so it scores 0: write it without the reference implementation")
     count = f"{entry['cases_passed']}/{entry['cases_total']} cases passed"
@@ -485,7 +470,7 @@ def missing_because_of_syntax(entries: list[dict], cells: list[tuple[int, str]],
 
 # -- no double loss ----------------------------------------------------------
 def substitutable(suite: Suite, exercise: Exercise, strict: set[str], analysis: Analysis,
-                  entries: dict[str, dict]) -> dict[str, str]:
+                  entries: dict[str, dict], available: set[str] | None = None) -> dict[str, str]:
     """The student's failing exercise functions that ``exercise`` uses and that its kernel can replace.
 
     A function can be replaced by the reference's when that reference is
@@ -493,11 +478,17 @@ def substitutable(suite: Suite, exercise: Exercise, strict: set[str], analysis: 
     allows it, and ``exercise`` is not graded under the strict seal).
     Returns ``{name: name}`` (the student's name, the reference's), empty when
     any failing one cannot be replaced: then the exercise is graded on the
-    student's own functions only.
+    student's own functions only. ``available``: the exercises whose reference
+    the grading kernel of ``exercise`` has (deny-by-default kernels,
+    :mod:`autograder.kernel_reference`); without it, those the ordinary seal
+    leaves and ``strict`` the exercises graded under the strict seal.
     """
-    if exercise.name in strict:
+    if available is not None:
+        unsealed = set(available)
+    elif exercise.name in strict:
         return {}
-    unsealed = {e.name for e in suite.exercises} - set(sealed_names(suite))
+    else:
+        unsealed = {e.name for e in suite.exercises} - set(sealed_names(suite))
     used = exercise_functions_used(analysis, exercise.name, set(entries))
     failing = [n for n in used if entries[n]["status"] != "passed"]
     if not failing or not set(failing) <= unsealed:
@@ -530,7 +521,8 @@ def _rescore_on_reference(runner: Runner, exercise: Exercise, data: ExerciseData
 # -- the pipeline ----------------------------------------------------------
 def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                      limits: Limits | None = None, notes: list[str] | None = None,
-                     overlays=(), strict_kernel: dict | None = None, problems: list[str] = ()) -> dict:
+                     overlays=(), strict_kernel: dict | None = None, problems: list[str] = (),
+                     kernel: dict | None = None, allowing_kernel: dict | None = None) -> dict:
     """Grade one notebook file (``path=None``: the student handed in none).
 
     ``notes`` are remarks for the instructor (``result.json``'s ``notes``),
@@ -545,6 +537,12 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     When no kernel can be started (the sandbox is unavailable or the machine
     too loaded), the result says ``"graded": false`` and every exercise
     "not graded (grader error)" instead of scoring 0.
+
+    With ``kernel`` (``{"environment": ..., "python_path": [...], "overlays": [...]}``,
+    :func:`autograder.kernel_env.grading_kernels`), every kernel runs in the grading
+    environment and imports the grading library of the assignment; with
+    ``allowing_kernel`` too, the exercises that allow reference functions are
+    graded in that second kernel and ``strict_kernel`` is not used.
     """
     limits = limits or Limits()
     started = time.monotonic()
@@ -557,9 +555,7 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     try:
         if path is None:
             raise SubmissionError("no notebook (.ipynb) was handed in")
-        nb = load_notebook(path)
-        cells = code_cells(nb)
-        labels = cell_labels(nb)
+        cells, labels = load_code_cells(path)
         analysis = analyze(cells)
         if analysis.skipped:
             result["static_analysis"] = "; ".join(
@@ -571,7 +567,9 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
                 f"it defines none of {', '.join(e.name for e in suite.exercises)}")
         result["exercises"], on_reference = _run_and_judge(
             cells, labels, analysis, suite, seed, limits, result, overlays, started + limits.submission_timeout,
-            strict_kernel)
+            strict_kernel, kernel, allowing_kernel)
+        if kernel is not None and kernel.get("environment"):
+            _explain_missing_modules(result, suite.assignment)
         mark_follow_on(result["exercises"], analysis, on_reference)
         missing_because_of_syntax(result["exercises"], cells, analysis, labels)
         mark_copies(result)  # flag only: "copied from reference"
@@ -586,6 +584,26 @@ def grade_submission(path: Path | None, student: str, suite: Suite, seed: int,
     result["score"] = round(sum(e["score"] for e in result["exercises"]), 6)
     result["duration_seconds"] = round(time.monotonic() - started, 3)
     return result
+
+
+_MISSING_MODULE = re.compile(r"ModuleNotFoundError: No module named '([\w.]+)'")
+
+
+def _explain_missing_modules(result: dict, assignment: str) -> None:
+    """Say plainly why an import failed: a grading kernel has only the packages a student is meant to use."""
+
+    def plain(text: str) -> str:
+        return _MISSING_MODULE.sub(lambda m: f"ModuleNotFoundError: `{m.group(1)}` is not "
+                                             f"available while {assignment} is graded", text)
+
+    result["errors"] = [plain(e) for e in result["errors"]]
+    for cell in result.get("cells", []):
+        cell["message"] = plain(cell["message"])
+    for entry in result["exercises"]:
+        entry["feedback"] = plain(entry["feedback"])
+        for case in entry.get("cases", []):
+            if "detail" in case:
+                case["detail"] = plain(case["detail"])
 
 
 def not_graded_result(student: str, suite: Suite, seed: int, message: str,
@@ -623,16 +641,35 @@ def _ran_code(name: str, cells, analysis: Analysis, records: list[dict], result:
     return codes
 
 
+def _runner(cells, limits: Limits, labels, setup: dict | None, overlays=(),
+            deadline: float = float("inf")) -> Runner:
+    setup = setup or {}
+    return Runner(cells, limits, labels, overlays=(*overlays, *setup.get("overlays", ())),
+                  python_path=tuple(setup.get("python_path", ())), environment=setup.get("environment"),
+                  deadline=deadline)
+
+
 def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Limits, result: dict,
-                   overlays=(), deadline: float = float("inf"),
-                   strict_kernel: dict | None = None) -> tuple[list[dict], set[str]]:
+                   overlays=(), deadline: float = float("inf"), strict_kernel: dict | None = None,
+                   kernel: dict | None = None,
+                   allowing_kernel: dict | None = None) -> tuple[list[dict], set[str]]:
     """The ``exercises[]`` entries, and the exercises graded with the reference's helpers in place of the
     student's failing ones (no double loss)."""
-    runner = Runner(cells, limits, labels, overlays=tuple(overlays), deadline=deadline)
-    strict = set(allowed_exercises(suite)) if strict_kernel is not None else set()
-    # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
-    strict_runner = Runner(cells, limits, labels, overlays=tuple((strict_kernel or {}).get("overlays", ())),
-                           python_path=tuple((strict_kernel or {}).get("python_path", ())), deadline=deadline)
+    runner = _runner(cells, limits, labels, kernel, overlays, deadline)
+    withheld = None
+    if allowing_kernel is not None:
+        # the exercises that may use reference functions run in a kernel of their own, where those are
+        # available; every other exercise runs where no exercise of the assignment and no allowed function is
+        from autograder.kernel_reference import plan
+
+        second = {ex.name for ex in suite.exercises if ex.allowed_reference}
+        strict_runner = _runner(cells, limits, labels, allowing_kernel, overlays, deadline)
+        withheld = {False: set(plan(suite.assignment)["sealed"]),
+                    True: set(plan(suite.assignment, allowing=True)["sealed"])}
+    else:
+        # the notebook runs a second time, with every exercise sealed, for the exercises another one allows
+        second = set(allowed_exercises(suite)) if strict_kernel is not None else set()
+        strict_runner = _runner(cells, limits, labels, strict_kernel, (), deadline)
     entries: dict[str, dict] = {}
     graded = {}
     on_reference: set[str] = set()
@@ -648,7 +685,7 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
             definition = analysis.definitions.get(exercise.name)
             data = exercise_data(exercise, suite, seed)
             cases = [d.case for d in data.cases]
-            records = call_in_kernel(strict_runner if exercise.name in strict else runner, exercise, cases)
+            records = call_in_kernel(strict_runner if exercise.name in second else runner, exercise, cases)
             if records == "missing":
                 entries[exercise.name] = exercise_result(exercise, None, False, False)
                 continue
@@ -656,9 +693,11 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
             static = (definition is not None
                       and calls_own_reference(definition, analysis.reference_aliases))
             own = any(r.get("called_reference") for r in records)
-            sealed = sealed_name(sealed_call(records))
+            message = sealed_call(records)
+            sealed = sealed_name(message)
             entry = exercise_result(exercise, judged, static or own or sealed is not None, True,
-                                    None if static or own else sealed)
+                                    None if static or own else sealed,
+                                    "is not available" if "is not available" in (message or "") else "")
             entry["code"] = _ran_code(exercise.name, cells, analysis, records, result)
             entry["wrong_answers"] = wrong_answer_digests(judged)
             entries[exercise.name] = entry
@@ -667,16 +706,23 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
             entry = entries[exercise.name]
             if exercise.name not in graded or entry["status"] == "passed" or "calls reference" in entry["flags"]:
                 continue
-            substitutes = substitutable(suite, exercise, strict, analysis, entries)
+            in_second = exercise.name in second
+            available = None if withheld is None else {e.name for e in suite.exercises} - withheld[in_second]
+            substitutes = substitutable(suite, exercise, second, analysis, entries, available)
             if substitutes:
                 data, cases = graded[exercise.name]
-                entries[exercise.name] = _rescore_on_reference(runner, exercise, data, entry, substitutes, cases)
+                grading = strict_runner if in_second and withheld is not None else runner
+                entries[exercise.name] = _rescore_on_reference(grading, exercise, data, entry, substitutes, cases)
                 if entries[exercise.name] is not entry:
                     on_reference.add(exercise.name)
     finally:
         result["isolation"] = runner.isolation
         runner.close()
         strict_runner.close()
+    if allowing_kernel is not None and strict_runner.starts:
+        # a demo that ran in the kernel with the allowed functions did run while grading
+        for index in [i for i in runner.problems if i not in strict_runner.problems]:
+            del runner.problems[index]
     for index, message in analysis.syntax_errors.items():  # said as the reader sees it, not as the kernel does
         runner.problems[index] = ("error", f"{label_of(labels, index)} has a syntax error at {message}")
     sources = dict(cells)

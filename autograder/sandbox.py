@@ -71,6 +71,12 @@ UID_RANGE = range(61000, 65000)
 """Sandbox uids for kernels started by root; each kernel leases one under a lock."""
 UID_LOCK_DIRS = ("/run/artanim-sandbox", "/var/lock/artanim-sandbox")
 MODES = ("root-uid", "user-namespace", "single-student-uid", "unisolated-trusted")
+UNCONTAINED_TASKS = 24
+"""Tasks (threads and processes) a kernel may add in ``user-namespace`` mode without a cgroup: an ipykernel
+runs about 12 threads, so this leaves room for a few subprocesses, not for a fork bomb."""
+UNCONTAINED_SHARES = 2
+"""In ``user-namespace`` mode without a cgroup each process may use ``memory_bytes / UNCONTAINED_SHARES`` of data
+(a kernel that ran notebook 08 used 264 MiB); the tasks limit keeps the number of such processes small."""
 KERNEL_HOME = "/tmp/home"
 
 
@@ -99,6 +105,8 @@ class Limits:
     tmpfs_bytes: int = 64 * 2**20
     folder_bytes: int = 256 * 2**20
     """Most bytes the kernel may keep in its own (host) folder; past it the kernel is killed."""
+    folder_entries: int = 2000
+    """Most files and folders the kernel may keep in its own (host) folder; past it the kernel is killed."""
     cell_timeout: float = 60.0
     startup_timeout: float = 60.0
     submission_timeout: float = 1800.0
@@ -448,6 +456,30 @@ def software_paths() -> list[str]:
     return sorted(chosen) + packages
 
 
+def _stdlib_dir() -> str:
+    import sysconfig
+
+    return os.path.realpath(sysconfig.get_paths()["stdlib"])
+
+
+def _base_site_packages() -> list[str]:
+    from autograder.kernel_env import base_site_packages
+
+    return base_site_packages()
+
+
+def _grader_site_packages() -> list[str]:
+    """The grader's own site-packages (its virtual environment's), which a grading kernel must not read."""
+    import sysconfig
+
+    found = []
+    for key in ("purelib", "platlib"):
+        path = os.path.realpath(sysconfig.get_paths()[key])
+        if path not in found and os.path.isdir(path) and path not in _base_site_packages():
+            found.append(path)
+    return found
+
+
 def _system_binds() -> list[str]:
     args = ["--ro-bind", "/usr", "/usr"]
     for name in ("bin", "sbin", "lib", "lib32", "lib64", "libx32"):
@@ -481,6 +513,13 @@ class Kernel:
         shown read-only inside the kernel and required to be readable by its
         uid. Used where nothing can be mounted (``single-student-uid``) to
         import a sealed copy of a package from another folder.
+    environment : str, optional
+        A kernel environment (:func:`autograder.kernel_env.kernel_environment`):
+        the kernel then runs the base interpreter with ``-S`` and imports only
+        the standard library, that folder's packages and ``python_path``
+        (the grading library), never the grader's own environment; in the
+        namespace modes the grader's environment and the project are not
+        even mounted, and the base installation's site-packages are hidden.
 
     Raises
     ------
@@ -495,10 +534,11 @@ class Kernel:
     'ok'
     """
 
-    def __init__(self, limits: Limits | None = None, overlays=(), python_path=()):
+    def __init__(self, limits: Limits | None = None, overlays=(), python_path=(), environment=None):
         self.limits = limits or Limits()
         self.overlays = _check_overlays(overlays)
         self.python_path = _check_python_path(python_path)
+        self.environment = _check_python_path([environment])[0] if environment else None
         self._lock_fd = None
         self._lock_fd, self.dir = _locked_folder()
         self.isolation = Isolation()
@@ -537,9 +577,17 @@ class Kernel:
         report = self.dir / "launch-report.json"
         rlimits = self.limits.rlimits()
         if self.mode == "user-namespace" and not self.cgroup.procs:
-            # RLIMIT_NPROC counts every task of the real uid, the grader's own included
-            rlimits["RLIMIT_NPROC"] = _tasks_of(os.getuid()) + self.limits.processes
+            # Without a cgroup nothing counts a student's processes together: RLIMIT_NPROC counts every task
+            # of the real uid (the grader's own included) and memory is limited per process. So the kernel
+            # gets few tasks beyond its own threads and each process a share of the kernel's memory.
+            rlimits["RLIMIT_NPROC"] = _tasks_of(os.getuid()) + UNCONTAINED_TASKS
+            rlimits["RLIMIT_DATA"] = self.limits.memory_bytes // UNCONTAINED_SHARES
         home, env, needed, unreachable = KERNEL_HOME, _kernel_env(), software_paths(), []
+        python = sys.executable
+        if self.environment:
+            python = os.path.realpath(sys.executable)
+            needed = [_stdlib_dir(), self.environment]
+            unreachable = _grader_site_packages()
         if self.mode == "single-student-uid":
             # no mount namespace: the kernel's own folder is its HOME and TMPDIR, and the real
             # reference must be out of its uid's reach (the sealed copy is what it imports)
@@ -547,8 +595,11 @@ class Kernel:
             env = _kernel_env(home, home)
             reference = _package_dir("artanim_ref")
             needed = [p for p in needed if p != reference]
-            unreachable = [reference] if reference else []
-        if self.python_path:
+            unreachable = [*unreachable, reference] if reference else unreachable
+        if self.environment:
+            env["PYTHONPATH"] = ":".join([*self.python_path, self.environment])
+            needed = [*needed, *self.python_path]
+        elif self.python_path:
             env["PYTHONPATH"] = ":".join([*self.python_path, *filter(None, [env.get("PYTHONPATH")])])
             needed = [*needed, *self.python_path]
         settings = {
@@ -557,19 +608,18 @@ class Kernel:
             "env": env, "report": str(report), "log": str(self.dir / "kernel.log"),
             "needed": [os.path.realpath(sys.executable), *needed], "unreachable": unreachable,
         }
+        launcher = str(self._launcher_path())
         settings_file = self.dir / "launch-settings.json"
         settings_file.write_text(json.dumps(settings))
-        kernel_argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"]
-        inner = [sys.executable, "-I", "-S", str(LAUNCHER), "inner", str(settings_file), "--",
-                 *kernel_argv]
+        kernel_argv = [python, *(["-S"] if self.environment else []), "-m", "ipykernel_launcher",
+                       "-f", "{connection_file}"]
+        inner = [python, "-I", "-S", launcher, "inner", str(settings_file), "--", *kernel_argv]
         if self.mode == "unisolated-trusted":
-            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "trusted", str(settings_file), "--",
-                    *kernel_argv]
+            argv = [python, "-I", "-S", launcher, "trusted", str(settings_file), "--", *kernel_argv]
         elif self.mode == "single-student-uid":
-            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "outer", str(settings_file), "--",
-                    *inner]
+            argv = [python, "-I", "-S", launcher, "outer", str(settings_file), "--", *inner]
         else:
-            argv = [sys.executable, "-I", "-S", str(LAUNCHER), "outer", str(settings_file), "--",
+            argv = [python, "-I", "-S", launcher, "outer", str(settings_file), "--",
                     *self._bwrap_argv(), *inner]
         km = KernelManager(transport="ipc", ip=str(self.dir / "k"),
                            connection_file=str(connection))
@@ -594,17 +644,40 @@ class Kernel:
         data = self._report(report)
         if data.get("fatal"):
             raise SandboxUnavailable(data["fatal"])
+        if uid is not None:
+            # its sockets are bound: from now on the kernel writes only the files the grader makes for it
+            os.chown(self.dir, 0, uid)
+            os.chmod(self.dir, 0o750)
         self.isolation = Isolation(
             mode=self.mode, user=data.get("user", "unknown"), network=data.get("network", "unknown"),
             files=data.get("files", "unknown"), processes=data.get("processes", "unknown"),
             resources=self.cgroup.describe if self.cgroup.procs else
             f"rlimits only ({self.cgroup.describe}): memory and CPU per process, "
             + ("processes per sandbox uid" if self.mode in ("root-uid", "single-student-uid")
-               else "processes per grader uid (shared)"),
+               else f"{UNCONTAINED_TASKS} tasks beyond the grader uid's (shared), data of each process at most "
+                    f"{(self.limits.memory_bytes // UNCONTAINED_SHARES) >> 20} MiB: a kernel and its children can "
+                    f"hold about {UNCONTAINED_SHARES} times that; give the grader a delegated cgroup (systemd-run "
+                    "--user --scope) or run it as root for a per-kernel total"),
             limits={k: v for k, v in data.items() if k.startswith("RLIMIT_")})
         if self.mode == "single-student-uid":
             self.isolation.workdir = f"the kernel's own folder (root-only parent), HOME={home}"
+        if uid is not None:
+            self.isolation.files += ("; once started it cannot add to its own folder (only the grader's "
+                                     "results files there are writable)")
+        self.isolation.files += (f"; its folder is watched: past {self.limits.folder_bytes >> 20} MiB or "
+                                 f"{self.limits.folder_entries} entries the kernel is stopped")
         return self
+
+    def _launcher_path(self) -> Path:
+        """The launcher as the kernel's stages see it: a copy in the kernel's folder with a grading environment
+        (the project around the installed package is not shown then), else the package's own file."""
+        if not self.environment:
+            return LAUNCHER
+        copy = self.dir / "launcher.py"
+        if not copy.exists():
+            shutil.copyfile(LAUNCHER, copy)
+            os.chmod(copy, 0o644)
+        return copy
 
     def _bwrap_argv(self) -> list[str]:
         size = str(self.limits.tmpfs_bytes)
@@ -613,7 +686,13 @@ class Kernel:
         for tmp in ("/tmp", "/var/tmp", "/dev/shm", "/run"):
             args += ["--perms", "1777", "--size", size, "--tmpfs", tmp]
         made = {"/", "/usr", "/etc", "/tmp", "/var/tmp", "/run", "/dev", "/proc"}
-        for host, inside in [(p, p) for p in [*software_paths(), *self.python_path]] + self.overlays + [
+        software = [*software_paths(), *self.python_path]
+        hidden = []
+        if self.environment:
+            base = [p for p in (sys.base_prefix, sys.base_exec_prefix) if not p.startswith("/usr")]
+            software = [*dict.fromkeys(base), self.environment, *self.python_path]
+            hidden = _base_site_packages()
+        for host, inside in [(p, p) for p in software] + self.overlays + [
                 (str(self.dir), str(self.dir))]:
             for parent in reversed(Path(inside).parents):
                 if str(parent) not in made:
@@ -623,6 +702,8 @@ class Kernel:
                 args += ["--bind", host, inside]
             else:
                 args += ["--ro-bind", host, inside]
+        for path in hidden:  # the base installation's own packages: an empty, read-only folder
+            args += ["--perms", "0555", "--tmpfs", path, "--remount-ro", path]
         return args + ["--remount-ro", "/", "--chdir", "/tmp"]
 
     @staticmethod
@@ -682,9 +763,14 @@ class Kernel:
 
     # -- running code -------------------------------------------------------
     def new_file(self, stem: str) -> Path:
-        """A fresh path in the kernel's folder that the kernel may write."""
+        """A fresh, empty file in the kernel's folder that the kernel may write (the only kind it can)."""
         self._counter += 1
-        return self.dir / f"{stem}-{self._counter}-{os.urandom(4).hex()}.jsonl"
+        path = self.dir / f"{stem}-{self._counter}-{os.urandom(4).hex()}.jsonl"
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o600)
+        os.close(fd)
+        if self.lease is not None:
+            os.chown(path, self.lease.uid, self.lease.uid)
+        return path
 
     def execute(self, code: str, timeout: float, silent: bool = False) -> ExecOutcome:
         """Run ``code``; interrupt it ``timeout`` seconds (wall clock) after it was sent.
@@ -700,10 +786,12 @@ class Kernel:
         while True:
             if time.monotonic() >= next_check:
                 next_check = time.monotonic() + 0.5
-                if _folder_bytes(self.dir, self.limits.folder_bytes) > self.limits.folder_bytes:
+                used, entries = _folder_usage(self.dir, self.limits.folder_bytes, self.limits.folder_entries)
+                if used > self.limits.folder_bytes or entries > self.limits.folder_entries:
                     self.km.shutdown_kernel(now=True)
-                    return ExecOutcome("died", "the kernel was stopped: it wrote more than "
-                                       f"{self.limits.folder_bytes >> 20} MiB in its folder",
+                    what = (f"more than {self.limits.folder_bytes >> 20} MiB" if used > self.limits.folder_bytes
+                            else f"more than {self.limits.folder_entries} files")
+                    return ExecOutcome("died", f"the kernel was stopped: it wrote {what} in its folder",
                                        output_chars=chars)
             chars += self._drain_iopub()
             try:
@@ -759,18 +847,19 @@ class Kernel:
         return chars
 
 
-def _folder_bytes(folder: Path, stop_after: int) -> int:
-    """Bytes used under ``folder`` (symlinks not followed); stops counting past ``stop_after``."""
-    total = 0
+def _folder_usage(folder: Path, max_bytes: int, max_entries: int) -> tuple[int, int]:
+    """Bytes and entries under ``folder`` (symlinks not followed); stops counting past either limit."""
+    total = entries = 0
     for top, dirs, files in os.walk(folder):
         for name in files + dirs:
+            entries += 1
             try:
                 total += os.lstat(os.path.join(top, name)).st_blocks * 512
             except OSError:
                 pass
-            if total > stop_after:
-                return total
-    return total
+            if total > max_bytes or entries > max_entries:
+                return total, entries
+    return total, entries
 
 
 FOLDER_PREFIX = "artanim-sb-"

@@ -193,22 +193,22 @@ def test_two_bone_ik_pole_on_the_line_keeps_the_current_side():
 
 
 def test_apply_two_bone_ik_on_the_clip_keeps_bones_rigid_and_is_a_hierarchy():
-    clip = ref.read_bvh(CLIP)
+    clip = ref.read_bvh(CLIP).scaled(ref.CMU_UNIT_CM)
     sk = clip.skeleton
     W = clip.world_transforms()
     hip = W[:, sk.index("Hips")]
-    goal = (hip @ [14.0, 2.0, 0.0, 1.0])[:, :3]
-    pole = W[:, sk.index("LeftElbow"), :3, 3] + 10 * (hip[:, :3, :3] @ [1.0, 0, -1.0])
-    new = ik3d.apply_two_bone_ik(sk, W, "LeftShoulder", "LeftElbow", "LeftWrist", goal, pole)
+    goal = (hip @ [16.0, 2.0, 0.0, 1.0])[:, :3]
+    pole = W[:, sk.index("LeftForeArm"), :3, 3] + 10 * (hip[:, :3, :3] @ [1.0, 0, -1.0])
+    new = ik3d.apply_two_bone_ik(sk, W, "LeftArm", "LeftForeArm", "LeftHand", goal, pole)
     P = new[..., :3, 3]
-    assert np.abs(P[:, sk.index("LeftWrist")] - goal).max() < 1e-9
+    assert np.abs(P[:, sk.index("LeftHand")] - goal).max() < 1e-9
     local_new = np.linalg.inv(new[:, sk.parents[1:]]) @ new[:, 1:]
     local_old = np.linalg.inv(W[:, sk.parents[1:]]) @ W[:, 1:]
     np.testing.assert_allclose(local_new[..., :3, 3], local_old[..., :3, 3], atol=1e-9)   # offsets unchanged
     changed = np.abs(local_new[..., :3, :3] - local_old[..., :3, :3]).max(axis=(0, 2, 3)) > 1e-9
     names = [sk.names[j + 1] for j in np.flatnonzero(changed)]
-    assert names == ["LeftShoulder", "LeftElbow", "LeftWrist"]
-    np.testing.assert_allclose(new[:, sk.index("LeftWrist"), :3, :3], W[:, sk.index("LeftWrist"), :3, :3],
+    assert names == ["LeftArm", "LeftForeArm", "LeftHand"]
+    np.testing.assert_allclose(new[:, sk.index("LeftHand"), :3, :3], W[:, sk.index("LeftHand"), :3, :3],
                                atol=1e-9)                                         # hand keeps its orientation
 
 
@@ -240,6 +240,77 @@ def test_foot_contacts_low_and_slow():
     P = np.stack([np.where(t < 0.5, 0.0, 100 * (t - 0.5)), np.where(t < 0.5, 1.0, 10.0), 0 * t], axis=-1)
     c = ik3d.foot_contacts(P, 1 / 30)
     assert c[:14].all() and not c[16:].any()
+
+
+def test_plant_targets_blend_the_offset_out_after_a_contact_with_smoothstep_weights():
+    """By hand: held at x = 1 from frame 1 to 3, the captured toe at x = f; the offset at the end is 1 - 3 = -2."""
+    P = np.zeros((9, 3))
+    P[:, 0] = np.arange(9.0)
+    c = np.array([0, 1, 1, 1, 0, 0, 0, 0, 0], dtype=bool)
+    T = ik3d.plant_targets(P, c, blend=3)
+    w = [1 - (3 * u**2 - 2 * u**3) for u in (0.25, 0.5, 0.75)]                  # 0.84375, 0.5, 0.15625
+    np.testing.assert_allclose(T[:, 0], [0, 1, 1, 1, 4 - 2 * w[0], 5 - 2 * w[1], 6 - 2 * w[2], 7, 8])
+    np.testing.assert_array_equal(ik3d.plant_targets(P, c, blend=0), ik3d.plant_targets(P, c))
+    cut = ik3d.plant_targets(P, np.array([0, 1, 1, 1, 0, 1, 1, 0, 0], dtype=bool), blend=3)
+    np.testing.assert_allclose(cut[[4, 5, 6], 0], [4 - 2 * w[0], 5, 5])       # the next contact takes over
+    with pytest.raises(ValueError, match="blend"):
+        ik3d.plant_targets(P, c, blend=-1)
+
+
+def test_blending_makes_the_largest_per_frame_jump_at_a_contact_end_smaller():
+    P = np.zeros((40, 3))
+    P[:, 0] = np.linspace(0, 10, 40)                                           # a foot sliding forward
+    c = np.arange(40) < 20
+    jump = {b: np.abs(np.diff(ik3d.plant_targets(P, c, blend=b)[:, 0])).max() for b in (0, 10)}
+    assert jump[0] > 5 and jump[10] < 0.3 * jump[0]
+
+
+def test_foot_contacts_on_a_tilted_floor_and_without_slivers():
+    n = np.array([0.0, 1.0, -0.1])                    # the floor y = 0.1 z (height 0), a normal of length 1.005
+    still = np.tile([0.0, 1.0, 5.0], (6, 1))          # at rest at z = 5, y = 1: 0.5 above the floor along y,
+    along_normal = 0.5 / np.linalg.norm(n)            # 0.4975 along the unit normal
+    assert along_normal == pytest.approx(0.4975, abs=1e-4)
+    assert ik3d.foot_contacts(still, 0.1, height_tol=0.6, normal=n).all()
+    assert not ik3d.foot_contacts(still, 0.1, height_tol=0.49, normal=n).any()
+    assert not ik3d.foot_contacts(still, 0.1, height_tol=0.6).any()          # y = 1 is above a horizontal tolerance
+    toe = np.zeros((12, 3))                            # low from frame 2 to 4 and from frame 7 on; moving until 7
+    toe[:, 1] = [5, 5, 0, 0, 0, 5, 5, 0, 0, 0, 0, 0]
+    toe[:, 0] = [0, 9, 18, 18, 18, 27, 36, 45, 45, 45, 45, 45]
+    # speeds (central differences, x and y): frames 2, 4 and 7 move at sqrt(4.5² + 2.5²) = 5.1 > 5
+    expected = np.array([0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 1, 1], dtype=bool)
+    np.testing.assert_array_equal(ik3d.foot_contacts(toe, 1.0, height_tol=1.0, speed_tol=5.0), expected)
+    expected[3] = False                                # a contact of one frame is shorter than 4
+    np.testing.assert_array_equal(ik3d.foot_contacts(toe, 1.0, height_tol=1.0, speed_tol=5.0, min_frames=4), expected)
+    with pytest.raises(ValueError, match="min_frames"):
+        ik3d.foot_contacts(toe, 1.0, min_frames=0)
+
+
+def test_fit_floor_recovers_a_tilted_plane_as_numpy_lstsq_does():
+    rng = np.random.default_rng(4)
+    xz = rng.uniform(-100, 100, size=(60, 2))
+    y = 3.0 + 0.02 * xz[:, 0] - 0.015 * xz[:, 1]                     # exactly on a plane
+    n, h = ik3d.fit_floor(np.column_stack([xz[:, 0], y, xz[:, 1]]))
+    (a, b, c), *_ = np.linalg.lstsq(np.column_stack([xz, np.ones(60)]), y, rcond=None)   # y = a x + b z + c
+    expected = np.array([-a, 1.0, -b]) / np.linalg.norm([-a, 1.0, -b])
+    np.testing.assert_allclose(n, expected, atol=1e-12)
+    assert h == pytest.approx(c / np.linalg.norm([-a, 1.0, -b]), abs=1e-9)
+    with pytest.raises(ValueError, match="one line"):
+        ik3d.fit_floor(np.outer(np.arange(5.0), [1.0, 2.0, 3.0]))
+
+
+def test_apply_two_bone_ik_gives_the_end_the_rotation_asked_for():
+    """The leg of the docstring: the foot turned 90° about x carries the toe (0, 0, 0.3) to (0, -0.3, 0)."""
+    leg = ref.Skeleton(["hip", "knee", "ankle", "toe"], [-1, 0, 1, 2],
+                       [[0, 0, 0], [0, -1, 0], [0, -1, 0], [0, 0, 0.3]], ["x", "x", "x", ""])
+    world = ref.forward_kinematics(leg, np.zeros((1, 3)))
+    R = ref.rot_x(np.pi / 2)
+    posed = ik3d.apply_two_bone_ik(leg, world, "hip", "knee", "ankle", [0, -np.sqrt(2), 0], [0, -1, 5],
+                                   end_rotation=R[None])
+    np.testing.assert_allclose(posed[0, 2, :3, :3], R, atol=1e-12)
+    np.testing.assert_allclose(posed[0, 3, :3, 3], [0, -np.sqrt(2) - 0.3, 0], atol=1e-12)
+    np.testing.assert_allclose(posed[0, 1, :3, 3], [0, -np.sqrt(0.5), np.sqrt(0.5)], atol=1e-12)
+    with pytest.raises(ValueError, match="rotation"):
+        ik3d.apply_two_bone_ik(leg, world, "hip", "knee", "ankle", [0, -1.4, 0], [0, -1, 5], end_rotation=2 * R)
 
 
 # --------------------------------------------------------------------------- Euler axes and the damped solve
@@ -308,3 +379,73 @@ def test_euler_dls_step_hardly_moves_the_tip_about_the_missing_direction_at_gimb
         ik3d.euler_dls_step(start, "zxy", [[0.0, 1.0, 0.0]], goal)
     with pytest.raises(ValueError, match="seq"):
         ik3d.euler_dls_step(start, "zxw", bone, goal)
+
+
+# --------------------------------------------------------------------------- the constrained optimum (notebook 08)
+
+CHAIN = np.array([[0, 0.3, 0], [0, 0.25, 0], [0, 0.2, 0], [0, 0.15, 0]])
+CONE = np.radians(35)
+
+
+def _slsqp(objective, starts=20, seed=0):
+    """The best of several SLSQP runs over the joints' rotation vectors, each joint's swing at most CONE.
+
+    The swing is computed here independently of the package: the angle between a bone and its turned self.
+    """
+    from scipy.optimize import minimize
+    from scipy.spatial.transform import Rotation
+
+    unit = CHAIN / np.linalg.norm(CHAIN, axis=1, keepdims=True)
+
+    def tip(x):
+        R = Rotation.from_rotvec(x.reshape(4, 3)).as_matrix()
+        world, p = np.eye(3), np.zeros(3)
+        for Ri, bone in zip(R, CHAIN, strict=True):
+            world = world @ Ri
+            p = p + world @ bone
+        return p
+
+    def swings(x):
+        R = Rotation.from_rotvec(x.reshape(4, 3)).as_matrix()
+        return np.arccos(np.clip(np.einsum("ij,ijk,ik->i", unit, R, unit), -1.0, 1.0))
+
+    rng = np.random.default_rng(seed)
+    best = np.inf
+    for _ in range(starts):
+        r = minimize(lambda x: objective(tip(x)), rng.normal(scale=0.3, size=12), method="SLSQP",
+                     constraints=[{"type": "ineq", "fun": lambda x: CONE - swings(x)}],
+                     options={"maxiter": 500, "ftol": 1e-15})
+        if r.success and np.all(swings(r.x) <= CONE + 1e-7):
+            best = min(best, float(np.sqrt(objective(tip(r.x)))))
+    return best
+
+
+def _miss(q, target):
+    return float(np.linalg.norm(target - ik3d.ball_chain_fk(q, CHAIN)[0][-1]))
+
+
+@pytest.mark.parametrize("target", [[0.35, 0.5, 0.2], [-0.2, 0.45, -0.3], [0.5, 0.1, 0.1]])
+def test_projected_gradient_reaches_the_constrained_optimum_of_scipys_slsqp(target):
+    target = np.array(target)
+    rest = np.tile([1.0, 0, 0, 0], (4, 1))
+    q = ik3d.gradient_ik_3d(rest, CHAIN, target, max_swing=CONE, iterations=400)
+    assert np.all(ref.swing_angle(q, CHAIN) <= CONE + 1e-9)
+    optimum = _slsqp(lambda p: np.sum((target - p) ** 2))
+    assert _miss(q, target) == pytest.approx(optimum, abs=1e-6)
+
+
+def test_clamped_dls_stalls_short_of_the_constrained_optimum_on_notebook_08s_target():
+    """The notebook's claim: clamping after each free DLS step is a heuristic that stalls (0.141 vs 0.0735)."""
+    target = np.array([0.35, 0.5, 0.2])
+    rest = np.tile([1.0, 0, 0, 0], (4, 1))
+    optimum = _slsqp(lambda p: np.sum((target - p) ** 2))
+    dls = _miss(ik3d.dls_ik_3d(rest, CHAIN, target, iterations=2000, max_swing=CONE), target)
+    assert optimum == pytest.approx(0.0735, abs=1e-4) and dls == pytest.approx(0.141, abs=1e-3)
+
+
+def test_curled_in_one_plane_is_the_closest_the_tip_comes_to_the_base_within_the_cones():
+    """Notebook 08: every joint at 35° in one plane leaves the tip 0.716 from the base, and no pose does better."""
+    curled = np.tile(ref.axis_angle_to_quat([0.0, 0.0, 1.0], CONE), (4, 1))
+    closest = np.linalg.norm(ik3d.ball_chain_fk(curled, CHAIN)[0][-1])
+    assert closest == pytest.approx(_slsqp(lambda p: np.sum(p**2), starts=30), abs=1e-6)
+    assert closest > np.linalg.norm([0.35, 0.5, 0.2])          # so the target is out of the cones' reach
