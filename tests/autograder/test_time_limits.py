@@ -18,7 +18,7 @@ class RecordingKernel:
 
     runs: list[tuple[str, str]] = []
 
-    def __init__(self, limits, overlays=(), python_path=()):
+    def __init__(self, limits, overlays=(), python_path=(), environment=None):
         self.which = "strict" if overlays else "first"
         self.isolation = Isolation(mode="fake")
         self.files: list[Path] = []
