@@ -86,9 +86,12 @@ def distributions(requirements=KERNEL_REQUIREMENTS) -> list[metadata.Distributio
 
 
 def _site_files(dist: metadata.Distribution) -> list[tuple[Path, Path]]:
-    """``(installed file, path relative to site-packages)`` of every file of ``dist`` inside site-packages."""
+    """``(installed file, path relative to site-packages)`` of every file of ``dist`` inside site-packages.
+
+    Each file once, though its RECORD may list it twice (pip 22.0 on Ubuntu 22.04 does, for compiled ``.pyc``).
+    """
     root = Path(dist.locate_file("")).resolve()
-    pairs = []
+    pairs: dict[Path, Path] = {}
     for file in dist.files or []:
         source = Path(dist.locate_file(file)).resolve()
         try:
@@ -96,8 +99,8 @@ def _site_files(dist: metadata.Distribution) -> list[tuple[Path, Path]]:
         except ValueError:
             continue  # a script in bin/, data outside site-packages
         if relative.parts and relative.parts[0] != ".." and source.is_file():
-            pairs.append((source, relative))
-    return pairs
+            pairs.setdefault(relative, source)
+    return [(source, relative) for relative, source in pairs.items()]
 
 
 def top_level_names(dist: metadata.Distribution) -> set[str]:
@@ -159,10 +162,12 @@ def kernel_environment(root: Path | None = None) -> Path:
     os.chmod(root, 0o755)
     staging = Path(tempfile.mkdtemp(dir=root, prefix=".kernel-env-"))
     try:
+        placed: set[Path] = set()
         for dist in dists:
             for source, relative in _site_files(dist):
-                if relative.suffix == ".pth":
-                    continue  # -S: no .pth is read anyway
+                if relative.suffix == ".pth" or relative in placed:
+                    continue  # -S: no .pth is read anyway; a file two distributions list is the same file
+                placed.add(relative)
                 _link_or_copy(source, staging / relative)
         names = sorted(set().union(*(top_level_names(d) for d in dists)))
         (staging / "artanim-kernel-env.json").write_text(json.dumps(

@@ -154,6 +154,32 @@ def test_the_kernel_environment_holds_the_runtime_packages_only():
                         "artanim_ref", "pytest", "hypothesis", "jupyterlab", "notebook", "nbclient"}
 
 
+
+def test_a_file_its_record_lists_twice_is_taken_once(tmp_path, monkeypatch):
+    """An installer may list a file twice in RECORD (pip 22.0 on Ubuntu 22.04 does, for compiled ``.pyc``)."""
+    from importlib import metadata
+
+    import autograder.kernel_env as kernel_env
+
+    site = tmp_path / "site"
+    (site / "pkg" / "__pycache__").mkdir(parents=True)
+    (site / "pkg" / "__init__.py").write_text("ANSWER = 1\n")
+    (site / "pkg" / "__pycache__" / "__init__.cpython-310.pyc").write_bytes(b"\0" * 16)
+    info = site / "pkg-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: pkg\nVersion: 1.0\n")
+    (info / "RECORD").write_text("pkg/__init__.py,,\npkg/__pycache__/__init__.cpython-310.pyc,,\n"
+                                 "pkg/__pycache__/__init__.cpython-310.pyc,,\npkg/./__init__.py,,\n"
+                                 "pkg-1.0.dist-info/RECORD,,\n")
+    dist = metadata.PathDistribution(info)
+    assert sorted(str(r) for _, r in kernel_env._site_files(dist)) == [
+        "pkg-1.0.dist-info/RECORD", "pkg/__init__.py", "pkg/__pycache__/__init__.cpython-310.pyc"]
+    monkeypatch.setattr(kernel_env, "distributions", lambda: [dist])
+    built = kernel_env.kernel_environment(tmp_path / "cache")
+    assert (built / "pkg" / "__init__.py").read_text() == "ANSWER = 1\n"
+    assert kernel_env.environment_names(built) == ["pkg"]
+
+
 # -- the red team's routes, graded ---------------------------------------------------------------------------
 LIBRARY_ROUTE = '''
 import numpy as np
