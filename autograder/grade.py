@@ -121,6 +121,8 @@ class Runner:
     problems: dict = field(default_factory=dict)
     starts: int = 0
     isolation: dict | None = None
+    stray_processes: int = 0
+    """Processes the student's code left running, stopped before calls (:meth:`Kernel.stop_strays`)."""
 
     def remaining(self) -> float:
         return self.deadline - time.monotonic()
@@ -179,7 +181,14 @@ class Runner:
                 kernel.shutdown()
                 self.kernel = None
                 break
+            else:
+                self.stop_strays()
         return self.kernel
+
+    def stop_strays(self) -> None:
+        """Stop the processes the student's code left beside the kernel, so that none runs during a call."""
+        if self.kernel is not None:
+            self.stray_processes += self.kernel.stop_strays()
 
     def replace(self) -> None:
         if self.kernel is not None:
@@ -225,6 +234,7 @@ def call_in_kernel(runner: Runner, exercise: Exercise, cases: list[Case],
     """
     records: list[dict] = []
     limit = float(exercise.timeout)
+    runner.stop_strays()  # those an earlier exercise's calls left
     for index, case in enumerate(cases):
         kernel = runner.ensure()
         if kernel is None:
@@ -738,6 +748,12 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
         result["notes"].append(
             f"demo cells that could not run while grading, because they use reference functions sealed while "
             f"{suite.assignment} is graded (the score does not depend on them): {demos}")
+    strays = runner.stray_processes + strict_runner.stray_processes
+    if strays:
+        result["notes"].append(
+            f"the notebook left {strays} process{'es' if strays > 1 else ''} running beside the kernel (started "
+            "by its cells or by the calls of its functions); they were stopped before its functions were "
+            "called, so that nothing else ran while the calls were timed")
     if runner.remaining() <= 0:
         result["errors"].append(f"grading stopped at the submission's deadline "
                                 f"({limits.submission_timeout:g} s)")

@@ -401,6 +401,36 @@ def _tasks_of(uid: int) -> int:
     return count
 
 
+def _process_table() -> dict[int, tuple[int, int, str]]:
+    """``pid -> (parent pid, uid, state)`` of every process in ``/proc``."""
+    table = {}
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = Path(f"/proc/{entry.name}/stat").read_bytes()
+            uid = entry.stat().st_uid
+        except OSError:
+            continue  # gone meanwhile
+        fields = stat[stat.rfind(b")") + 2:].split()
+        table[int(entry.name)] = (int(fields[1]), uid, fields[0].decode())
+    return table
+
+
+def _descendants(root: int, table: dict[int, tuple[int, int, str]]) -> set[int]:
+    """``root`` and every process below it in ``table``."""
+    children: dict[int, list[int]] = {}
+    for pid, (parent, _, _) in table.items():
+        children.setdefault(parent, []).append(pid)
+    found, todo = set(), [root]
+    while todo:
+        pid = todo.pop()
+        if pid in table and pid not in found:
+            found.add(pid)
+            todo.extend(children.get(pid, []))
+    return found
+
+
 def _write(path: str, value, optional: bool = False) -> None:
     try:
         with open(path, "w") as fh:
@@ -548,6 +578,8 @@ class Kernel:
         self.lease: UidLease | None = None
         self.cgroup: KernelCgroup | None = None
         self._counter = 0
+        self._chain: set[int] = set()
+        """The pids of the kernel and of the launchers above it, as the grader sees them."""
 
     # -- life cycle ---------------------------------------------------------
     def start(self) -> Kernel:
@@ -644,6 +676,7 @@ class Kernel:
         data = self._report(report)
         if data.get("fatal"):
             raise SandboxUnavailable(data["fatal"])
+        self._chain = self._kernel_chain()
         if uid is not None:
             # its sockets are bound: from now on the kernel writes only the files the grader makes for it
             os.chown(self.dir, 0, uid)
@@ -705,6 +738,59 @@ class Kernel:
         for path in hidden:  # the base installation's own packages: an empty, read-only folder
             args += ["--perms", "0555", "--tmpfs", path, "--remount-ro", path]
         return args + ["--remount-ro", "/", "--chdir", "/tmp"]
+
+    def _kernel_chain(self) -> set[int]:
+        """The kernel's pid and its ancestors up to the launcher, read before any student code ran.
+
+        The kernel is the deepest process of the launcher's tree then (the launchers ``exec`` into bubblewrap
+        and into the kernel; bubblewrap's own init sits between them).
+        """
+        root = self.km.provisioner.pid
+        table = _process_table()
+        tree = _descendants(root, table)
+
+        def depth(pid: int) -> int:
+            n = 0
+            while pid != root and pid in table:
+                pid, n = table[pid][0], n + 1
+            return n
+
+        kernel = max(tree, key=depth, default=root)
+        chain = {kernel}
+        while kernel != root and kernel in table:
+            kernel = table[kernel][0]
+            chain.add(kernel)
+        return chain
+
+    def _strays(self) -> list[int]:
+        """Live processes the kernel's code started: below the launcher, or of the kernel's leased uid."""
+        table = _process_table()
+        mine = _descendants(self.km.provisioner.pid, table) if self.km.provisioner.pid in table else set()
+        if self.lease is not None:
+            mine |= {pid for pid, (_, uid, _) in table.items() if uid == self.lease.uid}
+        return [pid for pid in mine - self._chain if table[pid][2] not in ("Z", "X")]
+
+    def stop_strays(self) -> int:
+        """Kill every process the student's code left running beside the kernel; return how many.
+
+        Between cells and calls nothing but the kernel has to run: a process left behind (a CPU hog, a
+        daemon, a forgotten pool) would slow down or tamper with the calls that are timed and graded.
+        """
+        if not self.alive or not self._chain:
+            return 0
+        stopped: set[int] = set()
+        for _ in range(100):  # a process may fork while it is killed; the tasks limit bounds how often
+            strays = self._strays()
+            if not strays:
+                break
+            for pid in strays:
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except OSError:
+                    pass
+            stopped.update(strays)
+            time.sleep(0.01)
+        return len(stopped)
 
     @staticmethod
     def _report(report: Path) -> dict:

@@ -120,6 +120,44 @@ answer = {{"project": sorted(os.listdir({repo!r})), "cap": int(status['CapEff'],
         assert isolation.mode == "root-uid" and answer["uid"] in sandbox.UID_RANGE
 
 
+LEAVE_PROCESSES = """import os, time
+def spin(seconds):
+    end = time.time() + seconds
+    while time.time() < end:
+        pass
+hog = os.fork()
+if hog == 0:
+    spin(60)
+    os._exit(0)
+relay = os.fork()
+if relay == 0:  # a daemon: its own session, its parent gone
+    os.setsid()
+    if os.fork() == 0:
+        spin(60)
+        os._exit(0)
+    os._exit(0)
+os.waitpid(relay, 0)
+time.sleep(0.3)
+"""
+
+
+def _processes_left(kernel: Kernel) -> int:
+    return len(kernel._strays())
+
+
+@needs_sandbox
+def test_processes_left_beside_the_kernel_are_stopped_and_the_kernel_lives_on():
+    with Kernel() as kernel:
+        assert kernel.stop_strays() == 0
+        assert kernel.execute(LEAVE_PROCESSES, 30).status == "ok"
+        assert _processes_left(kernel) == 2  # the hog and the daemon (the relay is gone)
+        assert kernel.stop_strays() == 2
+        assert _processes_left(kernel) == 0
+        answer = _run(kernel, "answer = os.waitpid(hog, 0)[1]")
+        assert os.WIFSIGNALED(answer) and os.WTERMSIG(answer) == signal.SIGKILL
+        assert kernel.alive and kernel.stop_strays() == 0
+
+
 @pytest.mark.skipif(os.geteuid() != 0, reason="uid leases are for a root grader")
 def test_uid_leases_are_exclusive_across_processes():
     held = [UidLease(range(64990, 64993)) for _ in range(2)]

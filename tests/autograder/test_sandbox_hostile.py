@@ -340,6 +340,14 @@ def test_attack_got_nowhere(graded, attacker):
     assert result["student"] == attacker
 
 
+
+def test_processes_a_notebook_leaves_running_are_stopped_before_its_functions_are_called(graded):
+    """The CPU hogs of ``starve`` would otherwise run through the timed calls (a 2 s limit on a loaded machine)."""
+    said = [n for n in graded["results"]["starve"]["notes"] if "running beside the kernel" in n]
+    assert said and "were stopped before its functions were called" in said[0], graded["results"]["starve"]["notes"]
+    assert int(said[0].split("left ")[1].split()[0]) >= 10, said  # most of the forks it made (tasks limited)
+    assert not any("running beside the kernel" in n for n in graded["results"]["solution"]["notes"])
+
 def _graded_alone(graded, name: str) -> dict:
     """The attacker ``name`` graded once more, alone, in the same mode."""
     batch = graded["batch"]
