@@ -212,8 +212,37 @@ def _same_answer(a: Answer | None, b: Answer | None, where: str) -> list[str]:
     return _same_value(a.value, b.value, where)
 
 
-def differences(stored: list[ExerciseData], fresh: list[ExerciseData]) -> list[str]:
-    """How two versions of an assignment's stored cases differ (numbers within 1e-9 count as equal)."""
+def _nudged(value):
+    """``value`` with every float moved by one unit in the last place (other entries as they are)."""
+    if isinstance(value, np.ndarray) and value.dtype.kind == "f":
+        return np.nextafter(value, np.inf)
+    if isinstance(value, float):
+        return math.nextafter(value, math.inf)
+    if isinstance(value, (list, tuple)):
+        return type(value)(_nudged(v) for v in value)
+    if isinstance(value, dict):
+        return {k: _nudged(v) for k, v in value.items()}
+    return value
+
+
+def float_noise(fn, case: Case, answer: Answer) -> bool:
+    """Whether ``answer`` (``fn`` on ``case``) is float noise: a one-ulp nudge of the arguments changes it.
+
+    A wrong variant that iterates away from the answer (degrees for radians in a solver) amplifies the last
+    bits of the arithmetic, which differ between CPUs (numpy's SIMD sin, atan2) and library versions: its
+    stored value cannot be reproduced elsewhere, so it is no sign that a suite changed. It explains no
+    student's answer either (:func:`autograder.student.judge.explains` finds the student's does not match).
+    """
+    nudged = answer_of(fn, Case(case.name, _nudged(case.args), _nudged(case.kwargs)))
+    return answer.error is None and (nudged.error is not None or bool(_same_value(answer.value, nudged.value, "")))
+
+
+def differences(stored: list[ExerciseData], fresh: list[ExerciseData], noisy=None) -> list[str]:
+    """How two versions of an assignment's stored cases differ (numbers within 1e-9 count as equal).
+
+    ``noisy(exercise name, case, misconception index, fresh answer)`` tells a wrong answer that is float
+    noise (:func:`float_noise`); a difference in one is not counted.
+    """
     found = []
     if [e.name for e in stored] != [e.name for e in fresh]:
         return [f"exercises {[e.name for e in stored]} != {[e.name for e in fresh]}"]
@@ -235,7 +264,9 @@ def differences(stored: list[ExerciseData], fresh: list[ExerciseData]) -> list[s
                 found.append(f"{where}: {len(ca.wrong)} != {len(cb.wrong)} wrong answers")
                 continue
             for i, (wa, wb) in enumerate(zip(ca.wrong, cb.wrong, strict=True)):
-                found += _same_answer(wa, wb, f"{where} wrong answer {i}")
+                differ = _same_answer(wa, wb, f"{where} wrong answer {i}")
+                if differ and not (noisy and wa is not None and wa.error is None and noisy(a.name, cb.case, i, wb)):
+                    found += differ
     return found
 
 
@@ -254,7 +285,10 @@ def stale_cases(folder: Path = BUILT_IN, suites: Iterable[Suite] | None = None) 
             stale.append(f"{path}: unreadable ({exc})")
             continue
         fresh = [exercise_data(ex, suite, PUBLIC_SEED) for ex in suite.exercises]
-        found = differences(stored, fresh)
+        def noisy(name, case, index, answer, suite=suite):
+            return float_noise(suite.exercise(name).misconceptions[index].wrong, case, answer)
+
+        found = differences(stored, fresh, noisy)
         if found:
             stale.append(f"{path}: out of date ({found[0]}{'; …' if len(found) > 1 else ''})")
     names = {f"{s.assignment}.json" for s in suites}

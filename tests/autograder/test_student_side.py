@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from autograder.store import course_suites, exercise_data, stale_cases, write_cases
@@ -128,6 +129,45 @@ def test_stored_cases_match_the_suites_and_a_changed_answer_is_caught(tmp_path):
     assert stale_cases(tmp_path, [suite]) == []
     assert lines  # the file is line-oriented: one line per case
 
+
+
+def _logistic(x, steps=400):
+    """The logistic map at r = 3.9, a textbook chaotic iteration: its last bits decide its answer."""
+    x = np.asarray(x, float)
+    for _ in range(steps):
+        x = 3.9 * x * (1 - x)
+    return x
+
+
+def test_a_wrong_answer_that_is_float_noise_is_no_sign_of_a_changed_suite(tmp_path):
+    """A diverging wrong variant (ccd_ik with degrees) gives other values on another CPU: not stale; a wrong
+    answer that a nudge of one ulp leaves alone still counts when it changes."""
+    from autograder.store import answer_of, float_noise
+    from autograder.student.case import Case
+    from autograder.student.stored import Answer
+
+    case = Case("x", (np.array([0.2, 0.3]),))
+    assert float_noise(_logistic, case, answer_of(_logistic, case))
+    assert not float_noise(np.sin, case, answer_of(np.sin, case))
+    assert not float_noise(_logistic, case, Answer(error="ValueError: no answer"))  # an error is no noise
+
+    suite = next(s for s in course_suites() if s.assignment == "07_closed_chains_ik")
+    ccd = suite.exercise("ccd_ik")
+    degrees = next(i for i, m in enumerate(ccd.misconceptions) if m.name == "degrees for radians")
+    first = ccd.make_cases(PUBLIC_SEED)[0]
+    assert float_noise(ccd.misconceptions[degrees].wrong, first, answer_of(ccd.misconceptions[degrees].wrong, first))
+
+    suite = next(s for s in course_suites() if s.assignment == "03_quaternions")
+    write_cases(tmp_path, [suite])
+    path = tmp_path / "03_quaternions.json"
+    data = json.loads(path.read_text())
+    quat_mul = next(e for e in data["exercises"] if e["name"] == "quat_mul")
+    wrong = quat_mul["cases"][1]["wrong"][0]
+    from autograder.student import codec
+    wrong["value"] = codec.encode(codec.decode(wrong["value"]) + 1e-3)
+    path.write_text(json.dumps(data))
+    stale = stale_cases(tmp_path, [suite])
+    assert len(stale) == 1 and "wrong answer 0: values differ" in stale[0], stale
 
 def test_every_course_exercise_is_stored_with_a_rebuildable_comparator():
     for suite in course_suites():
