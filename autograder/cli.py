@@ -127,21 +127,31 @@ def _warn_without_secret(origin: str) -> None:
               "`python -m autograder secret`", file=sys.stderr)
 
 
-def _cases(args) -> int:
+def _suite_and_seed(assignment: str, seed: int | None, secret_file):
+    """``(suite, class seed)`` of an assignment, the missing secret warned about; ``None`` after an error printed."""
     from autograder.seed import SecretError, class_seed
-    from autograder.store import write_cases
     from autograder.suites import get_suite
 
     try:
-        suite = get_suite(args.assignment)
-        seed = class_seed(args.assignment, args.seed, args.secret_file)
+        suite = get_suite(assignment)
+        found = class_seed(assignment, seed, secret_file)
     except KeyError as exc:
         print(f"error: {exc.args[0]}", file=sys.stderr)
-        return EXIT_GRADER_ERROR
+        return None
     except SecretError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return None
+    _warn_without_secret(found.origin)
+    return suite, found
+
+
+def _cases(args) -> int:
+    from autograder.store import write_cases
+
+    found = _suite_and_seed(args.assignment, args.seed, args.secret_file)
+    if found is None:
         return EXIT_GRADER_ERROR
-    _warn_without_secret(seed.origin)
+    suite, seed = found
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         print(f"error: {out} is not a folder", file=sys.stderr)
@@ -167,21 +177,12 @@ def _handout(args) -> int:
 
 
 def _gradescope(args) -> int:
-    from autograder.gradescope import build_bundle
-    from autograder.seed import SecretError, class_seed
-    from autograder.suites import get_suite
+    from autograder.gradescope import GRADESCOPE_TIMEOUT, build_bundle
 
-    try:
-        get_suite(args.assignment)
-        seed = class_seed(args.assignment, None, args.secret_file)
-    except KeyError as exc:
-        print(f"error: {exc.args[0]}", file=sys.stderr)
+    found = _suite_and_seed(args.assignment, None, args.secret_file)
+    if found is None:
         return EXIT_GRADER_ERROR
-    except SecretError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_GRADER_ERROR
-    _warn_without_secret(seed.origin)
-    from autograder.gradescope import GRADESCOPE_TIMEOUT
+    _, seed = found
 
     try:
         path = build_bundle(args.assignment, Path(args.output), _project_root(), secret_file=args.secret_file,

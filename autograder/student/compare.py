@@ -64,14 +64,17 @@ class Comparator:
         ``severity(expected, received, case) -> float``: how far a failing
         answer is from being accepted, in units of the tolerance (see
         :meth:`severity`).
+    answer : dict, optional
+        What the answer is (one of :data:`ANSWER_KINDS`, checked by the factory), kept in ``spec``.
     """
 
     def __init__(self, spec: dict | None, compare: Callable, mismatch: Callable | None = None,
-                 severity: Callable | None = None):
-        self.spec = spec
+                 severity: Callable | None = None, answer: dict | None = None):
+        self.spec = spec if answer is None else {**spec, "answer": answer}
         self._compare = compare
         self.mismatch = mismatch
         self._severity = severity
+        self.answer = answer
 
     def __call__(self, expected, received, case: Case) -> Comparison:
         return self._compare(expected, received, case)
@@ -353,12 +356,7 @@ def allclose(atol: float = 1e-9, rtol: float = 1e-9, answer: dict | None = None)
     def severity(expected, received, case):
         return _float_severity(expected, received, lambda e, r: _ratio(np.abs(r - e), atol + rtol * np.abs(e)))
 
-    spec = {"name": "allclose", "atol": atol, "rtol": rtol}
-    if kind is not None:
-        spec["answer"] = kind
-    comparator = Comparator(spec, compare, mismatch, severity)
-    comparator.answer = kind
-    return comparator
+    return Comparator({"name": "allclose", "atol": atol, "rtol": rtol}, compare, mismatch, severity, answer=kind)
 
 
 @_factory
@@ -407,12 +405,7 @@ def same_quaternion_rotation(atol: float = 1e-9, answer: dict | None = None) -> 
     def severity(expected, received, case):
         return _float_severity(expected, received, lambda e, r: _ratio(_errors(e, r), atol))
 
-    spec = {"name": "same_quaternion_rotation", "atol": atol}
-    if kind is not None:
-        spec["answer"] = kind
-    comparator = Comparator(spec, compare, mismatch, severity)
-    comparator.answer = kind
-    return comparator
+    return Comparator({"name": "same_quaternion_rotation", "atol": atol}, compare, mismatch, severity, answer=kind)
 
 
 def _rotation_angle(Ra: np.ndarray, Rb: np.ndarray) -> np.ndarray | None:
@@ -694,12 +687,7 @@ def reaches_target(atol: float = 1e-4, answer: dict | None = None) -> Comparator
             return NOT_COMPARABLE   # a wrong first step explains every later miss: show it first
         return _float_severity(expected, received, lambda e, r: _ratio(_errors(e, r, case), atol))
 
-    spec = {"name": "reaches_target", "atol": atol}
-    if kind is not None:
-        spec["answer"] = kind
-    comparator = Comparator(spec, compare, mismatch, severity)
-    comparator.answer = kind
-    return comparator
+    return Comparator({"name": "reaches_target", "atol": atol}, compare, mismatch, severity, answer=kind)
 
 
 @_factory

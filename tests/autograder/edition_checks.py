@@ -25,24 +25,13 @@ import numpy as np
 
 from autograder import check
 from autograder.student import stored
+from autograder.student.check import _definitions as notebook_definitions
 
 
 def _definitions(path: Path) -> list[str]:
-    nb = json.loads(path.read_text(encoding="utf-8"))
-    keep = []
-    for cell in nb["cells"]:
-        if cell["cell_type"] != "code":
-            continue
-        source = "".join(cell["source"]) if isinstance(cell["source"], list) else cell["source"]
-        lines = [line for line in source.splitlines() if not line.lstrip().startswith("%")]
-        try:
-            tree = ast.parse("\n".join(lines))
-        except SyntaxError:
-            continue
-        keep += [ast.unparse(node) for node in tree.body
-                 if isinstance(node, (ast.Import, ast.ImportFrom, ast.FunctionDef, ast.ClassDef))
-                 and not (isinstance(node, ast.ImportFrom) and (node.module or "").startswith("autograder.suites"))]
-    return keep
+    """The notebook's imports and definitions as code, without the suites' imports (a handout has none)."""
+    return [ast.unparse(node) for node in notebook_definitions(path)
+            if not (isinstance(node, ast.ImportFrom) and (node.module or "").startswith("autograder.suites"))]
 
 
 def _same(a, b) -> bool:
