@@ -10,6 +10,7 @@ grading seed; :func:`write_cases` stores it for the public seed, so that
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Iterable
 from pathlib import Path
@@ -19,7 +20,7 @@ import numpy as np
 from autograder.exercise import Exercise
 from autograder.files import write_atomic
 from autograder.student.case import PUBLIC_SEED, Case
-from autograder.student.judge import call_with, parameter_names
+from autograder.student.judge import _same_breakdown, call_with, parameter_names
 from autograder.student.stored import (
     BUILT_IN,
     Answer,
@@ -79,7 +80,8 @@ def exercise_data(exercise: Exercise, suite: Suite, seed: int, *, edition: str =
     cases = []
     for case in exercise.make_cases(seed):
         expected = None if withhold else answer_of(exercise.oracle, case)
-        cases.append(CaseData(case, expected, [(lambda m=m, case=case: answer_of(m.wrong, case)) for m in mistakes]))
+        cases.append(CaseData(case, expected, [(lambda m=m, case=case: wrong_answer_of(m.wrong, case, exercise.compare))
+                                               for m in mistakes]))
     return ExerciseData(
         name=exercise.name, assignment=suite.assignment, kind=exercise.kind, points=float(exercise.points),
         timeout=float(exercise.timeout), hint=exercise.hint, compare=exercise.compare,
@@ -91,7 +93,8 @@ def exercise_data(exercise: Exercise, suite: Suite, seed: int, *, edition: str =
 def _view(exercise: Exercise, cases: list[Case]) -> ExerciseData:
     mistakes = exercise.misconceptions
     data = tuple(CaseData(case, answer_of(exercise.oracle, case),
-                          [(lambda m=m, case=case: answer_of(m.wrong, case)) for m in mistakes]) for case in cases)
+                          [(lambda m=m, case=case: wrong_answer_of(m.wrong, case, exercise.compare))
+                           for m in mistakes]) for case in cases)
     return ExerciseData(name=exercise.name, assignment="", kind=exercise.kind, points=float(exercise.points),
                         timeout=float(exercise.timeout), hint=exercise.hint, compare=exercise.compare,
                         misconceptions=tuple(MisconceptionHint(m.name, m.hint) for m in mistakes),
@@ -212,36 +215,84 @@ def _same_answer(a: Answer | None, b: Answer | None, where: str) -> list[str]:
     return _same_value(a.value, b.value, where)
 
 
-def _nudged(value):
-    """``value`` with every float moved by one unit in the last place (other entries as they are)."""
-    if isinstance(value, np.ndarray) and value.dtype.kind == "f":
-        return np.nextafter(value, np.inf)
-    if isinstance(value, float):
-        return math.nextafter(value, math.inf)
-    if isinstance(value, (list, tuple)):
-        return type(value)(_nudged(v) for v in value)
-    if isinstance(value, dict):
-        return {k: _nudged(v) for k, v in value.items()}
+TRANSCENDENTALS = ("sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "sinh", "cosh", "tanh",
+                   "exp", "expm1", "log", "log1p", "log2", "log10", "power")
+"""numpy's functions whose last bit may differ between CPUs (SIMD kernels chosen at run time); the basic
+arithmetic and ``sqrt`` are correctly rounded everywhere."""
+
+
+@contextlib.contextmanager
+def _last_bits_moved():
+    """Within: numpy's transcendental functions answer one unit in the last place higher, as another CPU may."""
+    originals = {name: getattr(np, name) for name in TRANSCENDENTALS}
+
+    def moved(ufunc):
+        def call(*args, **kwargs):
+            result = ufunc(*args, **kwargs)
+            if isinstance(result, (np.ndarray, np.floating)) and np.asarray(result).dtype.kind == "f":
+                return np.nextafter(result, np.inf)
+            return result
+        return call
+
+    try:
+        for name, ufunc in originals.items():
+            setattr(np, name, moved(ufunc))
+        yield
+    finally:
+        for name, ufunc in originals.items():
+            setattr(np, name, ufunc)
+
+
+def wrong_answer_of(fn, case: Case, compare) -> Answer:
+    """A wrong variant's answer on ``case``, marked as float noise when it is (see :class:`Answer`).
+
+    Noise: with the last bit of numpy's transcendental functions moved (:data:`TRANSCENDENTALS`, where CPUs
+    differ), the variant's answer moves by more than the exercise's comparator ``compare`` allows, or raises.
+    ``ccd_ik`` with degrees for radians diverges, and another CPU's last bits send it elsewhere; an unclipped
+    arcsin at an exact gimbal lock gives NaN on every CPU (its input is the case's, exact) and is kept.
+
+    Examples
+    --------
+    >>> from autograder.student.compare import allclose
+    >>> def spin(x):
+    ...     for _ in range(100):
+    ...         x = x + 2 * np.sin(3 * x)
+    ...     return x
+    >>> wrong_answer_of(spin, Case("x", (0.2,)), allclose()).noise
+    True
+    >>> wrong_answer_of(lambda x: 2 * np.sin(x), Case("x", (0.5,)), allclose()).noise
+    False
+    """
+    answer = answer_of(fn, case)
+    if answer.error is not None:
+        return answer
+    with _last_bits_moved():
+        moved = answer_of(fn, case)
+    if moved.error is not None:
+        return Answer(noise=True)
+    try:
+        same = compare(answer.value, moved.value, case).ok or (  # broke down in the same entries, else alike
+            _same_breakdown(answer.value, moved.value)
+            and compare(_finite_part(answer.value), _finite_part(moved.value), case).ok)
+    except Exception:
+        same = False
+    return answer if same else Answer(noise=True)
+
+
+def _finite_part(value):
+    """``value`` with NaN and inf entries set to 0 (tuples entry by entry)."""
+    if isinstance(value, tuple):
+        return tuple(_finite_part(v) for v in value)
+    if isinstance(value, (np.ndarray, np.floating, float)) and np.asarray(value).dtype.kind == "f":
+        return np.where(np.isfinite(value), value, 0.0)
     return value
 
 
-def float_noise(fn, case: Case, answer: Answer) -> bool:
-    """Whether ``answer`` (``fn`` on ``case``) is float noise: a one-ulp nudge of the arguments changes it.
-
-    A wrong variant that iterates away from the answer (degrees for radians in a solver) amplifies the last
-    bits of the arithmetic, which differ between CPUs (numpy's SIMD sin, atan2) and library versions: its
-    stored value cannot be reproduced elsewhere, so it is no sign that a suite changed. It explains no
-    student's answer either (:func:`autograder.student.judge.explains` finds the student's does not match).
-    """
-    nudged = answer_of(fn, Case(case.name, _nudged(case.args), _nudged(case.kwargs)))
-    return answer.error is None and (nudged.error is not None or bool(_same_value(answer.value, nudged.value, "")))
-
-
-def differences(stored: list[ExerciseData], fresh: list[ExerciseData], noisy=None) -> list[str]:
+def differences(stored: list[ExerciseData], fresh: list[ExerciseData]) -> list[str]:
     """How two versions of an assignment's stored cases differ (numbers within 1e-9 count as equal).
 
-    ``noisy(exercise name, case, misconception index, fresh answer)`` tells a wrong answer that is float
-    noise (:func:`float_noise`); a difference in one is not counted.
+    A wrong answer that is float noise in either version is not compared: whether a nudge of the last bits
+    moves it beyond the tolerance is no sign that the suite changed.
     """
     found = []
     if [e.name for e in stored] != [e.name for e in fresh]:
@@ -264,9 +315,8 @@ def differences(stored: list[ExerciseData], fresh: list[ExerciseData], noisy=Non
                 found.append(f"{where}: {len(ca.wrong)} != {len(cb.wrong)} wrong answers")
                 continue
             for i, (wa, wb) in enumerate(zip(ca.wrong, cb.wrong, strict=True)):
-                differ = _same_answer(wa, wb, f"{where} wrong answer {i}")
-                if differ and not (noisy and wa is not None and wa.error is None and noisy(a.name, cb.case, i, wb)):
-                    found += differ
+                if not (wa.noise or wb.noise):
+                    found += _same_answer(wa, wb, f"{where} wrong answer {i}")
     return found
 
 
@@ -285,10 +335,7 @@ def stale_cases(folder: Path = BUILT_IN, suites: Iterable[Suite] | None = None) 
             stale.append(f"{path}: unreadable ({exc})")
             continue
         fresh = [exercise_data(ex, suite, PUBLIC_SEED) for ex in suite.exercises]
-        def noisy(name, case, index, answer, suite=suite):
-            return float_noise(suite.exercise(name).misconceptions[index].wrong, case, answer)
-
-        found = differences(stored, fresh, noisy)
+        found = differences(stored, fresh)
         if found:
             stale.append(f"{path}: out of date ({found[0]}{'; …' if len(found) > 1 else ''})")
     names = {f"{s.assignment}.json" for s in suites}

@@ -243,8 +243,9 @@ def explains(exercise: ExerciseData, index: int, pairs: list[tuple[CaseData, Cas
     (their message says what happened); so does an answer that broke down
     into NaN or inf, unless the mistake breaks down in the same entries
     (an unclipped arcsin does), and so does a case on which the mistake's own
-    wrong variant raised while the student's answer was right. At least one
-    wrong answer must be explained.
+    wrong variant raised while the student's answer was right, and a case on
+    which the mistake's answer is float noise (:class:`Answer` ``noise``). At
+    least one wrong answer must be explained.
     """
     explained = 0
     for data, result in pairs:  # the wrong answers first: most mistakes are refused on the first one
@@ -254,6 +255,8 @@ def explains(exercise: ExerciseData, index: int, pairs: list[tuple[CaseData, Cas
             return False
         broke_down = not _finite(result.received)
         wrong = data.wrong_answer(index)
+        if wrong.noise:
+            continue
         if wrong.error is not None:
             if broke_down:
                 continue
@@ -270,7 +273,7 @@ def explains(exercise: ExerciseData, index: int, pairs: list[tuple[CaseData, Cas
         if not _value_passed(exercise, data, result) or data.expected is None or data.expected.error is not None:
             continue
         wrong = data.wrong_answer(index)
-        if wrong.error is not None:
+        if wrong.error is not None or wrong.noise:
             continue
         if not compare_safely(exercise, data.expected.value, wrong.value, data.case).ok:
             return False    # the mistake would have failed where the student passed

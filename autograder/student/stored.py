@@ -55,18 +55,29 @@ BUILT_IN = Path(__file__).with_name("cases")
 
 @dataclass(frozen=True)
 class Answer:
-    """What a function returned on one case (``value``), or the error it raised (``error``)."""
+    """What a function returned on one case (``value``), or the error it raised (``error``).
+
+    ``noise`` marks a wrong variant's answer that is float noise: a nudge of one unit in the last place of the
+    arguments changes it beyond the exercise's tolerance (a variant that iterates away from the answer amplifies
+    the last bits, which differ between CPUs and library versions). Its value is not kept: no student's answer
+    can be expected to reproduce it, so it neither names nor rules out a mistake.
+    """
 
     value: Any = None
     error: str | None = None
+    noise: bool = False
 
     def to_json(self) -> dict:
+        if self.noise:
+            return {"noise": True}
         return {"error": self.error} if self.error is not None else {"value": codec.encode(self.value)}
 
     @staticmethod
     def from_json(data: dict) -> Answer:
-        if not isinstance(data, dict) or set(data) not in ({"value"}, {"error"}):
+        if not isinstance(data, dict) or set(data) not in ({"value"}, {"error"}, {"noise"}):
             raise ValueError(f"malformed stored answer: {str(data)[:80]}")
+        if "noise" in data:
+            return Answer(noise=True)
         if "error" in data:
             return Answer(error=str(data["error"]))
         return Answer(codec.decode(data["value"]))

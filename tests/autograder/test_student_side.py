@@ -132,30 +132,47 @@ def test_stored_cases_match_the_suites_and_a_changed_answer_is_caught(tmp_path):
 
 
 def _logistic(x, steps=400):
-    """The logistic map at r = 3.9, a textbook chaotic iteration: its last bits decide its answer."""
+    """The logistic map at r = 3.9, chaotic, but in basic arithmetic, which every CPU rounds alike."""
     x = np.asarray(x, float)
     for _ in range(steps):
         x = 3.9 * x * (1 - x)
     return x
 
 
-def test_a_wrong_answer_that_is_float_noise_is_no_sign_of_a_changed_suite(tmp_path):
-    """A diverging wrong variant (ccd_ik with degrees) gives other values on another CPU: not stale; a wrong
-    answer that a nudge of one ulp leaves alone still counts when it changes."""
-    from autograder.store import answer_of, float_noise
+def _standard_map(x, steps=100):
+    """A chaotic map through ``np.sin``, whose last bit depends on the CPU's SIMD kernel."""
+    x = np.asarray(x, float)
+    for _ in range(steps):
+        x = x + 2 * np.sin(3 * x)
+    return x
+
+
+def test_a_wrong_answer_that_is_float_noise_is_marked_and_no_sign_of_a_changed_suite(tmp_path):
+    """A diverging wrong variant (ccd_ik with degrees) gives other values on another CPU: stored as noise, not
+    compared; a wrong answer that a nudge of one ulp leaves alone is stored, and still counts when it changes."""
+    from autograder.store import wrong_answer_of
     from autograder.student.case import Case
-    from autograder.student.stored import Answer
+    from autograder.student.compare import allclose
 
     case = Case("x", (np.array([0.2, 0.3]),))
-    assert float_noise(_logistic, case, answer_of(_logistic, case))
-    assert not float_noise(np.sin, case, answer_of(np.sin, case))
-    assert not float_noise(_logistic, case, Answer(error="ValueError: no answer"))  # an error is no noise
+    assert wrong_answer_of(_standard_map, case, allclose()).noise
+    assert not wrong_answer_of(_logistic, case, allclose()).noise
+    assert not wrong_answer_of(np.sin, case, allclose()).noise
+    assert wrong_answer_of(lambda x: 1 / 0, case, allclose()).error.startswith("ZeroDivisionError")
 
     suite = next(s for s in course_suites() if s.assignment == "07_closed_chains_ik")
-    ccd = suite.exercise("ccd_ik")
-    degrees = next(i for i, m in enumerate(ccd.misconceptions) if m.name == "degrees for radians")
-    first = ccd.make_cases(PUBLIC_SEED)[0]
-    assert float_noise(ccd.misconceptions[degrees].wrong, first, answer_of(ccd.misconceptions[degrees].wrong, first))
+    stored = {e.name: e for e in read_assignment(BUILT_IN / "07_closed_chains_ik.json")[1]}["ccd_ik"]
+    degrees = next(i for i, m in enumerate(stored.misconceptions) if m.name == "degrees for radians")
+    multi = [c for c in stored.cases if "iterations=1" not in c.case.name]
+    assert multi and all(c.wrong_answer(degrees).noise for c in multi)
+    one_sweep = [c for c in stored.cases if "iterations=1" in c.case.name]
+    assert one_sweep and not any(c.wrong_answer(degrees).noise for c in one_sweep)  # these name the mistake
+    assert suite.exercise("ccd_ik").misconceptions[degrees].name == "degrees for radians"
+    # an unclipped arcsin at an exact lock breaks down on every CPU: kept, it names the mistake
+    euler = {e.name: e for e in read_assignment(BUILT_IN / "02_euler_angles.json")[1]}["matrix_to_euler"]
+    unclipped = next(i for i, m in enumerate(euler.misconceptions) if m.name == "arcsin not clipped")
+    lock = [c for c in euler.cases if "rounds to ±(1 + 2e-16)" in c.case.name]
+    assert lock and all(np.isnan(c.wrong_answer(unclipped).value).any() for c in lock)
 
     suite = next(s for s in course_suites() if s.assignment == "03_quaternions")
     write_cases(tmp_path, [suite])
