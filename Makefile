@@ -38,9 +38,12 @@ $(LAB_STAMP): pyproject.toml
 		$(VENV_READY) && echo "pip install -e ." && $(BIN)/python -m pip install --quiet -e .; fi
 	@touch $(LAB_STAMP)
 
-$(STAMP): pyproject.toml
+# The tests run on the versions the Gradescope bundle pins (autograder/gradescope-constraints.txt), so that
+# the pins are the tested versions whenever a dependency releases. To move to newer versions:
+# `$(BIN)/python -m pip install -U -e '.[dev]'`, run the tests, then `$(BIN)/python -m autograder lock`.
+$(STAMP): pyproject.toml autograder/gradescope-constraints.txt
 	@$(VENV_READY)
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[dev]' -c autograder/gradescope-constraints.txt
 	@touch $(STAMP) $(LAB_STAMP)
 
 lab: $(LAB_STAMP)
