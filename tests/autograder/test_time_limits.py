@@ -40,6 +40,9 @@ class RecordingKernel:
             self.files[-1].write_text('{"missing": true}\n')
         return ExecOutcome("ok")
 
+    def stop_strays(self):
+        return 0
+
     def shutdown(self):
         self.alive = False
 
