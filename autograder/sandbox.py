@@ -359,20 +359,7 @@ class KernelCgroup:
             if os.path.exists(f"{path}/cgroup.kill"):
                 _write(f"{path}/cgroup.kill", 1, optional=True)
                 continue
-            for _ in range(50):
-                try:
-                    with open(f"{path}/cgroup.procs") as fh:
-                        pids = [int(p) for p in fh.read().split()]
-                except OSError:
-                    break
-                if not pids:
-                    break
-                for pid in pids:
-                    try:
-                        os.kill(pid, signal.SIGKILL)
-                    except OSError:
-                        pass
-                time.sleep(0.02)
+            _kill_until_gone(lambda path=path: _cgroup_pids(path), rounds=50, pause=0.02)
 
     def remove(self) -> None:
         for path in reversed(self.dirs):
@@ -415,6 +402,35 @@ def _process_table() -> dict[int, tuple[int, int, str]]:
         fields = stat[stat.rfind(b")") + 2:].split()
         table[int(entry.name)] = (int(fields[1]), uid, fields[0].decode())
     return table
+
+
+def _kill_until_gone(find, rounds: int, pause: float) -> set[int]:
+    """SIGKILL the pids ``find()`` lists until it lists none (at most ``rounds`` times); returns those killed.
+
+    A process may fork while it is killed: the tasks limit bounds how often.
+    """
+    killed: set[int] = set()
+    for _ in range(rounds):
+        pids = find()
+        if not pids:
+            break
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+        killed.update(pids)
+        time.sleep(pause)
+    return killed
+
+
+def _cgroup_pids(path: str) -> list[int]:
+    """The processes in the cgroup ``path`` (none once it is gone)."""
+    try:
+        with open(f"{path}/cgroup.procs") as fh:
+            return [int(p) for p in fh.read().split()]
+    except OSError:
+        return []
 
 
 def _descendants(root: int, table: dict[int, tuple[int, int, str]]) -> set[int]:
@@ -778,19 +794,7 @@ class Kernel:
         """
         if not self.alive or not self._chain:
             return 0
-        stopped: set[int] = set()
-        for _ in range(100):  # a process may fork while it is killed; the tasks limit bounds how often
-            strays = self._strays()
-            if not strays:
-                break
-            for pid in strays:
-                try:
-                    os.kill(pid, signal.SIGKILL)
-                except OSError:
-                    pass
-            stopped.update(strays)
-            time.sleep(0.01)
-        return len(stopped)
+        return len(_kill_until_gone(self._strays, rounds=100, pause=0.01))
 
     @staticmethod
     def _report(report: Path) -> dict:
