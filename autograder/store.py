@@ -56,6 +56,11 @@ def _forbidden(exercise: Exercise, suite: Suite) -> tuple[str, ...]:
     return tuple(dict.fromkeys([*forbidden_names(exercise, suite), *absent]))
 
 
+def _wrong_answers(exercise: Exercise, mistakes, case: Case) -> list:
+    """Each mistake's answer on ``case``, computed when a diagnosis first asks for it."""
+    return [(lambda m=m: wrong_answer_of(m.wrong, case, exercise.compare)) for m in mistakes]
+
+
 def exercise_data(exercise: Exercise, suite: Suite, seed: int, *, edition: str = "course") -> ExerciseData:
     """The judge's view of ``exercise`` with the cases of ``seed``.
 
@@ -80,8 +85,7 @@ def exercise_data(exercise: Exercise, suite: Suite, seed: int, *, edition: str =
     cases = []
     for case in exercise.make_cases(seed):
         expected = None if withhold else answer_of(exercise.oracle, case)
-        cases.append(CaseData(case, expected, [(lambda m=m, case=case: wrong_answer_of(m.wrong, case, exercise.compare))
-                                               for m in mistakes]))
+        cases.append(CaseData(case, expected, _wrong_answers(exercise, mistakes, case)))
     return ExerciseData(
         name=exercise.name, assignment=suite.assignment, kind=exercise.kind, points=float(exercise.points),
         timeout=float(exercise.timeout), hint=exercise.hint, compare=exercise.compare,
@@ -92,9 +96,8 @@ def exercise_data(exercise: Exercise, suite: Suite, seed: int, *, edition: str =
 
 def _view(exercise: Exercise, cases: list[Case]) -> ExerciseData:
     mistakes = exercise.misconceptions
-    data = tuple(CaseData(case, answer_of(exercise.oracle, case),
-                          [(lambda m=m, case=case: wrong_answer_of(m.wrong, case, exercise.compare))
-                           for m in mistakes]) for case in cases)
+    data = tuple(CaseData(case, answer_of(exercise.oracle, case), _wrong_answers(exercise, mistakes, case))
+                 for case in cases)
     return ExerciseData(name=exercise.name, assignment="", kind=exercise.kind, points=float(exercise.points),
                         timeout=float(exercise.timeout), hint=exercise.hint, compare=exercise.compare,
                         misconceptions=tuple(MisconceptionHint(m.name, m.hint) for m in mistakes),

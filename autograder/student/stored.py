@@ -57,10 +57,10 @@ BUILT_IN = Path(__file__).with_name("cases")
 class Answer:
     """What a function returned on one case (``value``), or the error it raised (``error``).
 
-    ``noise`` marks a wrong variant's answer that is float noise: a nudge of one unit in the last place of the
-    arguments changes it beyond the exercise's tolerance (a variant that iterates away from the answer amplifies
-    the last bits, which differ between CPUs and library versions). Its value is not kept: no student's answer
-    can be expected to reproduce it, so it neither names nor rules out a mistake.
+    ``noise`` marks a wrong variant's answer that is float noise: moving the last bit of numpy's transcendental
+    functions, which differs between CPUs, moves it beyond the exercise's tolerance (a variant that iterates away
+    from the answer amplifies those bits; see :func:`autograder.store.wrong_answer_of`). Its value is not kept:
+    no student's answer can be expected to reproduce it, so it neither names nor rules out a mistake.
     """
 
     value: Any = None
