@@ -17,8 +17,10 @@ import hashlib
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import nbformat
+if TYPE_CHECKING:
+    import nbformat
 
 BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
@@ -60,6 +62,9 @@ def _enclosing_function(lines_before: list[str], indent: int) -> str | None:
 
 def release_notebook(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
     """The student version of one solution notebook (a new object)."""
+    import nbformat  # here, not at the top: its schema validator takes seconds to import, and the grader
+    # imports this module (through autograder.handout) without writing a notebook
+
     nb = nbformat.from_dict(nb)
     for index, cell in enumerate(nb.cells):
         if "id" not in cell and nb.nbformat_minor >= 5:
@@ -78,6 +83,8 @@ def release_notebook(nb: nbformat.NotebookNode) -> nbformat.NotebookNode:
 
 def notebook_bytes(nb: nbformat.NotebookNode) -> bytes:
     """Deterministic serialization: nbformat's JSON layout and a final newline."""
+    import nbformat
+
     text = nbformat.writes(nb, version=4)
     if not text.endswith("\n"):
         text += "\n"
@@ -86,6 +93,8 @@ def notebook_bytes(nb: nbformat.NotebookNode) -> bytes:
 
 def render(solution: Path) -> bytes:
     """Bytes of the student notebook for one solution file."""
+    import nbformat
+
     nb = nbformat.read(solution, as_version=4)
     return notebook_bytes(release_notebook(nb))
 

@@ -154,6 +154,15 @@ def test_the_kernel_environment_holds_the_runtime_packages_only():
                         "artanim_ref", "pytest", "hypothesis", "jupyterlab", "notebook", "nbclient"}
 
 
+def test_the_grader_makes_its_kernels_without_importing_nbformat():
+    """nbformat's schema validator takes seconds to import (its URI grammars); a batch needs no notebook writer."""
+    code = ("import sys\nfrom autograder.batch import grade_batch\n"
+            "from autograder.kernel_env import grading_kernels\ngrading_kernels('03_quaternions')\n"
+            "print(sorted(m for m in ('nbformat', 'jsonschema') if m in sys.modules))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip() == "[]", run.stdout
+
 
 def test_a_file_its_record_lists_twice_is_taken_once(tmp_path, monkeypatch):
     """An installer may list a file twice in RECORD (pip 22.0 on Ubuntu 22.04 does, for compiled ``.pyc``)."""
