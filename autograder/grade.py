@@ -95,9 +95,13 @@ def _artanim_headless_matplotlib(line=""):
     "Grading is headless: figures stay on the Agg backend and are never drawn."
 get_ipython().register_magic_function(_artanim_headless_matplotlib, "line", "matplotlib")
 del _artanim_headless_matplotlib
+get_ipython().InteractiveTB.set_mode("Minimal")
 """
 """Run before the student's cells: ``%matplotlib widget`` would render every
-figure for a browser nobody watches; under Agg figures are built, not drawn."""
+figure for a browser nobody watches; under Agg figures are built, not drawn.
+Tracebacks are minimal: the grader reads only an error's name and message, and
+IPython's verbose traceback of a demo cell that meets a sealed function costs
+more than running the cell (it parses the source of every frame)."""
 
 
 @dataclass
