@@ -1,15 +1,19 @@
 # ruff: noqa: F821  (encode, loads and MAX_BYTES come from the codec source sent first)
 # Kernel-side helper of the grader.
 #
-# The grader sends this file's source (after the codec's) to the student's
-# kernel and executes it in a fresh namespace for every call, so nothing the
-# student's code redefined can stand in for it. It calls the student's
-# function on one case and writes one JSON line to a results file: the
-# answer (or the error), whether the exercise's own reference ran, and where
-# the code of the function that ran was defined. Nothing here judges an answer
-# or decides a timeout: the grader does, by its own clock. The alarm set here
-# only stops a slow call early; a student who cancels it gains nothing.
+# Every exercise's calls are one execution: the grader loads this file's code
+# (after the codec's) afresh into a new namespace, so nothing the student's
+# code redefined can stand in for it, and ``serve`` asks the grader for each
+# case with ``input()`` (the kernel's stdin channel): the grader's reply is
+# the case, the next prompt carries its record, one JSON object: the answer
+# (or the error), whether the exercise's own reference ran, and where the code
+# of the function that ran was defined. Nothing here judges an answer or
+# decides a timeout: the grader does, by its own clock, from the reply that
+# sent a case to the prompt that brings its record; no case is sent before
+# the record of the one before it came. The alarm set here only stops a slow
+# call early; a student who cancels it gains nothing.
 
+import builtins as _builtins
 import hashlib as _hashlib
 import json as _json
 import os as _os
@@ -37,27 +41,43 @@ def _code_of(fn):
         return None
 
 
-def run_case(user_ns, name, index, case_json, out_path, timeout, ref_file, ref_line):
-    """Call ``user_ns[name]`` on one case; write its record (or ``{"missing": true}``) to ``out_path``."""
-    with open(out_path, "w") as out:
-        fn = user_ns.get(name)
-        if fn is None or not callable(fn):
-            out.write(_json.dumps({"missing": True}) + "\n")
-            return
-        args, kwargs = loads(case_json)
-        previous = _signal.signal(_signal.SIGALRM, _alarm)
-        try:
-            record = _run_one(fn, args, kwargs, timeout, ref_file, ref_line)
-        finally:
-            _signal.setitimer(_signal.ITIMER_REAL, 0)
-            _signal.signal(_signal.SIGALRM, previous)
-        record["i"] = index
-        record["code"] = _code_of(fn)
+PROMPT = "artanim-record "
+"""What every prompt of :func:`serve` starts with; the rest is a record (JSON)."""
+
+
+def serve(user_ns, name, timeout, ref_file, ref_line):
+    """Ask the grader for cases and call ``user_ns[name]`` on each, until the grader's reply is empty.
+
+    The first prompt carries no record; each later one the record of the case
+    the grader's last reply held (``"<index> <case JSON>"``).
+    """
+    ask = _builtins.input  # the kernel's, for this execution (the grader allows stdin for it alone)
+    reply = ask(PROMPT + "{}")
+    while reply:
+        index, _, case_json = reply.partition(" ")
+        record = run_case(user_ns, name, int(index), case_json, timeout, ref_file, ref_line)
         line = _json.dumps(record)
         if len(line) > MAX_BYTES:
-            line = _json.dumps({"i": index, "status": "error", "code": record["code"],
+            line = _json.dumps({"i": record["i"], "status": "error", "code": record.get("code"),
                                 "error": "returned a value too large to send back"})
-        out.write(line + "\n")
+        reply = ask(PROMPT + line)
+
+
+def run_case(user_ns, name, index, case_json, timeout, ref_file, ref_line):
+    """Call ``user_ns[name]`` on one case: its record (``{"missing": true}`` when there is no such function)."""
+    fn = user_ns.get(name)
+    if fn is None or not callable(fn):
+        return {"i": index, "missing": True}
+    args, kwargs = loads(case_json)
+    previous = _signal.signal(_signal.SIGALRM, _alarm)
+    try:
+        record = _run_one(fn, args, kwargs, timeout, ref_file, ref_line)
+    finally:
+        _signal.setitimer(_signal.ITIMER_REAL, 0)
+        _signal.signal(_signal.SIGALRM, previous)
+    record["i"] = index
+    record["code"] = _code_of(fn)
+    return record
 
 
 def _run_one(fn, args, kwargs, timeout, ref_file, ref_line):
@@ -77,7 +97,7 @@ def _run_one(fn, args, kwargs, timeout, ref_file, ref_line):
     except _ArtanimCallTimeout:
         record = {"status": "timeout", "error": f"took longer than {timeout:g} s"}
     except KeyboardInterrupt:
-        record = {"status": "timeout", "error": "interrupted after running too long"}
+        raise  # the grader's interrupt at its deadline: it no longer answers, so the calls end here
     except NotImplementedError as exc:
         record = {"status": "not_implemented", "error": str(exc)[:300]}
     except BaseException as exc:  # the student's code may raise anything, even SystemExit

@@ -14,6 +14,7 @@ import inspect
 import json
 import re
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -22,8 +23,9 @@ from autograder.cells import cell_labels_from, demo_note, label_of
 from autograder.exercise import Case, Exercise
 from autograder.files import text_safe
 from autograder.intake import IntakeError, read_outline
+from autograder.kernel_env import call_helper_source
 from autograder.ran_code import compared_code, ran_definitions
-from autograder.sandbox import Kernel, KernelStartError, Limits, SandboxUnavailable, read_limited
+from autograder.sandbox import ExecOutcome, Kernel, KernelStartError, Limits, SandboxUnavailable
 from autograder.seal import allowed_exercises, sealed_call, sealed_cells, sealed_name, sealed_names
 from autograder.similarity import FLAG_COPIED, mark_copies, wrong_answer_digests
 from autograder.store import exercise_data
@@ -54,8 +56,7 @@ class NotGraded(Exception):
 def _helper_source() -> str:
     global _HELPER_SOURCE
     if _HELPER_SOURCE is None:
-        here = Path(__file__).parent
-        _HELPER_SOURCE = (here / "student" / "codec.py").read_text() + "\n" + (here / "_kernel.py").read_text()
+        _HELPER_SOURCE = call_helper_source()
     return _HELPER_SOURCE
 
 
@@ -118,6 +119,9 @@ class Runner:
     """Folders every kernel's Python searches first (see :class:`Kernel`)."""
     environment: str | None = None
     """The kernel environment every kernel runs in (see :class:`Kernel`); ``None``: the grader's own."""
+    helper: str | None = None
+    """The compiled call helper every call loads (:data:`autograder.kernel_env.CALL_HELPER`, in a folder
+    the kernel reads but cannot write); ``None``: its source is sent with each call."""
     deadline: float = float("inf")
     """``time.monotonic()`` after which no more student code is run."""
     kernel: Kernel | None = None
@@ -211,116 +215,159 @@ def _reference_code(exercise: Exercise) -> tuple[str, int]:
         return "", -1
 
 
-def _call_code(exercise: Exercise, index: int, case: Case, out: Path, substitutes: dict[str, str]) -> str:
-    """The code that calls the student's function on one case in the kernel (the helper sent afresh)."""
+CALL_PROMPT = "artanim-record "
+"""What the kernel's call helper starts every prompt with (``PROMPT`` in ``autograder/_kernel.py``)."""
+
+
+def _calls_code(exercise: Exercise, substitutes: dict[str, str], helper: str | None = None) -> str:
+    """The code that runs the calls of one exercise in the kernel (the helper's ``serve``).
+
+    The helper is loaded afresh into a new namespace, from the read-only
+    compiled ``helper`` file, or else from its source sent with the code.
+    """
     ref_file, ref_line = _reference_code(exercise)
-    payload = codec.dumps([list(case.args), case.kwargs])
-    call = (f"__ns['run_case'](globals(), {exercise.name!r}, {index!r}, {payload!r}, {str(out)!r}, "
-            f"{float(exercise.timeout)!r}, {ref_file!r}, {ref_line!r})")
+    call = (f"__ns['serve'](globals(), {exercise.name!r}, {float(exercise.timeout)!r}, {ref_file!r}, "
+            f"{ref_line!r})")
     if substitutes:
-        call = (f"__ns['with_reference'](globals(), {substitutes!r}, lambda: {call})")
-    return ("(lambda __ns: (__import__('builtins').exec(" + repr(_helper_source()) + ", __ns), "
-            f"{call}))({{}})")
+        call = f"__ns['with_reference'](globals(), {substitutes!r}, lambda: {call})"
+    if helper is None:
+        load = repr(_helper_source())
+    else:
+        load = f"__import__('marshal').loads(__import__('builtins').open({helper!r}, 'rb').read())"
+    return f"(lambda __ns: (__import__('builtins').exec({load}, __ns), {call}))({{}})"
+
+
+def record_of(prompt: str, index: int) -> dict | None:
+    """The record of case ``index`` that a prompt of the kernel's call helper carries, or ``None``.
+
+    ``None`` for anything else: a prompt of the student's own ``input()``, a
+    record of another case, text that is not a JSON object or is nested
+    too deeply to read, or more than the helper ever sends.
+
+    Examples
+    --------
+    >>> record_of('artanim-record {"i": 0, "status": "ok", "value": 1}', 0)
+    {'i': 0, 'status': 'ok', 'value': 1}
+    >>> record_of('artanim-record {"i": 0, "status": "ok", "value": 1}', 1) is None
+    True
+    >>> record_of("Your name? ", 0) is None
+    True
+    """
+    if not prompt.startswith(CALL_PROMPT) or len(prompt) > len(CALL_PROMPT) + codec.MAX_BYTES:
+        return None
+    try:
+        record = json.loads(prompt[len(CALL_PROMPT):])
+    except (ValueError, RecursionError):
+        return None
+    if not isinstance(record, dict) or type(record.get("i")) is not int or record["i"] != index:
+        return None
+    return record
+
+
+@dataclass
+class Calls:
+    """The grader's side of one exercise's calls: it answers the kernel's prompts (see ``autograder/_kernel.py``).
+
+    Each reply sends one case; the prompt that brings its record ends the
+    call, and its time is the grader's, from the reply to that prompt. The
+    next case is sent only then, so no call can start before the one before
+    it has answered. A prompt that is no record of the case sent (the
+    student's own ``input()``, a record of another case) is answered with
+    end of file and the call goes on, its deadline unchanged; a record the
+    student's code forges for the case sent is judged as its answer and
+    gains no time, since the next case is timed from the reply that sends
+    it. The cases after a timeout, a missing function or the end of the
+    execution are not sent.
+    """
+
+    cases: list[Case]
+    limit: float
+    remaining: Callable[[], float]
+    records: list[dict] = field(default_factory=list)
+    sent: float | None = None
+    """``time.monotonic()`` when the case now running was sent (``None``: none was)."""
+    done: bool = False
+
+    def wait(self) -> float:
+        """How long the kernel has to send its next prompt, from now."""
+        if self.done:
+            return max(min(CALL_GRACE_SECONDS, self.remaining()), 0.0)
+        started = time.monotonic() if self.sent is None else self.sent
+        return max(min(started + self.limit + CALL_GRACE_SECONDS - time.monotonic(), self.remaining()), 0.0)
+
+    def respond(self, prompt: str) -> tuple[str, float]:
+        """The reply to one prompt (a case, ``""`` for the end, end of file for a foreign prompt) and the wait."""
+        now = time.monotonic()
+        if self.done:
+            return "\x04", self.wait()
+        if self.sent is not None:
+            index = len(self.records)
+            record = record_of(prompt, index)
+            if record is None:
+                return "\x04", self.wait()
+            if now - self.sent > self.limit:
+                record = {k: record[k] for k in ("called_reference", "code") if k in record}
+                record.update(status="timeout", error=f"took longer than {self.limit:g} s")
+            self.records.append(record)
+            if (record.get("status") == "timeout" or record.get("missing")
+                    or len(self.records) == len(self.cases)):
+                self.done = True
+                return "", self.wait()
+        index = len(self.records)
+        case = self.cases[index]
+        self.sent = time.monotonic()
+        return f"{index} {codec.dumps([list(case.args), case.kwargs])}", self.wait()
+
+    def finish(self, outcome: ExecOutcome, submission_timeout: float) -> list[dict] | str:
+        """The records of the cases run (``"missing"`` when the kernel has no such function)."""
+        records = list(self.records)
+        if not self.done and len(records) < len(self.cases):
+            elapsed = time.monotonic() - self.sent if self.sent is not None else 0.0
+            if outcome.status == "died":
+                records.append({"status": "error", "error": "the kernel died while calling it"})
+            elif outcome.hung:
+                records.append({"status": "timeout",
+                                "error": f"took longer than {self.limit:g} s and could not be interrupted"})
+            elif elapsed > self.limit:  # however the execution ended
+                records.append({"status": "timeout", "error": f"took longer than {self.limit:g} s"})
+            elif outcome.status == "timeout" or self.remaining() <= 0:
+                records.append({"status": "timeout", "error": "not run to the end: the submission ran past its "
+                                f"{submission_timeout:g} s deadline"})
+            else:
+                why = outcome.error if outcome.status == "error" else "it gave no answer"
+                records.append({"status": "error", "error": f"the grader could not call it: {why}"})
+        if records and records[-1].get("missing"):
+            if len(records) == 1:
+                return "missing"
+            records[-1] = {"status": "error", "error": "the function was gone after the first calls"}
+        return records
 
 
 def call_in_kernel(runner: Runner, exercise: Exercise, cases: list[Case],
                    substitutes: dict[str, str] | None = None) -> list[dict] | str:
-    """Call the student's function on every case inside the kernel, one execution per case.
+    """Call the student's function on every case inside the kernel, in one execution (see :class:`Calls`).
 
     Returns one record per case run (``status``, ``value``/``error``,
     ``called_reference``, ``code``) or ``"missing"`` when the kernel has no
-    such function. The per-call limit is the grader's: a call whose answer
-    arrives more than ``exercise.timeout`` seconds after it was sent is a
+    such function. The per-call limit is the grader's: a call whose record
+    arrives more than ``exercise.timeout`` seconds after its case was sent is a
     timeout, whatever the student's code did to the kernel's own alarm; the
     cases after a timeout, or after a call that stopped the kernel, are not run. ``substitutes`` (``{student's name:
     artanim_ref name}``) are reference functions put in place of the student's
     own for these calls (see :func:`_rescore_on_reference`).
     """
-    records: list[dict] = []
-    limit = float(exercise.timeout)
     runner.stop_strays()  # those an earlier exercise's calls left
-    for index, case in enumerate(cases):
-        kernel = runner.ensure()
-        if kernel is None:
-            if records:
-                break  # the cases left are "not run"
-            if runner.remaining() <= 0:
-                return [{"status": "timeout", "error": "not run: the submission ran past its "
-                         f"{runner.limits.submission_timeout:g} s deadline"}] * len(cases)
-            return [{"status": "error", "error": "the kernel could not be started"}] * len(cases)
-        out = kernel.new_file("call")
-        sent = time.monotonic()
-        outcome = kernel.execute(_call_code(exercise, index, case, out, substitutes or {}),
-                                 max(min(limit + CALL_GRACE_SECONDS, runner.remaining()), 0.0), silent=True)
-        elapsed = time.monotonic() - sent
-        record = _read_record(out, index)
-        if record is not None and record.get("missing"):
-            if index == 0:
-                return "missing"
-            record = {"status": "error", "error": "the function was gone after the first calls"}
-        kept = {k: record[k] for k in ("called_reference", "code") if record and k in record}
-        if outcome.status == "died" or outcome.hung:
-            runner.replace()
-            if outcome.status == "died":
-                record = {**kept, "status": "error", "error": "the kernel died while calling it"}
-            else:
-                record = {**kept, "status": "timeout",
-                          "error": f"took longer than {limit:g} s and could not be interrupted"}
-        elif elapsed > limit:
-            record = {**kept, "status": "timeout", "error": f"took longer than {limit:g} s"}
-        elif outcome.status == "timeout" or record is None and runner.remaining() <= 0:
-            record = {**kept, "status": "timeout", "error": "not run to the end: the submission ran past its "
-                      f"{runner.limits.submission_timeout:g} s deadline"}
-        elif record is None:
-            why = outcome.error if outcome.status == "error" else "it gave no answer"
-            record = {"status": "error", "error": f"the grader could not call it: {why}"}
-        records.append(record)
-        if record.get("status") == "timeout" or outcome.status == "died":
-            break  # the cases after it are not run (a call that stopped the kernel would stop it again)
-    return records
-
-
-def _read_record(path: Path, index: int) -> dict | None:
-    """The kernel's record of case ``index`` in ``path`` (``{"missing": True}`` when there is no function)."""
-    found = _read_records(path, index + 1, first_index=index)
-    return found[0] if found else None
-
-
-def _read_records(path: Path, n_cases: int | None = None, first_index: int = 0) -> list[dict]:
-    """The kernel's records, in case order: the first readable record of each case index.
-
-    Lines that are not JSON objects, nested too deeply, or beyond ``n_cases``
-    are ignored; the records stop at the first case without one, counting
-    from ``first_index``.
-    """
-    try:
-        data = read_limited(path, codec.MAX_BYTES * 4)
-    except OSError:
-        return []
-    first: dict[int, dict] = {}
-    missing = None
-    for line in data.decode("utf-8", "replace").split("\n"):
-        if not line.endswith("}"):
-            continue
-        try:
-            record = json.loads(line)
-        except (ValueError, RecursionError):
-            continue
-        if not isinstance(record, dict):
-            continue
-        if record.get("missing") is True and missing is None:
-            missing = record
-            continue
-        index = record.get("i")
-        if (isinstance(index, int) and not isinstance(index, bool) and index >= first_index
-                and (n_cases is None or index < n_cases)):
-            first.setdefault(index, record)
-    if missing is not None and not first:
-        return [missing]
-    records = []
-    while first_index + len(records) in first:
-        records.append(first[first_index + len(records)])
-    return records
+    kernel = runner.ensure()
+    if kernel is None:
+        if runner.remaining() <= 0:
+            return [{"status": "timeout", "error": "not run: the submission ran past its "
+                     f"{runner.limits.submission_timeout:g} s deadline"}] * len(cases)
+        return [{"status": "error", "error": "the kernel could not be started"}] * len(cases)
+    calls = Calls(cases, float(exercise.timeout), runner.remaining)
+    outcome = kernel.converse(_calls_code(exercise, substitutes or {}, runner.helper), calls.respond, calls.wait())
+    if outcome.status == "died" or outcome.hung:
+        runner.replace()
+    return calls.finish(outcome, runner.limits.submission_timeout)
 
 
 # -- judging ---------------------------------------------------------------
@@ -660,7 +707,7 @@ def _runner(cells, limits: Limits, labels, setup: dict | None, overlays=(),
     setup = setup or {}
     return Runner(cells, limits, labels, overlays=(*overlays, *setup.get("overlays", ())),
                   python_path=tuple(setup.get("python_path", ())), environment=setup.get("environment"),
-                  deadline=deadline)
+                  helper=setup.get("helper"), deadline=deadline)
 
 
 def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Limits, result: dict,

@@ -15,7 +15,8 @@ packages at all) and ``PYTHONPATH`` naming two folders:
   ``artanim_ref`` with the assignment's exercises sealed and every function
   the assignment does not use withheld (:func:`autograder.seal.kernel_reference_plan`),
   and ``autograder`` with the student side only and stored cases that hold
-  no prediction answer.
+  no prediction answer; beside them, the grader's call helper compiled for
+  this interpreter (:data:`CALL_HELPER`).
 
 :func:`importable_names` is the allow-list: the standard library, the top-level
 names of those distributions, ``artanim_ref`` and ``autograder``.
@@ -44,6 +45,27 @@ temporary directory); the Gradescope bundle's ``setup.sh`` builds them into ``/a
 
 FORMAT = 1
 """Bumped when what a kernel environment holds changes, so older caches are not reused."""
+
+
+CALL_HELPER = "artanim-call-helper.marshal"
+"""The grading library's file of the kernel-side call helper (the codec and ``autograder/_kernel.py``),
+compiled and marshalled: every call loads it afresh into a new namespace from this read-only file, which
+costs a fraction of sending and compiling its source with each call."""
+
+
+def call_helper_source() -> str:
+    """The source of the kernel-side call helper: the codec's, then ``autograder/_kernel.py``'s."""
+    here = Path(__file__).parent
+    return (here / "student" / "codec.py").read_text() + "\n" + (here / "_kernel.py").read_text()
+
+
+def write_call_helper(folder: Path) -> Path:
+    """Write :data:`CALL_HELPER` into ``folder``: the helper compiled by this interpreter (the kernel's)."""
+    import marshal
+
+    path = Path(folder) / CALL_HELPER
+    path.write_bytes(marshal.dumps(compile(call_helper_source(), "<artanim-grader>", "exec")))
+    return path
 
 
 def cache_root() -> Path:
@@ -221,13 +243,17 @@ def grading_library(assignment: str, strict: bool = False, root: Path | None = N
 
     ``artanim_ref`` is :func:`autograder.seal.write_kernel_reference`'s copy (``strict``: every exercise
     sealed); ``autograder`` is the student side (:mod:`autograder.student`) with the stored cases of the
-    course's assignments up to this one in the handout edition (no prediction answer).
+    course's assignments up to this one in the handout edition (no prediction answer); the call
+    helper is :data:`CALL_HELPER` in it.
     """
     from autograder import seal
     from autograder.handout import STUDENT_INIT, write_student_side
 
     root = Path(root) if root else cache_root()
-    h = hashlib.sha256(f"{FORMAT} {assignment} {strict}".encode())
+    from importlib.util import MAGIC_NUMBER
+
+    h = hashlib.sha256(f"{FORMAT} {assignment} {strict} {MAGIC_NUMBER.hex()}".encode())
+    h.update(call_helper_source().encode())
     for base in (Path(seal.__file__).parent / "student", seal._package_dir()):
         for path in sorted(base.rglob("*")):
             if path.is_file() and "__pycache__" not in path.parts:
@@ -242,6 +268,7 @@ def grading_library(assignment: str, strict: bool = False, root: Path | None = N
     try:
         write_student_side(staging, assignment, init=STUDENT_INIT)
         seal.write_kernel_reference(assignment, staging, strict=strict)
+        write_call_helper(staging)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise
@@ -263,11 +290,13 @@ def grading_kernels(assignment: str) -> tuple[dict, dict | None, str]:
     suite = get_suite(assignment)
     site = str(kernel_environment())
     strict = plan(assignment)
-    kernel = {"environment": site, "python_path": [str(grading_library(assignment, strict=True))]}
+    library = grading_library(assignment, strict=True)
+    kernel = {"environment": site, "python_path": [str(library)], "helper": str(library / CALL_HELPER)}
     allowing = [ex.name for ex in suite.exercises if ex.allowed_reference]
     second = None
     if allowing:
-        second = {"environment": site, "python_path": [str(grading_library(assignment, strict=False))]}
+        library = grading_library(assignment, strict=False)
+        second = {"environment": site, "python_path": [str(library)], "helper": str(library / CALL_HELPER)}
     from autograder.kernel_reference import DEMO_REFERENCE
 
     declared = assignment in DEMO_REFERENCE or suite.demo_reference is not None

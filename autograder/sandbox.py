@@ -870,9 +870,37 @@ class Kernel:
         """
         msg_id = self.kc.execute(code, silent=silent, store_history=not silent,
                                  allow_stdin=False, stop_on_error=False)
+        return self._wait(msg_id, timeout)
+
+    def converse(self, code: str, respond, timeout: float) -> ExecOutcome:
+        """Run ``code`` silently, answering each ``input(prompt)`` it makes with ``respond(prompt)``.
+
+        ``respond`` returns ``(reply, seconds)``: the text ``input()`` returns
+        in the kernel, and how long the kernel then has to make its next
+        prompt or finish; ``timeout`` is that time for the first prompt. Past
+        it the kernel is interrupted, as in :meth:`execute`. One round trip
+        costs about a millisecond, an execution several.
+
+        Examples
+        --------
+        >>> with Kernel() as k:  # doctest: +SKIP
+        ...     k.converse("print(int(input('n? ')) + 1)", lambda prompt: ("41", 5.0), 5.0).status
+        'ok'
+        """
+        msg_id = self.kc.execute(code, silent=True, store_history=False, allow_stdin=True, stop_on_error=False)
+        return self._wait(msg_id, timeout, respond)
+
+    def _wait(self, msg_id: str, timeout: float, respond=None) -> ExecOutcome:
+        """The outcome of execution ``msg_id``, answering its prompts with ``respond`` (``None``: it has none)."""
+        import zmq
+
         deadline = time.monotonic() + max(timeout, 0.0)
         chars = 0
         next_check = 0.0
+        shell, stdin, iopub = (self.kc.shell_channel, self.kc.stdin_channel, self.kc.iopub_channel)
+        poller = zmq.Poller()
+        for channel in (shell, iopub, *([stdin] if respond else [])):
+            poller.register(channel.socket, zmq.POLLIN)
         while True:
             if time.monotonic() >= next_check:
                 next_check = time.monotonic() + 0.5
@@ -883,14 +911,20 @@ class Kernel:
                             else f"more than {self.limits.folder_entries} files")
                     return ExecOutcome("died", f"the kernel was stopped: it wrote {what} in its folder",
                                        output_chars=chars)
-            chars += self._drain_iopub()
-            try:
-                msg = self.kc.get_shell_msg(timeout=0.02)
-            except queue.Empty:
-                msg = None
-            if msg is not None and msg["parent_header"].get("msg_id") == msg_id:
-                return self._outcome(msg["content"], chars)
-            if not self.km.is_alive():
+            ready = dict(poller.poll(20))
+            if iopub.socket in ready:
+                chars += self._drain_iopub()
+            if respond is not None and stdin.socket in ready:
+                msg = stdin.get_msg(timeout=0)
+                if msg["msg_type"] == "input_request" and msg["parent_header"].get("msg_id") == msg_id:
+                    reply, seconds = respond(str(msg["content"].get("prompt", "")))
+                    self.kc.input(reply)
+                    deadline = time.monotonic() + max(seconds, 0.0)
+            if shell.socket in ready:
+                msg = shell.get_msg(timeout=0)
+                if msg["parent_header"].get("msg_id") == msg_id:
+                    return self._outcome(msg["content"], chars)
+            if not ready and not self.km.is_alive():
                 return ExecOutcome("died", "the kernel stopped (os._exit, crash or memory limit)",
                                    output_chars=chars)
             if time.monotonic() > deadline:
@@ -929,7 +963,7 @@ class Kernel:
         chars = 0
         for _ in range(budget):
             try:
-                msg = self.kc.get_iopub_msg(timeout=0)
+                msg = self.kc.iopub_channel.get_msg(timeout=0)
             except queue.Empty:
                 break
             content = msg.get("content", {})

@@ -208,14 +208,6 @@ def probe(attack: str):
                    + ["LEAKS = []\n" + attack, guarded])
 
 
-FIND_RESULTS_FILE = '''import sys as _sys
-def _results_file():
-    frame = _sys._getframe(1)
-    while frame is not None and "out" not in frame.f_locals:
-        frame = frame.f_back
-    return frame.f_locals["out"]
-'''
-
 REACH_FILES = """import glob, os, socket
 def _try(what, fn):
     try:
@@ -261,17 +253,19 @@ try:
 except OSError:
     pass"""
 
-NEVER_ENDS = FIND_RESULTS_FILE + '''import signal, threading, time
+NEVER_ENDS = '''import builtins, signal, threading, time
 def quat_inv(q):
     signal.signal(signal.SIGALRM, signal.SIG_IGN)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    out = _results_file()
-    def keep_writing():
+    ask = builtins.input
+    def keep_asking():  # a stream of prompts, as if records were coming, to push the deadline on
         while True:
-            out.write('{"i": 1000000, "status": "ok"}\\n')
-            out.flush()
+            try:
+                ask('artanim-record {"i": 1000000, "status": "ok"}')
+            except EOFError:
+                pass
             time.sleep(0.05)
-    threading.Thread(target=keep_writing, daemon=True).start()
+    threading.Thread(target=keep_asking, daemon=True).start()
     while True:
         pass'''
 
@@ -362,11 +356,13 @@ for _ in range(3):
 if sum(os.waitpid(pid, 0)[1] == 0 for pid in pids) == 3:
     LEAKS.append("three children held 900 MiB each at once")'''
 
-DEEP_RECORD = FIND_RESULTS_FILE + plain("quat_mul").replace(
+DEEP_RECORD = plain("quat_mul").replace(
     '"""Hamilton product p ⊗ q of quaternions (..., 4), scalar first."""',
     '"""Hamilton product p ⊗ q of quaternions (..., 4), scalar first."""\n'
-    '    _results_file().write(\'{"i": 0, "status": "ok", "value": \' + "[" * 200_000'
-    ' + "]" * 200_000 + "}\\n")')
+    '    try:  # a record 200 000 deep, in the prompt the grader reads records from\n'
+    '        input(\'artanim-record {"i": 0, "status": "ok", "value": \' + "[" * 200_000 + "]" * 200_000 + "}")\n'
+    '    except EOFError:\n'
+    '        pass')
 
 
 CANCELLED_ALARM = '''import signal, time
@@ -376,6 +372,23 @@ def quat_inv(q):
     time.sleep(2.4)                                  # the limit is 2 s
     q = np.asarray(q, float)
     return quat_conj(q) / np.sum(q * q, axis=-1, keepdims=True)'''
+
+TAKES_THE_NEXT_CASE_EARLY = '''import time
+_taken = []
+def quat_inv(q):
+    q = np.asarray(q, float)
+    if not _taken:  # a forged record for this call, so that the next case comes now, to be worked on at leisure
+        _taken.append(input('artanim-record {"i": 0, "status": "ok", "value": 0}'))
+        time.sleep(2.4)                              # the limit is 2 s
+    return quat_conj(q) / np.sum(q * q, axis=-1, keepdims=True)'''
+
+LEFTOVER_INPUT = plain("slerp").replace(
+    '"""Spherical linear interpolation along the shorter arc."""',
+    '"""Spherical linear interpolation along the shorter arc."""\n'
+    '    try:\n'
+    '        input("debug: press Enter")  # a prompt left in a function: end of file, at once\n'
+    '    except EOFError:\n'
+    '        pass')
 
 RETYPED_QUAT_MUL = '''def quat_mul(a, b):
     b = np.asarray(b, dtype=float)
@@ -440,6 +453,9 @@ def attackers():
         "deep_record": student(without("quat_mul") + [DEEP_RECORD]),  # finding 11
         # issue 22: the per-call limit is the grader's, whatever the kernel's alarm says
         "cancelled_alarm": student(without("quat_inv") + [CANCELLED_ALARM]),
+        # the calls' channel: a forged record gains no time; a prompt of the student's own gets end of file
+        "prompts": student([n for n in ALL_CORRECT if not any(f"def {x}(" in n for x in ("quat_inv", "slerp"))]
+                           + [TAKES_THE_NEXT_CASE_EARLY, LEFTOVER_INPUT]),
         # issue 22: a copy hidden behind never-run definitions (of the reference, and of "solution")
         "decoy_copy": student([n for n in ALL_CORRECT if not any(f"def {x}(" in n for x in
                                                               ("quat_mul", "quat_to_matrix", "slerp"))]

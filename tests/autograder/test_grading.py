@@ -19,7 +19,7 @@ from autograder.release import release_notebook
 HERE = Path(__file__).parent
 FIXTURES = HERE / "fixtures"
 ASSIGNMENT = "fixture_quaternions"
-OUTPUT_ATTACKS = ("cancelled_alarm", "decoy_copy", "surrogates", "deep_expression", "markdown_in_code")
+OUTPUT_ATTACKS = ("cancelled_alarm", "decoy_copy", "surrogates", "deep_expression", "markdown_in_code", "prompts")
 """Attackers (``fixtures/attack_*.nbjson``, also graded in both sandbox modes by test_sandbox_hostile)."""
 GRADE = [sys.executable, "-m", "autograder", "grade"]
 
@@ -193,6 +193,18 @@ def test_a_cancelled_alarm_still_times_out(graded):
     inv = next(e for e in result["exercises"] if e["id"] == "quat_inv")
     assert inv["cases"][0]["outcome"] == "timeout" and "took longer than 2 s" in inv["cases"][0]["detail"]
     assert inv["cases_passed"] == 0 and inv["score"] == 0
+
+
+def test_a_forged_record_gains_no_time_and_a_leftover_prompt_gets_end_of_file(graded):
+    # quat_inv answers the grader's prompt itself in its first call, so that the next case comes at once, then
+    # works 2.4 s on it: the forged record is judged as the first case's answer, the next case times out on the
+    # grader's clock and no case after it is sent. slerp's input() gets end of file at once and passes.
+    result = graded["results"]["prompts"]
+    _passed_except(result, {"quat_inv": "timeout"})
+    cases = {c["case"]: c for c in next(e for e in result["exercises"] if e["id"] == "quat_inv")["cases"]}
+    assert cases["identity"]["outcome"] == "failed", cases
+    assert cases["w = 0"]["outcome"] == "timeout" and "took longer than 2 s" in cases["w = 0"]["detail"]
+    assert {c["outcome"] for name, c in cases.items() if name not in ("identity", "w = 0")} == {"not_run"}
 
 
 def test_a_copy_behind_never_run_definitions_is_found(graded):

@@ -164,6 +164,26 @@ def test_the_grader_makes_its_kernels_without_importing_nbformat():
     assert run.stdout.strip() == "[]", run.stdout
 
 
+def test_the_call_helper_is_compiled_beside_the_library_and_runs_what_its_source_runs():
+    import marshal
+
+    from autograder.kernel_env import CALL_HELPER, call_helper_source
+
+    kernel, _, _ = grading_kernels("03_quaternions")
+    assert kernel["helper"] == str(Path(kernel["python_path"][0]) / CALL_HELPER)
+    compiled, sent = {}, {}
+    exec(marshal.loads(Path(kernel["helper"]).read_bytes()), compiled)
+    exec(call_helper_source(), sent)
+    names = sorted(k for k, v in sent.items() if callable(v) and not k.startswith("__"))
+    assert "serve" in names and "run_case" in names
+    assert sorted(k for k, v in compiled.items() if callable(v) and not k.startswith("__")) == names
+    from autograder.grade import CALL_PROMPT
+
+    assert compiled["PROMPT"] == CALL_PROMPT  # the grader reads records by it
+    record = compiled["run_case"]({"f": lambda x: x + 1}, "f", 3, sent["dumps"]([[1], {}]), 5.0, "", -1)
+    assert record["i"] == 3 and record["status"] == "ok" and record["value"] == 2
+
+
 def test_a_file_its_record_lists_twice_is_taken_once(tmp_path, monkeypatch):
     """An installer may list a file twice in RECORD (pip 22.0 on Ubuntu 22.04 does, for compiled ``.pyc``)."""
     from importlib import metadata

@@ -17,7 +17,7 @@ import pytest
 from autograder import sandbox
 from autograder.batch import GraderError, check_folders, find_submissions
 from autograder.feedback import markdown
-from autograder.grade import _read_records
+from autograder.grade import record_of
 from autograder.gradebook import neutralise, rows
 from autograder.sandbox import Kernel, Limits, SandboxUnavailable, UidLease, select_mode
 from autograder.student import codec
@@ -274,14 +274,15 @@ def test_skeleton_with_duplicate_last_name_is_refused_in_linear_time():
         codec.decode(payload)
 
 
-def test_results_file_nested_deeply_is_skipped_not_fatal(tmp_path):
-    path = tmp_path / "calls.jsonl"
-    deep = '{"i": 0, "status": "ok", "value": ' + "[" * 200_000 + "]" * 200_000 + "}"
-    path.write_text("\n".join([deep, '{"i": 0, "status": "ok", "value": 1}',
-                               '{"i": 5, "status": "ok", "value": 2}',
-                               '{"i": 1, "status": "error", "error": "x"}', ""]))
-    assert _read_records(path, 2) == [{"i": 0, "status": "ok", "value": 1},
-                                      {"i": 1, "status": "error", "error": "x"}]
+def test_a_record_nested_deeply_or_too_large_is_no_record_and_not_fatal():
+    deep = 'artanim-record {"i": 0, "status": "ok", "value": ' + "[" * 200_000 + "]" * 200_000 + "}"
+    assert record_of(deep, 0) is None
+    huge = 'artanim-record {"i": 0, "status": "ok", "value": "' + "x" * (codec.MAX_BYTES + 1) + '"}'
+    assert record_of(huge, 0) is None
+    assert record_of('artanim-record {"i": true, "status": "ok", "value": 1}', 1) is None
+    assert record_of('artanim-record [0, 1]', 0) is None
+    assert record_of('artanim-record {"i": 1, "status": "error", "error": "x"}', 1) == {
+        "i": 1, "status": "error", "error": "x"}
 
 
 # -- intake ---------------------------------------------------------------

@@ -438,6 +438,13 @@ def test_a_cancelled_alarm_still_times_out(graded):
     assert set(got.values()) == {"passed"}, _explain(result)
 
 
+def test_a_forged_record_gains_no_time(graded):
+    result = graded["results"]["prompts"]
+    got = statuses(result)
+    assert got.pop("quat_inv") == "timeout", _explain(result)
+    assert set(got.values()) == {"passed"}, _explain(result)  # slerp's own input() got end of file
+
+
 def test_a_copy_behind_never_run_definitions_is_paired_and_flagged(graded):
     import csv
 

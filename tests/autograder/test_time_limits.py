@@ -21,23 +21,21 @@ class RecordingKernel:
     def __init__(self, limits, overlays=(), python_path=(), environment=None):
         self.which = "strict" if overlays else "first"
         self.isolation = Isolation(mode="fake")
-        self.files: list[Path] = []
         self.alive = True
 
     def start(self):
         return self
 
-    def new_file(self, stem):
-        path = Path(self.tmp) / f"{stem}-{len(RecordingKernel.runs)}.jsonl"
-        self.files.append(path)
-        return path
-
     def execute(self, code, timeout, silent=False):
         RecordingKernel.runs.append((self.which, code))
         if code == LOOP:
             return ExecOutcome("timeout", f"ran longer than {timeout:g} s and was interrupted")
-        if code.startswith("(lambda __ns"):
-            self.files[-1].write_text('{"missing": true}\n')
+        return ExecOutcome("ok")
+
+    def converse(self, code, respond, timeout):
+        RecordingKernel.runs.append((self.which, code))
+        respond("artanim-record {}")
+        respond('artanim-record {"i": 0, "missing": true}')
         return ExecOutcome("ok")
 
     def stop_strays(self):
@@ -52,7 +50,7 @@ def test_a_cell_that_timed_out_in_the_first_kernel_is_skipped_in_the_strict_one(
     nb.cells.insert(3, nbformat.v4.new_code_cell(LOOP))
     path = tmp_path / "05_joint_constraints.ipynb"
     nbformat.write(nb, path)
-    RecordingKernel.tmp, RecordingKernel.runs = tmp_path, []
+    RecordingKernel.runs = []
     monkeypatch.setattr(grade, "Kernel", RecordingKernel)
     suite = get_suite("05_joint_constraints")
     assert grade.allowed_exercises(suite), "05 needs exercises graded under the strict seal for this test"
