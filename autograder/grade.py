@@ -131,17 +131,31 @@ class Runner:
     isolation: dict | None = None
     stray_processes: int = 0
     """Processes the student's code left running, stopped before calls (:meth:`Kernel.stop_strays`)."""
+    launched: Kernel | None = None
+    """A kernel :meth:`launch` started that no notebook ran in yet."""
 
     def remaining(self) -> float:
         return self.deadline - time.monotonic()
+
+    def _new_kernel(self) -> Kernel:
+        return Kernel(self.limits, overlays=self.overlays, python_path=self.python_path,
+                      environment=self.environment)
+
+    def launch(self) -> None:
+        """Launch the first kernel now, without waiting: it boots while another kernel runs the notebook."""
+        if self.launched is None and self.kernel is None and self.starts == 0:
+            try:
+                self.launched = self._new_kernel().launch()
+            except Exception:  # SandboxUnavailable, a failed launch: the usual start says why
+                self.launched = None
 
     def _start_kernel(self) -> Kernel:
         """Start a kernel, retrying when the start fails (a loaded machine); else :class:`NotGraded`."""
         errors = []
         for attempt in range(START_ATTEMPTS):
+            launched, self.launched = self.launched, None
             try:
-                kernel = Kernel(self.limits, overlays=self.overlays, python_path=self.python_path,
-                                environment=self.environment).start()
+                kernel = (launched or self._new_kernel()).start()
             except SandboxUnavailable as exc:
                 raise NotGraded(str(exc)) from exc
             except KernelStartError as exc:
@@ -205,6 +219,9 @@ class Runner:
 
     def close(self) -> None:
         self.replace()
+        if self.launched is not None:
+            self.launched.shutdown()
+            self.launched = None
 
 
 def _reference_code(exercise: Exercise) -> tuple[str, int]:
@@ -738,6 +755,8 @@ def _run_and_judge(cells, labels, analysis, suite: Suite, seed: int, limits: Lim
         runner.excluded.add(index)
         runner.problems[index] = ("error", f"{label_of(labels, index)} could not run: its code is {why}")
     try:
+        if second:
+            strict_runner.launch()  # it boots while the first kernel runs the notebook
         runner.ensure()
         result["isolation"] = runner.isolation
         # a cell that ran to its limit (or stopped the kernel) in the first kernel is not run again

@@ -596,17 +596,30 @@ class Kernel:
         self._counter = 0
         self._chain: set[int] = set()
         """The pids of the kernel and of the launchers above it, as the grader sees them."""
+        self._launched: tuple = ()
 
     # -- life cycle ---------------------------------------------------------
     def start(self) -> Kernel:
-        """Start the kernel; on any failure everything started is cleaned up."""
+        """Start the kernel, or finish starting what :meth:`launch` began; on any failure everything
+        started is cleaned up."""
         try:
-            return self._start()
+            if self.km is None:
+                self._launch()
+            return self._ready()
         except BaseException:
             self.shutdown()
             raise
 
-    def _start(self) -> Kernel:
+    def launch(self) -> Kernel:
+        """Start the kernel's process and return without waiting for it: it boots while the grader does other
+        work, and :meth:`start` waits for it (no student code runs before that)."""
+        try:
+            return self._launch()
+        except BaseException:
+            self.shutdown()
+            raise
+
+    def _launch(self) -> Kernel:
         from jupyter_client import KernelManager
         from jupyter_client.kernelspec import KernelSpec
 
@@ -681,6 +694,11 @@ class Kernel:
         km.start_kernel()
         self.kc = km.client()
         self.kc.start_channels()
+        self._launched = (uid, home, report)
+        return self
+
+    def _ready(self) -> Kernel:
+        uid, home, report = self._launched
         try:
             self.kc.wait_for_ready(timeout=self.limits.startup_timeout)
         except RuntimeError as exc:

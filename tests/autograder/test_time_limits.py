@@ -24,6 +24,11 @@ class RecordingKernel:
         self.alive = True
 
     def start(self):
+        RecordingKernel.runs.append((self.which, "<start>"))
+        return self
+
+    def launch(self):
+        RecordingKernel.runs.append((self.which, "<launch>"))
         return self
 
     def execute(self, code, timeout, silent=False):
@@ -59,3 +64,19 @@ def test_a_cell_that_timed_out_in_the_first_kernel_is_skipped_in_the_strict_one(
     assert loops == ["first"], loops
     assert any(which == "strict" for which, _ in RecordingKernel.runs), "the strict kernel ran the notebook"
     assert [c["status"] for c in result["cells"]] == ["timeout"]
+
+
+def test_the_second_kernel_boots_while_the_first_runs_the_notebook(tmp_path, monkeypatch):
+    """Launched (not waited for) before the first kernel's cells, started when its first exercise is called."""
+    path = tmp_path / "05_joint_constraints.ipynb"
+    path.write_bytes((REPO / "solutions" / "05_joint_constraints.ipynb").read_bytes())
+    RecordingKernel.runs = []
+    monkeypatch.setattr(grade, "Kernel", RecordingKernel)
+    grade.grade_submission(path, "s", get_suite("05_joint_constraints"), 1,
+                           strict_kernel={"overlays": [("/strict", "/strict")]})
+    events = RecordingKernel.runs
+    launch = events.index(("strict", "<launch>"))
+    first_cell = next(i for i, (which, code) in enumerate(events) if which == "first" and not code.startswith("<"))
+    strict_start = events.index(("strict", "<start>"))
+    assert launch < first_cell < strict_start, events[:5]
+    assert ("strict", "<launch>") not in events[launch + 1:], "launched once"
