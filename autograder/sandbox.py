@@ -35,7 +35,7 @@ unisolated kernel as an ordinary user, unless the trusted option is given.
 In both isolated modes the kernel sees only ``/usr``, ``/etc``, the Python
 installation and the installed packages (for an editable install: only the
 ``autograder`` and ``artanim_ref`` folders, not the project around them), read-only;
-its own folder (connection file, sockets, results files) read-write; private,
+its own folder (connection file, sockets) read-write; private,
 size-limited tmpfs at ``/tmp`` (also HOME), ``/var/tmp``, ``/dev/shm`` and
 ``/run``; a ``/proc`` of its own pid namespace; no network at all (not even
 host Unix sockets). Resources are counted per kernel: a cgroup per kernel
@@ -729,8 +729,7 @@ class Kernel:
         if self.mode == "single-student-uid":
             self.isolation.workdir = f"the kernel's own folder (root-only parent), HOME={home}"
         if uid is not None:
-            self.isolation.files += ("; once started it cannot add to its own folder (only the grader's "
-                                     "results files there are writable)")
+            self.isolation.files += "; once started it cannot add to its own folder"
         self.isolation.files += (f"; its folder is watched: past {self.limits.folder_bytes >> 20} MiB or "
                                  f"{self.limits.folder_entries} entries the kernel is stopped")
         return self
