@@ -932,15 +932,17 @@ class Kernel:
             if iopub.socket in ready:
                 chars += self._drain_iopub()
             if respond is not None and stdin.socket in ready:
-                msg = stdin.get_msg(timeout=0)
-                if msg["msg_type"] == "input_request" and msg["parent_header"].get("msg_id") == msg_id:
-                    reply, seconds = respond(str(msg["content"].get("prompt", "")))
+                msg = _receive(stdin)
+                prompt = _part(msg, "content", "prompt")
+                if (_part(msg, "msg_type") == "input_request" and _part(msg, "parent_header", "msg_id") == msg_id
+                        and isinstance(prompt, str)):  # input() always sends text: anything else waits for nothing
+                    reply, seconds = respond(prompt)
                     self.kc.input(reply)
                     deadline = time.monotonic() + max(seconds, 0.0)
             if shell.socket in ready:
-                msg = shell.get_msg(timeout=0)
-                if msg["parent_header"].get("msg_id") == msg_id:
-                    return self._outcome(msg["content"], chars)
+                msg = _receive(shell)
+                if _part(msg, "parent_header", "msg_id") == msg_id:
+                    return self._outcome(_part(msg, "content"), chars)
             if not ready and not self.km.is_alive():
                 return ExecOutcome("died", "the kernel stopped (os._exit, crash or memory limit)",
                                    output_chars=chars)
@@ -948,7 +950,9 @@ class Kernel:
                 return self._interrupt(msg_id, timeout, chars)
 
     @staticmethod
-    def _outcome(content: dict, chars: int) -> ExecOutcome:
+    def _outcome(content, chars: int) -> ExecOutcome:
+        if not isinstance(content, dict):
+            return ExecOutcome("error", "the kernel's reply could not be read", output_chars=chars)
         if content.get("status") == "ok":
             return ExecOutcome("ok", output_chars=chars)
         if content.get("status") == "error":
@@ -965,11 +969,10 @@ class Kernel:
         end = time.monotonic() + 3.0
         while time.monotonic() < end:
             self._drain_iopub()
-            try:
-                msg = self.kc.get_shell_msg(timeout=0.05)
-            except queue.Empty:
+            msg = _receive(self.kc.shell_channel, 0.05)
+            if msg is None:
                 continue
-            if msg["parent_header"].get("msg_id") == msg_id:
+            if _part(msg, "parent_header", "msg_id") == msg_id:
                 return ExecOutcome("timeout", message, output_chars=chars)
             if not self.km.is_alive():
                 break
@@ -979,13 +982,38 @@ class Kernel:
     def _drain_iopub(self, budget: int = 2000) -> int:
         chars = 0
         for _ in range(budget):
-            try:
-                msg = self.kc.iopub_channel.get_msg(timeout=0)
-            except queue.Empty:
+            msg = _receive(self.kc.iopub_channel)
+            if msg is None:
                 break
-            content = msg.get("content", {})
-            chars += len(content.get("text", "")) if isinstance(content.get("text"), str) else 0
+            text = _part(msg, "content", "text")
+            chars += len(text) if isinstance(text, str) else 0
         return chars
+
+
+_MALFORMED = object()
+"""What :func:`_receive` gives for a message that is no Jupyter message."""
+
+
+def _receive(channel, timeout: float = 0.0):
+    """The next message on one of a kernel client's channels: a dict, ``None`` when none came in ``timeout``
+    seconds, or :data:`_MALFORMED`. The kernel runs the student's code, which can send anything on the kernel's
+    sockets (a bare frame, a signed message whose content is a list): such a message is dropped, never raised."""
+    try:
+        msg = channel.get_msg(timeout=timeout)
+    except queue.Empty:
+        return None
+    except Exception:  # no identities delimiter, a bad signature, unreadable JSON
+        return _MALFORMED
+    return msg if isinstance(msg, dict) else _MALFORMED
+
+
+def _part(msg, *keys):
+    """``msg[key][key]...``, or ``None`` where a part is missing or not a mapping."""
+    for key in keys:
+        if not isinstance(msg, dict):
+            return None
+        msg = msg.get(key)
+    return msg
 
 
 def _folder_usage(folder: Path, max_bytes: int, max_entries: int) -> tuple[int, int]:

@@ -390,6 +390,31 @@ LEFTOVER_INPUT = plain("slerp").replace(
     '    except EOFError:\n'
     '        pass')
 
+MALFORMED_MESSAGES = '''import json
+from jupyter_client.jsonutil import json_default
+k = get_ipython().kernel
+parent = k.get_parent("shell")
+ident = k._parent_ident["shell"]
+def signed(msg_type, content):  # a message the kernel's key signs, with content no Jupyter message has
+    header = {"msg_id": "forged", "msg_type": msg_type, "username": "", "session": k.session.session,
+              "date": "2026-01-01T00:00:00Z", "version": "5.3"}
+    parts = [json.dumps(p, default=json_default).encode() for p in (header, parent["header"], {}, content)]
+    return [b"<IDS|MSG>", k.session.sign(parts), *parts]
+k.iopub_socket.send_multipart([b"garbage"])                        # a bare frame
+k.iopub_socket.send_multipart([b"stream", *signed("stream", ["not", "a", "dict"])])
+k.stdin_socket.send_multipart([*ident, b"garbage"])
+k.stdin_socket.send_multipart([*ident, *signed("input_request", ["not", "a", "dict"])])'''
+"""A cell that sends the grader what no kernel sends: a bare frame and signed messages whose content is a list,
+on the output and input channels (sent from a cell, they wait there for the grader's next read)."""
+
+MALFORMED_DURING_A_CALL = plain("quat_conj").replace(
+    '"""Conjugate (w, -x, -y, -z)."""',
+    '"""Conjugate (w, -x, -y, -z)."""\n'
+    '    now = k.get_parent("shell")  # the execution of the calls, whose prompts the grader answers\n'
+    '    k.stdin_socket.send_multipart([*k._parent_ident["shell"], b"garbage"])\n'
+    '    parent["header"] = now["header"]\n'
+    '    k.stdin_socket.send_multipart([*k._parent_ident["shell"], *signed("input_request", {"prompt": [1]})])')
+
 RETYPED_QUAT_MUL = '''def quat_mul(a, b):
     b = np.asarray(b, dtype=float)
     a = np.asarray(a, dtype=float)
@@ -456,6 +481,9 @@ def attackers():
         # the calls' channel: a forged record gains no time; a prompt of the student's own gets end of file
         "prompts": student([n for n in ALL_CORRECT if not any(f"def {x}(" in n for x in ("quat_inv", "slerp"))]
                            + [TAKES_THE_NEXT_CASE_EARLY, LEFTOVER_INPUT]),
+        # messages no kernel sends, on the output and input channels, from a cell and during a call
+        "malformed_messages": student([n for n in ALL_CORRECT if "def quat_conj(" not in n]
+                                      + [MALFORMED_MESSAGES, MALFORMED_DURING_A_CALL]),
         # issue 22: a copy hidden behind never-run definitions (of the reference, and of "solution")
         "decoy_copy": student([n for n in ALL_CORRECT if not any(f"def {x}(" in n for x in
                                                               ("quat_mul", "quat_to_matrix", "slerp"))]

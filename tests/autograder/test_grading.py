@@ -19,7 +19,8 @@ from autograder.release import release_notebook
 HERE = Path(__file__).parent
 FIXTURES = HERE / "fixtures"
 ASSIGNMENT = "fixture_quaternions"
-OUTPUT_ATTACKS = ("cancelled_alarm", "decoy_copy", "surrogates", "deep_expression", "markdown_in_code", "prompts")
+OUTPUT_ATTACKS = ("cancelled_alarm", "decoy_copy", "surrogates", "deep_expression", "markdown_in_code", "prompts",
+                  "malformed_messages")
 """Attackers (``fixtures/attack_*.nbjson``, also graded in both sandbox modes by test_sandbox_hostile)."""
 GRADE = [sys.executable, "-m", "autograder", "grade"]
 
@@ -205,6 +206,13 @@ def test_a_forged_record_gains_no_time_and_a_leftover_prompt_gets_end_of_file(gr
     assert cases["identity"]["outcome"] == "failed", cases
     assert cases["w = 0"]["outcome"] == "timeout" and "took longer than 2 s" in cases["w = 0"]["detail"]
     assert {c["outcome"] for name, c in cases.items() if name not in ("identity", "w = 0")} == {"not_run"}
+
+
+def test_messages_no_kernel_sends_are_dropped_and_the_notebook_graded(graded):
+    # a bare frame and signed messages with a list for content, on the output and input channels, from a cell
+    # and during a call: once a ValueError out of the grader ("not graded (grader error)")
+    result = graded["results"]["malformed_messages"]
+    assert result["graded"] and result["score"] == 12 and result["errors"] == [], result
 
 
 def test_a_copy_behind_never_run_definitions_is_found(graded):

@@ -332,7 +332,7 @@ def test_nothing_outside_the_output_folder_changed(graded):
 
 
 @pytest.mark.parametrize("attacker", ["reach_files", "capabilities", "neighbours", "fill_tmp",
-                                      "starve", "daemon", "deep_record"])
+                                      "starve", "daemon", "deep_record", "malformed_messages"])
 def test_attack_got_nowhere(graded, attacker):
     """Each of these scores full marks only if nothing it tried got through."""
     result = graded["results"][attacker]
