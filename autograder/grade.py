@@ -42,7 +42,6 @@ START_ATTEMPTS = 3
 CALL_GRACE_SECONDS = 1.0
 """How long past its limit a call may run before the grader interrupts the kernel. The call is a
 timeout either way: the limit is kept by the grader's clock, from sending the call to its answer."""
-_HELPER_SOURCE = None
 
 
 class SubmissionError(Exception):
@@ -51,13 +50,6 @@ class SubmissionError(Exception):
 
 class NotGraded(Exception):
     """The grader could not grade this submission (its kernel would not start)."""
-
-
-def _helper_source() -> str:
-    global _HELPER_SOURCE
-    if _HELPER_SOURCE is None:
-        _HELPER_SOURCE = call_helper_source()
-    return _HELPER_SOURCE
 
 
 # -- loading ---------------------------------------------------------------
@@ -248,7 +240,7 @@ def _calls_code(exercise: Exercise, substitutes: dict[str, str], helper: str | N
     if substitutes:
         call = f"__ns['with_reference'](globals(), {substitutes!r}, lambda: {call})"
     if helper is None:
-        load = repr(_helper_source())
+        load = repr(call_helper_source())
     else:
         load = f"__import__('marshal').loads(__import__('builtins').open({helper!r}, 'rb').read())"
     return f"(lambda __ns: (__import__('builtins').exec({load}, __ns), {call}))({{}})"
@@ -331,6 +323,9 @@ class Calls:
                 self.done = True
                 return "", self.wait()
         index = len(self.records)
+        if index == len(self.cases):  # an exercise without cases
+            self.done = True
+            return "", self.wait()
         case = self.cases[index]
         self.sent = time.monotonic()
         return f"{index} {codec.dumps([list(case.args), case.kwargs])}", self.wait()

@@ -24,6 +24,7 @@ names of those distributions, ``artanim_ref`` and ``autograder``.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -32,6 +33,7 @@ import sys
 import sysconfig
 import tempfile
 from importlib import metadata
+from importlib.util import MAGIC_NUMBER
 from pathlib import Path
 
 KERNEL_REQUIREMENTS = ("ipykernel", "numpy", "matplotlib", "ipywidgets")
@@ -53,6 +55,7 @@ compiled and marshalled: every call loads it afresh into a new namespace from th
 costs a fraction of sending and compiling its source with each call."""
 
 
+@functools.cache
 def call_helper_source() -> str:
     """The source of the kernel-side call helper: the codec's, then ``autograder/_kernel.py``'s."""
     here = Path(__file__).parent
@@ -250,8 +253,6 @@ def grading_library(assignment: str, strict: bool = False, root: Path | None = N
     from autograder.handout import STUDENT_INIT, write_student_side
 
     root = Path(root) if root else cache_root()
-    from importlib.util import MAGIC_NUMBER
-
     h = hashlib.sha256(f"{FORMAT} {assignment} {strict} {MAGIC_NUMBER.hex()}".encode())
     h.update(call_helper_source().encode())
     for base in (Path(seal.__file__).parent / "student", seal._package_dir()):

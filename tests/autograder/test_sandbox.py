@@ -17,7 +17,7 @@ import pytest
 from autograder import sandbox
 from autograder.batch import GraderError, check_folders, find_submissions
 from autograder.feedback import markdown
-from autograder.grade import record_of
+from autograder.grade import Calls, record_of
 from autograder.gradebook import neutralise, rows
 from autograder.sandbox import Kernel, Limits, SandboxUnavailable, UidLease, select_mode
 from autograder.student import codec
@@ -272,6 +272,12 @@ def test_skeleton_with_duplicate_last_name_is_refused_in_linear_time():
     payload["data"]["__dict__"]["names"] = [f"j{i}" for i in range(n + 1)]
     with pytest.raises(codec.CodecError, match="larger than"):
         codec.decode(payload)
+
+
+def test_calls_of_an_exercise_without_cases_end_at_the_first_prompt():
+    calls = Calls([], 2.0, lambda: 100.0)
+    reply, wait = calls.respond("artanim-record {}")
+    assert reply == "" and 0 < wait <= 1.0 and calls.records == []
 
 
 def test_a_record_nested_deeply_or_too_large_is_no_record_and_not_fatal():
